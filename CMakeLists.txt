@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.22)
+project(rgbd_people VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type: Release, Debug, RelWithDebInfo or Asan" FORCE)
+endif()
+
+# Asan: AddressSanitizer + UndefinedBehaviorSanitizer, for running the test suite under sanitizers.
+set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+    CACHE STRING "" FORCE)
+set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+
+option(RGBDP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RGBDP_BUILD_BENCH "Build the benchmarks" ON)
+option(RGBDP_BUILD_FUZZ "Build the libFuzzer targets with clang in a sub-build and run them briefly as tests" ON)
+# Set by the fuzz sub-build itself: only the readers and the fuzz targets.
+option(RGBDP_FUZZ_ONLY "Internal: build only core + io and the fuzz targets (clang, libFuzzer)" OFF)
+
+include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
+
+# ---- library rooms ---------------------------------------------------------------------------
+# One static library per room (docs/architecture.md); sources are globbed so a new file in a room
+# needs no CMake edit.
+function(rgbdp_room name)
+  cmake_parse_arguments(R "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT srcs)  # a room with headers only so far
+    add_library(rgbd_people_${name} INTERFACE)
+    target_include_directories(rgbd_people_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_link_libraries(rgbd_people_${name} INTERFACE ${R_DEPS})
+    return()
+  endif()
+  add_library(rgbd_people_${name} STATIC ${srcs})
+  target_include_directories(rgbd_people_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                                 PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(rgbd_people_${name} PUBLIC ${R_DEPS})
+  rgbdp_warnings(rgbd_people_${name})
+  set_target_properties(rgbd_people_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+rgbdp_room(core DEPS Eigen3::Eigen opencv_core)
+target_link_libraries(rgbd_people_core PRIVATE yaml-cpp)
+rgbdp_room(io DEPS rgbd_people_core opencv_imgcodecs opencv_imgproc)
+target_link_libraries(rgbd_people_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+if(RGBDP_FUZZ_ONLY)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+rgbdp_room(viz DEPS rgbd_people_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+
+add_library(rgbd_people INTERFACE)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz)
+
+# ---- command-line tool -----------------------------------------------------------------------
+file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+add_executable(rgbd-people ${app_srcs})
+target_link_libraries(rgbd-people PRIVATE rgbd_people CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}")
+rgbdp_warnings(rgbd-people)
+
+if(RGBDP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RGBDP_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(RGBDP_BUILD_FUZZ AND RGBDP_BUILD_TESTS)
+  include(cmake/Fuzz.cmake)
+endif()

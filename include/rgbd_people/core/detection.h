@@ -1,0 +1,32 @@
+// A person detection (thesis 3.3-3.4). The detection issue fills in how it is produced.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core/types.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rgbd_people {
+
+/// One detected person in one frame.
+struct Detection {
+  Eigen::Vector3d camera_xyz{0, 0, 0};  ///< person position in the camera optical frame, metres
+  Eigen::Vector3d world_xyz{0, 0, 0};   ///< the same in the world / ground frame (z up), metres
+  cv::Rect2d box;                       ///< head-to-feet box in colour pixels [x, y, w, h]
+  double height = 0.0;                  ///< person height above the ground, metres
+  double confidence = 0.0;              ///< detector confidence (HOG+SVM score; larger = more person-like)
+  bool has_image_confidence = true;     ///< false in depth-only mode: `confidence` is then shape-based
+  bool occluded = false;                ///< the person is not fully visible (cut by the image or occluded)
+  std::string sensor_id;                ///< which sensor saw it (multi-camera setups)
+};
+
+/// All detections of one frame.
+struct DetectionFrame {
+  std::int64_t frame = -1;  ///< frame index
+  double stamp = 0.0;       ///< frame time stamp, seconds
+  std::string sensor_id;
+  std::vector<Detection> detections;
+};
+
+}  // namespace rgbd_people

@@ -1,0 +1,42 @@
+// Writing results so that an interrupted or failed run never leaves a half-written file.
+#pragma once
+
+#include <fstream>
+#include <string>
+
+namespace rgbd_people {
+
+/// A file written under a temporary name beside its final path (`<path>.tmp-<pid>-<n><ext>`, the
+/// extension kept so that OpenCV picks the right encoder) and renamed onto the final path by
+/// `commit()`. If `commit()` is never called (an error, an exception) the temporary file is removed
+/// and whatever was at the final path before is untouched.
+class AtomicFile {
+ public:
+  /// Creates the parent folder when missing. Throws Error(path, ...) when it cannot.
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// The temporary path to write to (for writers that open files themselves, e.g. OpenCV).
+  const std::string& tempPath() const { return temp_path_; }
+  const std::string& path() const { return path_; }
+  /// A stream on the temporary path, opened on first use (binary mode).
+  std::ofstream& stream();
+  /// Flushes, closes and renames onto the final path. Throws Error(path, ...) when writing failed.
+  void commit();
+  bool committed() const { return committed_; }
+
+ private:
+  std::string path_;
+  std::string temp_path_;
+  std::ofstream stream_;
+  bool committed_ = false;
+};
+
+/// Writes `content` to `path` atomically.
+void writeFileAtomic(const std::string& path, const std::string& content);
+/// Reads a whole file; throws Error(path, "cannot open ...") / ("read error").
+std::string readFile(const std::string& path);
+
+}  // namespace rgbd_people

@@ -1,0 +1,46 @@
+// FrameSource: one interface over every way of getting RGB-D frames (files, recordings, simulator).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "rgbd_people/core/frame.h"
+#include "rgbd_people/core/parameters.h"
+
+namespace rgbd_people {
+
+/// A sequence of frames. Sources throw Error("<file>: <problem>") for bad data; a source that
+/// threw stays usable for `seek()` where it is seekable.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+
+  /// What the source reads (a path), for messages.
+  virtual std::string name() const = 0;
+  /// Number of frames when known in advance.
+  virtual std::optional<std::size_t> frameCount() const = 0;
+  /// Reads the next frame into `frame`; returns false at the end of the sequence.
+  virtual bool next(Frame& frame) = 0;
+  /// True when `seek()` works.
+  virtual bool seekable() const { return false; }
+  /// Makes frame `index` the next one returned. Throws Error for an index past the end or when the
+  /// source cannot seek.
+  virtual void seek(std::size_t index);
+};
+
+/// Options shared by the file readers.
+struct SourceOptions {
+  IoOptions io;                      ///< defaults (Kinect intrinsics, depth scale, disparity model)
+  std::optional<Intrinsics> intrinsics;  ///< overrides the file's / the default intrinsics
+  std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats.md)
+  std::string associations_file;     ///< TUM RGB-D associations file for image pairs
+  bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
+};
+
+/// Opens whatever `path` names: a .pcd file or a folder of them, a folder of depth/colour image
+/// pairs, a disparity .pgm or a folder of them, a recording folder (recording.yaml). Throws Error
+/// naming the path when it is missing, empty or of no known kind.
+std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options = {});
+
+}  // namespace rgbd_people

@@ -1,0 +1,83 @@
+#include "rgbd_people/io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "rgbd_people/core/error.h"
+
+namespace fs = std::filesystem;
+
+namespace rgbd_people {
+
+namespace {
+std::atomic<unsigned> counter{0};
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  if (path_.empty()) throw Error("output", "empty output path");
+  const fs::path p(path_);
+  std::error_code ec;
+  if (p.has_parent_path() && !fs::exists(p.parent_path(), ec)) {
+    fs::create_directories(p.parent_path(), ec);
+    if (ec) throw Error(path_, "cannot create folder " + p.parent_path().string() + ": " + ec.message());
+  }
+  if (fs::is_directory(p, ec)) throw Error(path_, "is a folder, not a file");
+  std::ostringstream tmp;
+  tmp << (p.parent_path() / p.stem()).string() << ".tmp-" << ::getpid() << "-" << counter++ << p.extension().string();
+  temp_path_ = tmp.str();
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  if (stream_.is_open()) stream_.close();
+  std::error_code ec;
+  fs::remove(temp_path_, ec);
+}
+
+std::ofstream& AtomicFile::stream() {
+  if (!stream_.is_open()) {
+    stream_.open(temp_path_, std::ios::binary | std::ios::trunc);
+    if (!stream_) throw Error(path_, std::string("cannot write: ") + std::strerror(errno));
+  }
+  return stream_;
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  if (stream_.is_open()) {
+    stream_.flush();
+    const bool ok = static_cast<bool>(stream_);
+    stream_.close();
+    if (!ok) throw Error(path_, "write failed (disk full?)");
+  }
+  std::error_code ec;
+  if (!fs::exists(temp_path_, ec)) throw Error(path_, "nothing was written");
+  fs::rename(temp_path_, path_, ec);
+  if (ec) throw Error(path_, "cannot rename the finished file into place: " + ec.message());
+  committed_ = true;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  AtomicFile f(path);
+  f.stream().write(content.data(), static_cast<std::streamsize>(content.size()));
+  f.commit();
+}
+
+std::string readFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path, "no such file");
+  if (fs::is_directory(path, ec)) throw Error(path, "is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw Error(path, "read error");
+  return s.str();
+}
+
+}  // namespace rgbd_people

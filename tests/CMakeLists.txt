@@ -1,0 +1,45 @@
+include(GoogleTest)
+
+# Tests that read ../shared/data find it here; they skip with a message when it is absent.
+get_filename_component(RGBDP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(rgbdp_test_support STATIC support/test_support.cpp)
+target_include_directories(rgbdp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rgbdp_test_support PUBLIC rgbd_people GTest::gtest)
+target_compile_definitions(rgbdp_test_support PUBLIC
+  RGBDP_SHARED_DATA="${RGBDP_SHARED_DATA}"
+  RGBDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RGBDP_CLI="$<TARGET_FILE:rgbd-people>")
+
+# One test executable per room: tests/<room>/*_test.cpp -> test_<room>.
+function(rgbdp_room_tests room)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*_test.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${room} ${srcs})
+  target_link_libraries(test_${room} PRIVATE rgbdp_test_support GTest::gtest_main ${ARGN})
+  rgbdp_warnings(test_${room})
+  gtest_discover_tests(test_${room} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "RGBDP_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+rgbdp_room_tests(core)
+rgbdp_room_tests(io nlohmann_json::nlohmann_json yaml-cpp)
+rgbdp_room_tests(viz)
+rgbdp_room_tests(cli nlohmann_json::nlohmann_json)
+if(TARGET test_cli)
+  add_dependencies(test_cli rgbd-people)
+endif()
+
+# Cross-checks against PCL's own implementation (the baseline). PCL stays out of the library.
+find_package(PCL 1.13 QUIET COMPONENTS common io)
+if(PCL_FOUND)
+  rgbdp_room_tests(pcl ${PCL_LIBRARIES})
+  if(TARGET test_pcl)
+    target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_compile_definitions(test_pcl PRIVATE ${PCL_DEFINITIONS})
+  endif()
+else()
+  message(WARNING "PCL not found: the PCL cross-check tests are not built")
+endif()

@@ -1,0 +1,27 @@
+// Helpers shared by the test executables.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace rgbd_people::test {
+
+/// Absolute path of ../shared/data/<relative>.
+std::string sharedData(const std::string& relative);
+/// True when ../shared/data/<relative> exists.
+bool haveSharedData(const std::string& relative);
+/// A fresh empty folder for one test under the build tree, named after the running test.
+std::string tempDir();
+/// Path of a file in the source tree.
+std::string sourcePath(const std::string& relative);
+
+}  // namespace rgbd_people::test
+
+/// Skips the current test with a clear message when ../shared/data/<relative> is absent.
+#define RGBDP_REQUIRE_SHARED(relative)                                                      \
+  do {                                                                                      \
+    if (!::rgbd_people::test::haveSharedData(relative))                                     \
+      GTEST_SKIP() << "../shared/data/" << (relative) << " is absent (a fresh clone has no " \
+                   << "../shared): skipping this real-data test";                           \
+  } while (0)
