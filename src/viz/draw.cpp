@@ -1,0 +1,194 @@
+// Drawing detections and tracks, colouring depth, writing PNGs.
+#include "rgbd_people/viz/draw.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/io/atomic_file.h"
+
+namespace rgbd_people {
+namespace {
+
+/// Rounds a finite coordinate to int, clamped far outside any image (casting NaN or a huge double
+/// to int is undefined).
+int px(double v) { return static_cast<int>(std::lround(std::clamp(v, -1.0e6, 1.0e6))); }
+
+bool finiteBox(const cv::Rect2d& b) {
+  return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.width) && std::isfinite(b.height);
+}
+
+void prepare(cv::Mat& image, const char* what) {
+  if (image.empty()) throw Error("draw", std::string(what) + ": empty image");
+  if (image.type() == CV_8UC1) {
+    cv::Mat bgr;
+    cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    image = bgr;
+  }
+  if (image.type() != CV_8UC3) throw Error("draw", std::string(what) + ": expected a CV_8UC3 (BGR) or CV_8UC1 image");
+}
+
+void dashedLine(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& c, int thickness) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const double dash = 8.0;
+  const int n = std::max(1, static_cast<int>(std::min(len / dash, 4000.0)));
+  for (int i = 0; i < n; i += 2) {
+    const double t0 = static_cast<double>(i) / n;
+    const double t1 = std::min(1.0, static_cast<double>(i + 1) / n);
+    cv::line(img, cv::Point(px(a.x + t0 * (b.x - a.x)), px(a.y + t0 * (b.y - a.y))),
+             cv::Point(px(a.x + t1 * (b.x - a.x)), px(a.y + t1 * (b.y - a.y))), c, thickness, cv::LINE_AA);
+  }
+}
+
+void drawBox(cv::Mat& img, const cv::Rect2d& b, const cv::Scalar& c, int thickness, bool dashed) {
+  const cv::Point tl(px(b.x), px(b.y));
+  const cv::Point br(px(b.x + b.width), px(b.y + b.height));
+  if (!dashed) {
+    cv::rectangle(img, tl, br, c, thickness, cv::LINE_8);
+    return;
+  }
+  const cv::Point tr(br.x, tl.y), bl(tl.x, br.y);
+  dashedLine(img, tl, tr, c, thickness);
+  dashedLine(img, tr, br, c, thickness);
+  dashedLine(img, br, bl, c, thickness);
+  dashedLine(img, bl, tl, c, thickness);
+}
+
+/// A label on a filled background above the box (inside the image when the box touches the top).
+void drawLabel(cv::Mat& img, const cv::Rect2d& b, const std::string& text, const cv::Scalar& c) {
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double scale = std::clamp(img.rows / 960.0, 0.4, 1.0);
+  int base = 0;
+  const cv::Size ts = cv::getTextSize(text, font, scale, 1, &base);
+  int x = std::clamp(px(b.x), 0, std::max(0, img.cols - ts.width - 4));
+  int y = px(b.y) - 4;
+  if (y - ts.height - 4 < 0) y = std::clamp(px(b.y) + ts.height + 6, ts.height + 4, img.rows - 2);
+  cv::rectangle(img, cv::Point(x, y - ts.height - 4), cv::Point(x + ts.width + 4, y + base - 2), c, cv::FILLED);
+  const double luma = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
+  const cv::Scalar ink = luma > 140 ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255);
+  cv::putText(img, text, cv::Point(x + 2, y - 3), font, scale, ink, 1, cv::LINE_AA);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, v);
+  return buf;
+}
+
+}  // namespace
+
+cv::Scalar colorForId(int id) {
+  if (id < 0) return {128, 128, 128};
+  // Golden-ratio hue steps: consecutive ids are far apart on the colour wheel.
+  const double hue = std::fmod(static_cast<double>(id) * 0.618033988749895, 1.0) * 180.0;
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 230, 215)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const cv::Vec3b p = bgr.at<cv::Vec3b>(0, 0);
+  return {static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2])};
+}
+
+cv::Scalar detectionColor(const Detection& detection) {
+  return detection.has_image_confidence ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 140, 255);
+}
+
+void drawDetections(cv::Mat& image, const DetectionFrame& frame) {
+  prepare(image, "drawDetections");
+  const int thick = std::max(1, image.rows / 240);
+  for (const Detection& d : frame.detections) {
+    if (!finiteBox(d.box)) continue;
+    const cv::Scalar c = detectionColor(d);
+    drawBox(image, d.box, c, thick, d.occluded);
+    std::string label = std::isfinite(d.confidence) ? fmt("%.2f", d.confidence) : std::string("?");
+    const double dist = d.camera_xyz.norm();
+    if (std::isfinite(dist)) label += " " + fmt("%.1fm", dist);
+    drawLabel(image, d.box, label, c);
+  }
+}
+
+void drawTracks(cv::Mat& image, const TrackFrame& frame) {
+  prepare(image, "drawTracks");
+  const int thick = std::max(2, image.rows / 160);
+  for (const Track& t : frame.tracks) {
+    if (t.state == TrackState::Deleted || !finiteBox(t.box)) continue;
+    const cv::Scalar c = colorForId(t.id);
+    const bool dashed = t.state == TrackState::Occluded || !t.visible;
+    drawBox(image, t.box, c, t.state == TrackState::New ? 1 : thick, dashed);
+    std::string label = "id " + std::to_string(t.id);
+    if (std::isfinite(t.distance)) label += " " + fmt("%.1fm", t.distance);
+    drawLabel(image, t.box, label, c);
+  }
+}
+
+cv::Mat depthToColor(const cv::Mat& depth, double min_depth, double max_depth) {
+  if (depth.empty()) throw Error("depthToColor", "empty depth image");
+  cv::Mat metres;
+  if (depth.type() == CV_32FC1) {
+    metres = depth;
+  } else if (depth.type() == CV_16UC1) {
+    depth.convertTo(metres, CV_32F, 0.001);
+  } else {
+    throw Error("depthToColor", "expected a CV_32FC1 (metres) or CV_16UC1 (millimetres) depth image");
+  }
+  auto valid = [](float z) { return std::isfinite(z) && z > 0.0f; };
+  if (!(max_depth > min_depth) || !std::isfinite(min_depth) || !std::isfinite(max_depth)) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int r = 0; r < metres.rows; ++r) {
+      const float* row = metres.ptr<float>(r);
+      for (int c = 0; c < metres.cols; ++c)
+        if (valid(row[c])) {
+          lo = std::min(lo, static_cast<double>(row[c]));
+          hi = std::max(hi, static_cast<double>(row[c]));
+        }
+    }
+    min_depth = std::isfinite(lo) ? lo : 0.0;
+    max_depth = hi > lo ? hi : min_depth + 1.0;
+  }
+  cv::Mat levels(metres.size(), CV_8UC1), mask(metres.size(), CV_8UC1);
+  const double span = max_depth - min_depth;
+  for (int r = 0; r < metres.rows; ++r) {
+    const float* in = metres.ptr<float>(r);
+    uchar* out = levels.ptr<uchar>(r);
+    uchar* m = mask.ptr<uchar>(r);
+    for (int c = 0; c < metres.cols; ++c) {
+      if (!valid(in[c])) {
+        out[c] = 0;
+        m[c] = 0;
+        continue;
+      }
+      const double t = std::clamp((in[c] - min_depth) / span, 0.0, 1.0);
+      out[c] = static_cast<uchar>(std::lround(255.0 * (1.0 - t)));  // near = 255 = red in JET
+      m[c] = 255;
+    }
+  }
+  cv::Mat color;
+  cv::applyColorMap(levels, color, cv::COLORMAP_JET);
+  cv::Mat result(metres.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  color.copyTo(result, mask);
+  return result;
+}
+
+void writeAnnotatedPng(const std::string& path, const cv::Mat& image) {
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  if (ext != ".png") throw Error(path, "expected a path ending in .png");
+  if (image.empty()) throw Error(path, "empty image");
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
+    throw Error(path, "expected an 8-bit image with 1, 3 or 4 channels");
+  AtomicFile file(path);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.tempPath(), image);
+  } catch (const cv::Exception& e) {
+    std::string msg = e.what();
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    throw Error(path, "PNG encoding failed: " + msg);
+  }
+  if (!ok) throw Error(path, "cannot write PNG to " + file.tempPath());
+  file.commit();
+}
+
+}  // namespace rgbd_people
