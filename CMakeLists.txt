@@ -22,6 +22,12 @@ option(RGBDP_BUILD_FUZZ "Build the libFuzzer targets with clang in a sub-build a
 # Set by the fuzz sub-build itself: only the readers and the fuzz targets.
 option(RGBDP_FUZZ_ONLY "Internal: build only core + io and the fuzz targets (clang, libFuzzer)" OFF)
 
+if(RGBDP_FUZZ_ONLY)
+  # Instrument the readers for libFuzzer and catch memory errors and UB while fuzzing.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
@@ -55,7 +61,7 @@ if(RGBDP_FUZZ_ONLY)
   return()
 endif()
 
-rgbdp_room(viz DEPS rgbd_people_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 add_library(rgbd_people INTERFACE)
 target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz)

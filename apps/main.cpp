@@ -1,1 +1,43 @@
-int main() { return 0; }
+// rgbd-people: the command-line tool. Each subcommand lives in its own cmd_*.cpp.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+#include "rgbd_people/core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace rgbd_people;
+  cli::Global global;
+  CLI::App app{"rgbd-people: people detection, tracking, re-identification and action recognition on RGB-D data"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("rgbd-people ") + RGBDP_VERSION);
+  app.add_flag("-q,--quiet", global.quiet, "only print warnings and errors");
+  app.add_flag("-v,--verbose", global.verbose, "print debugging detail");
+  app.add_option("--config", global.config_file, "YAML config file (rgbd-people config dump prints one)");
+  app.add_option("--set", global.overrides, "override one parameter: section.key=value (repeatable)");
+  app.fallthrough();
+
+  cli::addInfo(app, global);
+  cli::addConfig(app, global);
+  cli::addConvert(app, global);
+  cli::addDemo(app, global);
+
+  auto logger = spdlog::stderr_color_mt("rgbd-people");
+  logger->set_pattern("%^%l%$: %v");
+  spdlog::set_default_logger(logger);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "rgbd-people: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rgbd-people: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,58 @@
+// Shared pieces of the rgbd-people command-line tool (thin: parsing, wiring, messages).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/io/frame_source.h"
+
+namespace rgbd_people::cli {
+
+/// Options every subcommand shares.
+struct Global {
+  bool quiet = false;
+  bool verbose = false;
+  std::string config_file;
+  std::vector<std::string> overrides;  ///< --set section.key=value
+  Config config;                       ///< defaults, then the config file, then --set
+};
+
+/// Loads --config and applies --set onto global.config (throws Error on bad values).
+void resolveConfig(Global& global);
+
+/// Reader flags (--intrinsics, --intrinsics-file, --associations, --rotate90) added to a subcommand.
+struct SourceFlags {
+  std::string intrinsics;  ///< "fx,fy,cx,cy" or "fx,fy,cx,cy,width,height"
+  std::string intrinsics_file;
+  std::string associations;
+  bool rotate90 = false;
+  void add(CLI::App& app);
+  SourceOptions options(const Global& global) const;
+};
+
+/// A progress bar on stderr, drawn only when stderr is a terminal and --quiet is off.
+class Progress {
+ public:
+  Progress(std::string label, std::size_t total, bool enabled);
+  ~Progress();
+  void update(std::size_t done);
+
+ private:
+  std::string label_;
+  std::size_t total_;
+  bool enabled_;
+  std::size_t last_percent_ = 101;
+};
+
+// Subcommand registration (each in its own file).
+void addInfo(CLI::App& app, Global& global);
+void addConfig(CLI::App& app, Global& global);
+void addConvert(CLI::App& app, Global& global);
+void addDemo(CLI::App& app, Global& global);
+
+}  // namespace rgbd_people::cli

@@ -1,0 +1,72 @@
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "cli.h"
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::cli {
+
+void resolveConfig(Global& global) {
+  spdlog::set_level(global.quiet ? spdlog::level::warn : global.verbose ? spdlog::level::debug : spdlog::level::info);
+  if (!global.config_file.empty()) loadConfigFile(global.config_file, global.config);
+  for (const std::string& s : global.overrides) setParameter(global.config, s);
+}
+
+void SourceFlags::add(CLI::App& app) {
+  app.add_option("--intrinsics", intrinsics, "camera intrinsics fx,fy,cx,cy[,width,height] (pixels)");
+  app.add_option("--intrinsics-file", intrinsics_file, "YAML intrinsics file (docs/formats-images.md)");
+  app.add_option("--associations", associations, "TUM RGB-D associations file for an image-pair folder");
+  app.add_flag("--rotate90", rotate90, "disparity PGM: undo the Freiburg sensors' 90 degree mounting");
+}
+
+SourceOptions SourceFlags::options(const Global& global) const {
+  SourceOptions o;
+  o.io = global.config.io;
+  o.intrinsics_file = intrinsics_file;
+  o.associations_file = associations;
+  o.rotate90 = rotate90;
+  if (!intrinsics.empty()) {
+    std::vector<double> v;
+    std::stringstream s(intrinsics);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw Error("--intrinsics " + intrinsics, "'" + item + "' is not a number");
+      }
+    }
+    if (v.size() != 4 && v.size() != 6) throw Error("--intrinsics " + intrinsics, "expected fx,fy,cx,cy[,width,height]");
+    Intrinsics k = Intrinsics::kinectV1();
+    k.fx = v[0], k.fy = v[1], k.cx = v[2], k.cy = v[3];
+    if (v.size() == 6) k.width = static_cast<int>(v[4]), k.height = static_cast<int>(v[5]);
+    k.validate("--intrinsics " + intrinsics);
+    o.intrinsics = k;
+  }
+  return o;
+}
+
+Progress::Progress(std::string label, std::size_t total, bool enabled)
+    : label_(std::move(label)), total_(total), enabled_(enabled && total > 1 && ::isatty(STDERR_FILENO)) {}
+
+Progress::~Progress() {
+  if (enabled_) std::fprintf(stderr, "\n");
+}
+
+void Progress::update(std::size_t done) {
+  if (!enabled_) return;
+  const std::size_t percent = total_ ? done * 100 / total_ : 100;
+  if (percent == last_percent_) return;
+  last_percent_ = percent;
+  const int width = 30, filled = static_cast<int>(percent * width / 100);
+  std::fprintf(stderr, "\r%s [%s%s] %3zu%% (%zu/%zu)", label_.c_str(), std::string(filled, '#').c_str(),
+               std::string(width - filled, ' ').c_str(), percent, done, total_);
+  std::fflush(stderr);
+}
+
+}  // namespace rgbd_people::cli

@@ -1,0 +1,152 @@
+// End-to-end tests of the rgbd-people tool: exit codes, one-line errors, outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using namespace rgbd_people;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+CliRun run(const std::string& args) {
+  const std::string dir = fs::temp_directory_path().string();
+  const std::string err_file = dir + "/rgbdp_cli_err_" + std::to_string(::getpid());
+  const std::string cmd = std::string(RGBDP_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  fs::remove(err_file);
+  return r;
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+}  // namespace
+
+TEST(Cli, HelpForEverySubcommand) {
+  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo"}) {
+    const CliRun r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
+  }
+  EXPECT_NE(run("--version").out.find("rgbd-people "), std::string::npos);
+  EXPECT_NE(run("").status, 0);  // a subcommand is required
+}
+
+TEST(Cli, ConfigDumpLoadsBack) {
+  const std::string dir = test::tempDir();
+  const CliRun dump = run("--set io.kinect_fx=580 config dump");
+  ASSERT_EQ(dump.status, 0) << dump.err;
+  EXPECT_NE(dump.out.find("kinect_fx: 580"), std::string::npos);
+  write(dir + "/c.yaml", dump.out);
+  const CliRun check = run("config check " + dir + "/c.yaml");
+  EXPECT_EQ(check.status, 0) << check.err;
+  write(dir + "/bad.yaml", "io:\n  kinect_fx: abc\n  bogus: 3\n");
+  const CliRun bad = run("config check " + dir + "/bad.yaml");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("bad.yaml (io."), std::string::npos) << bad.err;
+}
+
+TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
+  const std::string dir = test::tempDir();
+  fs::create_directories(dir + "/empty");
+  write(dir + "/trunc.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                            "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA binary\nabc");
+  write(dir + "/x.unknown", "hello");
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"info " + dir + "/missing.pcd", "missing.pcd"},
+      {"info " + dir + "/empty", "empty"},
+      {"info " + dir + "/trunc.pcd", "trunc.pcd"},
+      {"info " + dir + "/x.unknown", "x.unknown"},
+      {"info --intrinsics 0,525,319.5,239.5 " + dir + "/trunc.pcd", "fx"},
+      {"convert " + dir + "/trunc.pcd -o " + dir + "/out", "trunc.pcd"},
+      {"--config " + dir + "/nope.yaml info " + dir, "nope.yaml"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST(Cli, DemoWritesEveryOutput) {
+  const std::string dir = test::tempDir() + "/demo";
+  const CliRun r = run("demo --frames 4 --output " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "frame0000.png", "demo.mp4",
+                        "topview.png"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  EXPECT_NE(r.out.find("not built yet"), std::string::npos);  // says what it does and does not do
+  const CliRun info = run("info --json " + dir + "/recording");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["kind"], "recording");
+  EXPECT_EQ(j["frames_read"], 4);
+  EXPECT_EQ(j["depth_resolution"], "640x480");
+  EXPECT_EQ(j["ground_truth"]["frames"], 4);
+  EXPECT_GT(j["ground_truth"]["person_instances"].get<int>(), 4);
+  EXPECT_NEAR(j["time_span"]["mean_rate_hz"].get<double>(), 30.0, 1e-6);
+}
+
+TEST(Cli, InfoOnRealKinectFrames) {
+  RGBDP_REQUIRE_SHARED("kinect-negatives");
+  const CliRun r = run("info --json " + test::sharedData("kinect-negatives"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kind"], "pcd");
+  EXPECT_EQ(j["frames_read"], 3);
+  EXPECT_EQ(j["depth_resolution"], "640x480");
+  EXPECT_NEAR(j["depth_intrinsics"]["fx"].get<double>(), 525.0, 5.0);
+  EXPECT_GT(j["depth"]["min_m"].get<double>(), 0.4);
+  EXPECT_LT(j["depth"]["max_m"].get<double>(), 3.0);
+  EXPECT_NEAR(j["time_span"]["duration"].get<double>(), 0.518, 0.01);  // stamps from the file names
+}
+
+TEST(Cli, InfoOnSkeletonFiles) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d");
+  const CliRun r = run("info --json " + test::sharedData("utkinect-action3d/joints_s01_e01.txt"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kind"], "utkinect-action3d");
+  EXPECT_EQ(j["frames"], 545);  // 560 rows, repeated frame numbers removed
+  const CliRun d = run("info --json " + test::sharedData("utkinect-action3d"));
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_EQ(nlohmann::json::parse(d.out)["sequences"], 20);
+}
+
+TEST(Cli, ConvertToRecording) {
+  RGBDP_REQUIRE_SHARED("kinect-negatives/tiff");
+  const std::string dir = test::tempDir() + "/rec";
+  const CliRun r = run("-q convert " + test::sharedData("kinect-negatives/tiff") + " -o " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const CliRun info = run("info --json " + dir);
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["frames_read"], 3);
+}
