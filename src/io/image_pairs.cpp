@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -82,9 +83,71 @@ bool knownImageMagic(const std::string& bytes) {
   return starts("\x89PNG\r\n\x1a\n", 8) || starts("II*\0", 4) || starts("MM\0*", 4) || starts("\xff\xd8\xff", 3);
 }
 
+/// Largest image decoded: 2^25 pixels (e.g. 8192 x 4096), far above any RGB-D camera; keeps a forged
+/// header from making the decoder allocate gigabytes.
+constexpr unsigned long long kMaxPixels = 1ULL << 25;
+
+std::uint32_t bigEndian(const std::string& b, std::size_t pos, int bytes) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | static_cast<unsigned char>(b[pos + static_cast<std::size_t>(i)]);
+  return v;
+}
+
+std::uint32_t tiffValue(const std::string& b, std::size_t pos, int bytes, bool little) {
+  if (!little) return bigEndian(b, pos, bytes);
+  std::uint32_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b[pos + static_cast<std::size_t>(i)]);
+  return v;
+}
+
+/// Width and height from a PNG, JPEG or TIFF header when they can be found cheaply.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> headerSize(const std::string& b) {
+  if (b.size() >= 24 && b[0] == '\x89' && b.compare(12, 4, "IHDR") == 0) return std::make_pair(bigEndian(b, 16, 4), bigEndian(b, 20, 4));
+  if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xff && static_cast<unsigned char>(b[1]) == 0xd8) {
+    std::size_t pos = 2;
+    while (pos + 4 <= b.size()) {
+      if (static_cast<unsigned char>(b[pos]) != 0xff) return std::nullopt;
+      const unsigned marker = static_cast<unsigned char>(b[pos + 1]);
+      if (marker == 0xff) { ++pos; continue; }
+      if (marker == 0xd8 || marker == 0x01 || (marker >= 0xd0 && marker <= 0xd7)) { pos += 2; continue; }
+      if (marker == 0xda || marker == 0xd9) return std::nullopt;  // scan data before any frame header
+      const std::uint32_t length = bigEndian(b, pos + 2, 2);
+      const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
+      if (sof && pos + 9 <= b.size()) return std::make_pair(bigEndian(b, pos + 7, 2), bigEndian(b, pos + 5, 2));
+      if (length < 2) return std::nullopt;
+      pos += 2 + length;
+    }
+    return std::nullopt;
+  }
+  if (b.size() >= 8 && (b[0] == 'I' || b[0] == 'M')) {
+    const bool little = b[0] == 'I';
+    const std::size_t ifd = tiffValue(b, 4, 4, little);
+    if (ifd + 2 > b.size()) return std::nullopt;
+    const std::size_t count = tiffValue(b, ifd, 2, little);
+    std::uint32_t w = 0, h = 0;
+    for (std::size_t i = 0; i < count && ifd + 2 + 12 * (i + 1) <= b.size(); ++i) {
+      const std::size_t e = ifd + 2 + 12 * i;
+      const std::uint32_t tag = tiffValue(b, e, 2, little), type = tiffValue(b, e + 2, 2, little);
+      const std::uint32_t value = type == 3 ? tiffValue(b, e + 8, 2, little) : tiffValue(b, e + 8, 4, little);
+      if (tag == 256) w = value;
+      if (tag == 257) h = value;
+    }
+    if (w && h) return std::make_pair(w, h);
+  }
+  return std::nullopt;
+}
+
 cv::Mat decodeBytes(const std::string& bytes, const std::string& source) {
   if (bytes.empty()) throw Error(source, "empty image file");
   if (!knownImageMagic(bytes)) throw Error(source, "not a PNG, TIFF or JPEG image");
+  if (const auto size = headerSize(bytes)) {
+    const unsigned long long pixels = static_cast<unsigned long long>(size->first) * size->second;
+    if (size->first == 0 || size->second == 0)
+      throw Error(source, "image header gives a size of " + std::to_string(size->first) + "x" + std::to_string(size->second));
+    if (pixels > kMaxPixels)
+      throw Error(source, "image header gives " + std::to_string(size->first) + "x" + std::to_string(size->second) +
+                              " pixels, more than the limit of " + std::to_string(kMaxPixels));
+  }
   cv::Mat image;
   try {
     const cv::Mat buffer(1, static_cast<int>(std::min<std::size_t>(bytes.size(), std::numeric_limits<int>::max())),

@@ -14,6 +14,7 @@
 #include "rgbd_people/io/atomic_file.h"
 #include "rgbd_people/io/image_pairs.h"
 #include "rgbd_people/io/intrinsics_yaml.h"
+#include "rgbd_people/io/pcd.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -120,6 +121,34 @@ TEST(ImagePairs, KinectNegativesTiffPairs) {
   EXPECT_EQ(f.index, 1);
   EXPECT_EQ(f.validDepthCount(), valid[1]);
   expectError([&] { source.seek(4); }, "cannot seek");
+}
+
+TEST(ImagePairs, KinectNegativesTiffDepthMatchesThePcd) {
+  RGBDP_REQUIRE_SHARED(kNegatives);
+  RGBDP_REQUIRE_SHARED("kinect-negatives/frame_20121214T142255.814212.pcd");
+  ImagePairSource source(test::sharedData(kNegatives));
+  Frame tiff;
+  ASSERT_TRUE(source.next(tiff));
+  const Frame pcd = pcdToFrame(readPcdFile(test::sharedData("kinect-negatives/frame_20121214T142255.814212.pcd")));
+  ASSERT_EQ(pcd.depth.size(), tiff.depth.size());
+  std::size_t both = 0, only_tiff = 0, only_pcd = 0;
+  double worst = 0.0;
+  for (int r = 0; r < 480; ++r)
+    for (int c = 0; c < 640; ++c) {
+      const float a = tiff.depth.at<float>(r, c), b = pcd.depth.at<float>(r, c);
+      if (std::isfinite(a) && std::isfinite(b)) {
+        ++both;
+        worst = std::max(worst, static_cast<double>(std::abs(a - b)));
+      } else if (std::isfinite(a)) {
+        ++only_tiff;
+      } else if (std::isfinite(b)) {
+        ++only_pcd;
+      }
+    }
+  EXPECT_EQ(both, 271575u);  // the TIFF's valid count: the same pixels are valid in both files
+  EXPECT_EQ(only_tiff, 0u);
+  EXPECT_EQ(only_pcd, 0u);
+  EXPECT_LT(worst, 1e-6);  // float rounding of mm * 0.001 only
 }
 
 // ---- synthetic layouts ---------------------------------------------------------------------------
@@ -384,9 +413,20 @@ TEST(ImagePairs, CorruptImageBytes) {
   expectError([] { decodeImagePair("", "", "m.png"); }, "m.png: empty image file");
   expectError([] { decodeImagePair("hello world", "", "m.png"); }, "not a PNG, TIFF or JPEG");
   std::vector<uchar> png;
-  cv::imencode(".png", syntheticDepth(32, 32), png);
+  cv::imencode(".png", syntheticDepth(32, 24), png);
   const std::string truncated(png.begin(), png.begin() + static_cast<long>(png.size() / 2));
   expectError([&] { decodeImagePair(truncated, "", "t.png"); }, "t.png: cannot decode image");
+  // A forged header asking for 100000 x 100000 pixels is refused before decoding.
+  std::string huge(png.begin(), png.end());
+  for (int i : {16, 20}) {
+    huge[static_cast<std::size_t>(i)] = 0;
+    huge[static_cast<std::size_t>(i) + 1] = 0x01;
+    huge[static_cast<std::size_t>(i) + 2] = static_cast<char>(0x86);
+    huge[static_cast<std::size_t>(i) + 3] = static_cast<char>(0xa0);
+  }
+  expectError([&] { decodeImagePair(huge, "", "h.png"); }, "h.png: image header gives 100000x100000 pixels");
+  // Colour bytes are checked as well, naming the same in-memory source.
+  expectError([&] { decodeImagePair(std::string(png.begin(), png.end()), "GIF89a", "p.png"); }, "not a PNG, TIFF or JPEG");
 }
 
 // ---- name stamps ---------------------------------------------------------------------------------
