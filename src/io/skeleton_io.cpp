@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -115,6 +114,58 @@ bool setJoint(Joint& joint, const Eigen::Vector3d& sdk, const std::string& sourc
 
 std::string baseName(const std::string& path) { return fs::path(path).filename().string(); }
 
+// A small scanner for the file-name schemes (no std::regex: its recursive matcher overflows the
+// stack on long inputs, and names come from untrusted text too).
+struct Scan {
+  std::string_view s;
+  std::size_t at = 0;
+  bool lit(std::string_view w) {
+    if (s.substr(at, w.size()) != w) return false;
+    at += w.size();
+    return true;
+  }
+  // 1..3 decimal digits
+  std::optional<int> num() {
+    std::size_t n = 0;
+    int v = 0;
+    while (at + n < s.size() && n < 4 && s[at + n] >= '0' && s[at + n] <= '9') v = v * 10 + (s[at + n++] - '0');
+    if (n == 0 || n > 3) return std::nullopt;
+    at += n;
+    return v;
+  }
+  bool end() const { return at == s.size(); }
+};
+
+// "<prefix>NN_<second>MM" at the start of `name`: the two numbers, and how far the match went.
+std::optional<std::pair<int, int>> twoNumbers(Scan& sc, char first, char second) {
+  if (!sc.lit(std::string_view(&first, 1))) return std::nullopt;
+  const auto a = sc.num();
+  if (!a || !sc.lit("_") || !sc.lit(std::string_view(&second, 1))) return std::nullopt;
+  const auto b = sc.num();
+  if (!b) return std::nullopt;
+  return std::pair{*a, *b};
+}
+
+bool isSequenceName(std::string_view name) {  // sNN_eMM
+  Scan sc{name};
+  return twoNumbers(sc, 's', 'e') && sc.end();
+}
+
+bool isLabelName(std::string_view name) {  // [A-Za-z0-9_]+
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+// joints_sNN_eMM.txt -> (subject, execution)
+std::optional<std::pair<int, int>> parseUtkinectFileName(std::string_view base) {
+  Scan sc{base};
+  if (!sc.lit("joints_")) return std::nullopt;
+  const auto se = twoNumbers(sc, 's', 'e');
+  if (!se || !sc.lit(".txt") || !sc.end()) return std::nullopt;
+  return se;
+}
+
 std::string readWholeFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path, "no such file");
@@ -165,15 +216,20 @@ int msrAction3dToKinect(int msr_row) {
 }
 
 std::optional<MsrSequenceName> parseMsrAction3dName(const std::string& path) {
-  static const std::regex re(R"(^(a(\d{1,3})_s(\d{1,3})_e(\d{1,3}))(_[^/]*|\.[^/]*)?$)");
+  // aXX_sYY_eZZ, then the end of the name, or '_' or '.' and anything
   const std::string base = baseName(path);
-  std::smatch m;
-  if (!std::regex_match(base, m, re)) return std::nullopt;
+  Scan sc{base};
+  const auto a = twoNumbers(sc, 'a', 's');
+  if (!a || !sc.lit("_")) return std::nullopt;
   MsrSequenceName out;
-  out.name = m[1].str();
-  out.action = std::stoi(m[2].str());
-  out.subject = std::stoi(m[3].str());
-  out.execution = std::stoi(m[4].str());
+  out.action = a->first;
+  out.subject = a->second;
+  if (!sc.lit("e")) return std::nullopt;
+  const auto e = sc.num();
+  if (!e) return std::nullopt;
+  out.execution = *e;
+  out.name = base.substr(0, sc.at);
+  if (!sc.end() && base[sc.at] != '_' && base[sc.at] != '.') return std::nullopt;
   return out;
 }
 
@@ -235,13 +291,14 @@ SkeletonSequence readMsrAction3dSkeleton(const std::string& path, const IoOption
 
 namespace {
 
-std::vector<std::string> listFolder(const std::string& folder, const std::regex& re) {
+template <class Match>
+std::vector<std::string> listFolder(const std::string& folder, Match&& match) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw Error(folder, "no such folder");
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const std::string name = e.path().filename().string();
-    if (std::regex_match(name, re) && e.is_regular_file(ec)) out.push_back(e.path().string());
+    if (match(name) && e.is_regular_file(ec)) out.push_back(e.path().string());
   }
   if (ec) throw Error(folder, "cannot list the folder: " + ec.message());
   std::sort(out.begin(), out.end());
@@ -251,8 +308,10 @@ std::vector<std::string> listFolder(const std::string& folder, const std::regex&
 }  // namespace
 
 std::vector<SkeletonSequence> readMsrAction3dDataset(const std::string& folder, const IoOptions& io) {
-  static const std::regex re(R"(^a\d{1,3}_s\d{1,3}_e\d{1,3}_skeleton3D\.txt$)");
-  const auto files = listFolder(folder, re);
+  const auto files = listFolder(folder, [](const std::string& name) {
+    const auto n = parseMsrAction3dName(name);
+    return n && name == n->name + "_skeleton3D.txt";
+  });
   if (files.empty()) throw Error(folder, "no aXX_sYY_eZZ_skeleton3D.txt files");
   std::vector<SkeletonSequence> out;
   out.reserve(files.size());
@@ -273,13 +332,11 @@ SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string&
   SkeletonSequence seq;
   seq.source = source;
   seq.joint_set = JointSet::Kinect20;
-  static const std::regex re(R"(^joints_(s(\d{1,3})_e(\d{1,3}))\.txt$)");
   const std::string base = baseName(source);
-  std::smatch m;
-  if (std::regex_match(base, m, re)) {
-    seq.name = m[1].str();
-    seq.subject = std::stoi(m[2].str());
-    seq.execution = std::stoi(m[3].str());
+  if (const auto se = parseUtkinectFileName(base)) {
+    seq.name = base.substr(7, base.size() - 7 - 4);  // strip "joints_" and ".txt"
+    seq.subject = se->first;
+    seq.execution = se->second;
   } else {
     seq.name = fs::path(source).stem().string();
   }
@@ -330,8 +387,6 @@ SkeletonSequence readUtkinectJoints(const std::string& path, const IoOptions& io
 }
 
 UtkinectLabels parseUtkinectLabels(const std::string& text, const std::string& source) {
-  static const std::regex seq_re(R"(^s\d{1,3}_e\d{1,3}$)");
-  static const std::regex label_re(R"(^[A-Za-z0-9_]+$)");
   UtkinectLabels out;
   std::vector<ActionSegment>* current = nullptr;
   std::set<std::string> seen_labels;
@@ -339,7 +394,7 @@ UtkinectLabels parseUtkinectLabels(const std::string& text, const std::string& s
     const std::size_t colon = raw.find(':');
     if (colon == std::string_view::npos) {
       const std::string name(tok[0]);
-      if (tok.size() != 1 || !std::regex_match(name, seq_re))
+      if (tok.size() != 1 || !isSequenceName(name))
         throw Error(source, lineTag(line) + "expected a sequence name sNN_eMM or 'action: start end', got " +
                                 quoted(raw));
       if (out.count(name)) throw Error(source, lineTag(line) + "sequence " + name + " listed twice");
@@ -352,7 +407,7 @@ UtkinectLabels parseUtkinectLabels(const std::string& text, const std::string& s
     while (!label.empty() && (label.front() == ' ' || label.front() == '\t')) label.remove_prefix(1);
     while (!label.empty() && (label.back() == ' ' || label.back() == '\t')) label.remove_suffix(1);
     const std::string name(label);
-    if (!std::regex_match(name, label_re))
+    if (!isLabelName(name))
       throw Error(source, lineTag(line) + "bad action label " + quoted(label));
     if (!seen_labels.insert(name).second)
       throw Error(source, lineTag(line) + "action " + name + " listed twice for this sequence");
@@ -378,8 +433,8 @@ UtkinectLabels readUtkinectLabels(const std::string& path) { return parseUtkinec
 
 std::vector<SkeletonSequence> readUtkinectDataset(const std::string& folder, const std::string& label_file,
                                                   const IoOptions& io) {
-  static const std::regex re(R"(^joints_s\d{1,3}_e\d{1,3}\.txt$)");
-  const auto files = listFolder(folder, re);
+  const auto files =
+      listFolder(folder, [](const std::string& name) { return parseUtkinectFileName(name).has_value(); });
   if (files.empty()) throw Error(folder, "no joints_sNN_eMM.txt files");
   UtkinectLabels labels;
   std::string label_path;

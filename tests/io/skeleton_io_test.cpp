@@ -415,6 +415,22 @@ TEST(UtkinectLabels, Errors) {
   expectError([] { readUtkinectLabels("/nonexistent/actionLabel.txt"); }, {"/nonexistent/actionLabel.txt: "});
 }
 
+// Found while fuzzing: std::regex (since replaced) overflowed the stack on a ~50 KB label or
+// sequence name. Too large for fuzz/regressions, so generated here.
+TEST(UtkinectLabels, HugeTokensAreRejectedWithoutCrashing) {
+  const std::string huge(1 << 20, 'a');
+  const auto ok = parseUtkinectLabels("s01_e01\n" + huge + ": 1 2\n", "L.txt").at("s01_e01");
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_EQ(ok[0].label.size(), huge.size());
+  expectError([&] { parseUtkinectLabels("s01_e01\n" + huge + "-" + huge + ": 1 2\n", "L.txt"); },
+              {"line 2", "bad action label"});
+  expectError([&] { parseUtkinectLabels(huge + "\n", "L.txt"); }, {"line 1", "expected a sequence name"});
+  expectError([&] { parseUtkinectLabels("s" + std::string(1 << 20, '1') + "_e01\n", "L.txt"); }, {"line 1"});
+  // long source names are matched without regex too
+  EXPECT_FALSE(parseMsrAction3dName(std::string(1 << 20, 'a')));
+  EXPECT_EQ(parseUtkinectJoints(utkRow(1), "joints_" + huge + ".txt").subject, -1);
+}
+
 TEST(Utkinect, DatasetFolderAttachesLabels) {
   const std::string dir = test::tempDir();
   std::ofstream(dir + "/joints_s01_e02.txt") << utkRow(5) << utkRow(9);
@@ -498,7 +514,7 @@ TEST(MsrAction3dReal, ActorsUseTheirRightArmAndLeg) {
   // With these labels the chest faces the camera (-z) in the right-handed optical frame: the
   // conversion keeps handedness, so the labels are the person's own sides (no mirroring).
   for (const auto& s : all) {
-    EXPECT_LT(meanForwardZ(s), -0.5) << s.name;  // measured -0.61 .. -0.96
+    EXPECT_LT(meanForwardZ(s), -0.5) << s.name;  // measured -0.61 .. -0.94
     // the person's left shoulder is on the image's right (+x) when facing the camera
     EXPECT_GT(meanPosition(s, kj(K::ShoulderLeft)).x(), meanPosition(s, kj(K::ShoulderRight)).x()) << s.name;
   }
@@ -545,7 +561,7 @@ TEST(UtkinectReal, AllSequencesAnatomyAndFrameCounts) {
     EXPECT_GE(s.segments.size(), 9u);
     checkAnatomy(s, 0.06, 0.25, 0.2, true);
     // the chest faces the camera in the right-handed optical frame (labels = person's sides)
-    EXPECT_LT(meanForwardZ(s), -0.5);  // measured -0.75 .. -0.99
+    EXPECT_LT(meanForwardZ(s), -0.5);  // measured -0.75 .. -0.89
   }
   EXPECT_EQ(total, 15860u - 542u);  // 15860 rows, 542 repeated frame numbers
 }
