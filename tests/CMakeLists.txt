@@ -35,7 +35,9 @@ endif()
 # Cross-checks against PCL's own implementation (the baseline). PCL stays out of the library.
 find_package(PCL 1.13 QUIET COMPONENTS common io)
 if(PCL_FOUND)
-  rgbdp_room_tests(pcl ${PCL_LIBRARIES})
+  # Only PCL's own common + io libraries: ${PCL_LIBRARIES} drags in VTK's imported targets, whose
+  # VTK::mpi needs an MPI package at generate time and costs link time for nothing here.
+  rgbdp_room_tests(pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARY})
   if(TARGET test_pcl)
     target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
     target_compile_definitions(test_pcl PRIVATE ${PCL_DEFINITIONS})
