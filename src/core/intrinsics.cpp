@@ -8,9 +8,12 @@
 
 namespace rgbd_people {
 
-Intrinsics Intrinsics::kinectV1() {
-  const IoOptions d;
-  return {d.kinect_fx, d.kinect_fy, d.kinect_cx, d.kinect_cy, d.kinect_width, d.kinect_height};
+Intrinsics Intrinsics::kinectV1() { return kinectV1(IoOptions()); }
+
+Intrinsics Intrinsics::kinectV1(const IoOptions& io) {
+  const Intrinsics k{io.kinect_fx, io.kinect_fy, io.kinect_cx, io.kinect_cy, io.kinect_width, io.kinect_height};
+  k.validate("io.kinect_* parameters");
+  return k;
 }
 
 bool Intrinsics::valid() const {

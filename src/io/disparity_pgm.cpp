@@ -156,14 +156,7 @@ Frame decodeDisparityPgm(const std::uint8_t* data, std::size_t size, const std::
   } else if (default_intrinsics) {
     camera = *default_intrinsics;
   } else {
-    const IoOptions& io = options.io;
-    camera.fx = io.kinect_fx;
-    camera.fy = io.kinect_fy;
-    camera.cx = io.kinect_cx;
-    camera.cy = io.kinect_cy;
-    camera.width = io.kinect_width;
-    camera.height = io.kinect_height;
-    camera.validate("io.kinect_* parameters");
+    camera = Intrinsics::kinectV1(options.io);
   }
   Frame frame;
   frame.index = 0;

@@ -160,17 +160,7 @@ cv::Mat decodeBytes(const std::string& bytes, const std::string& source) {
   return image;
 }
 
-Intrinsics kinectDefaults(const IoOptions& io) {
-  Intrinsics k;
-  k.fx = io.kinect_fx;
-  k.fy = io.kinect_fy;
-  k.cx = io.kinect_cx;
-  k.cy = io.kinect_cy;
-  k.width = io.kinect_width;
-  k.height = io.kinect_height;
-  k.validate("io.kinect_* parameters");
-  return k;
-}
+Intrinsics kinectDefaults(const IoOptions& io) { return Intrinsics::kinectV1(io); }
 
 Frame decodePair(const std::string& depth_bytes, const std::string& depth_source, const std::string& color_bytes,
                  const std::string& color_source, const SourceOptions& options,

@@ -577,22 +577,14 @@ Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64
       }
     }
     if (!estimated) {
-      const IoOptions& io = options.io;
-      Intrinsics d;
-      d.fx = io.kinect_fx;
-      d.fy = io.kinect_fy;
-      d.cx = io.kinect_cx;
-      d.cy = io.kinect_cy;
-      d.width = io.kinect_width;
-      d.height = io.kinect_height;
-      d.validate("io.kinect_*");
-      k = d.resized(cloud.width, cloud.height);
+      k = Intrinsics::kinectV1(options.io).resized(cloud.width, cloud.height);
     }
   }
   frame.depth_intrinsics = k;
   frame.color_intrinsics = k;
 
-  if (!cloud.viewpoint.matrix().isIdentity(0.0)) frame.sensor_pose = cloud.viewpoint;
+  // VIEWPOINT is not a world pose (PCL's 2012 grabber wrote a display flip there): it stays in
+  // PcdCloud::viewpoint and never becomes frame.sensor_pose (docs/formats-pcd.md).
   if (auto stamp = pcdStampFromName(src)) frame.stamp = *stamp;
   else frame.stamp = static_cast<double>(index) * options.io.default_frame_period;
   return frame;
@@ -622,7 +614,6 @@ PcdCloud frameToPcd(const Frame& frame) {
   cloud.source = src;
   cloud.width = points.cols;
   cloud.height = points.rows;
-  if (frame.sensor_pose) cloud.viewpoint = *frame.sensor_pose;
   cloud.fields = {{"x", 4, 'F', 1}, {"y", 4, 'F', 1}, {"z", 4, 'F', 1}};
   if (!frame.color.empty()) cloud.fields.push_back({"rgba", 4, 'U', 1});
   cloud.cloud.xyz.reserve(points.total());

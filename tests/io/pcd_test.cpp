@@ -121,8 +121,7 @@ TEST_P(PcdRoundTrip, OrganizedCloudWithNaNsAndColourIsExact) {
   Frame in = makeFrame();
   Pose pose = Pose::Identity();
   pose.translate(Eigen::Vector3d(0.5, -1.25, 2.0));
-  pose.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
-  in.sensor_pose = pose;
+  in.sensor_pose = pose;  // a world pose is not written into VIEWPOINT
   const std::string path = dir + "/cloud.pcd";
   writePcd(path, in, GetParam());
 
@@ -153,8 +152,8 @@ TEST_P(PcdRoundTrip, OrganizedCloudWithNaNsAndColourIsExact) {
     }
   EXPECT_EQ(out.validDepthCount(), valid);
   EXPECT_EQ(valid, 48u - 7u - 1u);  // 7 NaN holes, one negative z
-  ASSERT_TRUE(out.sensor_pose.has_value());
-  EXPECT_TRUE(out.sensor_pose->isApprox(pose, 1e-12));
+  EXPECT_TRUE(cloud.viewpoint.matrix().isIdentity(0.0));
+  EXPECT_FALSE(out.sensor_pose.has_value());
   // 48 points are too few to estimate intrinsics: the Kinect v1 defaults scaled to 8x6.
   EXPECT_EQ(out.depth_intrinsics, Intrinsics::kinectV1().resized(8, 6));
   EXPECT_EQ(out.color_intrinsics, out.depth_intrinsics);
@@ -162,7 +161,6 @@ TEST_P(PcdRoundTrip, OrganizedCloudWithNaNsAndColourIsExact) {
   // Writing again what was read gives the same bytes.
   const std::string path2 = dir + "/again.pcd";
   Frame again = out;
-  again.sensor_pose = pose;  // the same quaternion as the first write
   writePcd(path2, again, GetParam());
   EXPECT_EQ(readFile(path2), readFile(path));
 }
@@ -531,12 +529,13 @@ TEST(PcdReal, KnownFrames) {
     EXPECT_NEAR(f.depth_intrinsics.cx, 319.5, 1.0);
     EXPECT_NEAR(f.depth_intrinsics.cy, 239.5, 1.0);
     EXPECT_EQ(f.stamp, r.stamp);
-    EXPECT_EQ(f.sensor_pose.has_value(), r.flipped_viewpoint);
+    EXPECT_FALSE(f.sensor_pose.has_value());  // VIEWPOINT is never taken as a world pose
+    EXPECT_EQ(cloud.viewpoint.matrix().isIdentity(0.0), !r.flipped_viewpoint);
     if (r.flipped_viewpoint) {
       // VIEWPOINT 0 0 0 0 1 0 0: 180 degrees about x (PCL's OpenNI grabber of 2012).
       const Eigen::Matrix3d expected = Eigen::Vector3d(1, -1, -1).asDiagonal();
-      EXPECT_TRUE(f.sensor_pose->linear().isApprox(expected, 1e-12));
-      EXPECT_EQ(f.sensor_pose->translation(), Eigen::Vector3d::Zero());
+      EXPECT_TRUE(cloud.viewpoint.linear().isApprox(expected, 1e-12));
+      EXPECT_EQ(cloud.viewpoint.translation(), Eigen::Vector3d::Zero());
     }
   }
 }
@@ -600,4 +599,17 @@ TEST(Pcd, SingleFileSourceAndBadFileInFolder) {
   EXPECT_EQ(f.points.cols, 4);
   EXPECT_EQ(f.index, 2);
   EXPECT_FALSE(folder.next(f));
+}
+
+TEST(PcdViewpoint, CloudViewpointRoundTrips) {
+  PcdCloud c = frameToPcd(makeFrame());
+  Pose pose = Pose::Identity();
+  pose.translate(Eigen::Vector3d(0.5, -1.25, 2.0));
+  pose.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  c.viewpoint = pose;
+  for (PcdEncoding e : {PcdEncoding::Ascii, PcdEncoding::Binary, PcdEncoding::BinaryCompressed}) {
+    const PcdCloud back = parsePcd(encodePcd(c, e), "viewpoint.pcd");
+    EXPECT_TRUE(back.viewpoint.isApprox(pose, 1e-6)) << pcdEncodingName(e);
+    EXPECT_FALSE(pcdToFrame(back).sensor_pose.has_value());
+  }
 }

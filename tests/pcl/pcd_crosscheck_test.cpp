@@ -106,9 +106,10 @@ TEST_P(PcdWrittenForPcl, PclReadsWhatWeWrite) {
   Pose pose = Pose::Identity();
   pose.translate(Eigen::Vector3d(1, 2, 3));
   pose.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
-  frame.sensor_pose = pose;
+  PcdCloud cloud_out = frameToPcd(frame);
+  cloud_out.viewpoint = pose;  // VIEWPOINT is carried by PcdCloud, not by Frame::sensor_pose
   const std::string path = test::tempDir() + "/ours.pcd";
-  writePcd(path, frame, GetParam());
+  writePcd(path, cloud_out, GetParam());
 
   pcl::PointCloud<pcl::PointXYZRGBA> theirs;
   ASSERT_EQ(pcl::io::loadPCDFile<pcl::PointXYZRGBA>(path, theirs), 0);

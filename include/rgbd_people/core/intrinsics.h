@@ -6,6 +6,8 @@
 
 namespace rgbd_people {
 
+struct IoOptions;
+
 /// Pinhole intrinsics of an image, in pixels.
 ///
 /// Pixel convention: integer pixel (u, v) has its centre at (u, v); u grows to the right, v down.
@@ -23,6 +25,9 @@ struct Intrinsics {
   /// Kinect v1 factory defaults at VGA (640x480): fx = fy = 525, cx = 319.5, cy = 239.5.
   /// The values come from the parameter table (`io.kinect_*`, docs/parameters.md).
   static Intrinsics kinectV1();
+  /// The same from configured values (`io.kinect_*`); throws Error("io.kinect_* parameters", ...)
+  /// when they are invalid.
+  static Intrinsics kinectV1(const IoOptions& io);
 
   /// True when fx, fy > 0, width, height > 0 and every value is finite.
   bool valid() const;

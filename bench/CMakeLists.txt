@@ -1,0 +1,11 @@
+# Benchmarks: run the baseline in the same process on the same input and print the ratio.
+# Not tests: run them by hand (docs/results.md lists the commands and the numbers).
+find_package(PCL 1.13 QUIET COMPONENTS common io)
+get_filename_component(RGBDP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+if(PCL_FOUND)
+  add_executable(bench_pcd bench_pcd.cpp)
+  target_link_libraries(bench_pcd PRIVATE rgbd_people benchmark::benchmark ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARY})
+  target_include_directories(bench_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(bench_pcd PRIVATE ${PCL_DEFINITIONS} RGBDP_SHARED_DATA="${RGBDP_SHARED_DATA}")
+  rgbdp_warnings(bench_pcd)
+endif()
