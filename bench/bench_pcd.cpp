@@ -37,6 +37,30 @@ void BM_Pcl_LoadPcdFile(benchmark::State& state) {
   }
 }
 
+// Streaming use (a recording played back): one reader object, buffers reused between frames.
+void BM_Ours_PcdSourceStream(benchmark::State& state) {
+  rgbd_people::SourceOptions options;
+  options.intrinsics = rgbd_people::Intrinsics::kinectV1();
+  rgbd_people::PcdSource source(g_file, options);
+  rgbd_people::Frame f;
+  for (auto _ : state) {
+    source.seek(0);
+    source.next(f);
+    benchmark::DoNotOptimize(f.points.data);
+  }
+}
+
+void BM_Pcl_LoadPcdFileStream(benchmark::State& state) {
+  pcl::PointCloud<pcl::PointXYZRGBA> cloud;
+  pcl::PCDReader reader;
+  for (auto _ : state) {
+    if (reader.read(g_file, cloud) != 0) state.SkipWithError("PCL cannot read the file");
+    benchmark::DoNotOptimize(cloud.points.data());
+  }
+}
+
+BENCHMARK(BM_Ours_PcdSourceStream)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_Pcl_LoadPcdFileStream)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Ours_ReadPcdToFrame)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Pcl_LoadPcdFile)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 
@@ -50,9 +74,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto ours = medians_.find("BM_Ours_ReadPcdToFrame"), pcl = medians_.find("BM_Pcl_LoadPcdFile");
+    ratio("stream (reader reused)", "BM_Ours_PcdSourceStream", "BM_Pcl_LoadPcdFileStream");
+    ratio("one file (fresh reader)", "BM_Ours_ReadPcdToFrame", "BM_Pcl_LoadPcdFile");
+  }
+  void ratio(const char* what, const char* ours_name, const char* pcl_name) {
+    const auto ours = medians_.find(ours_name), pcl = medians_.find(pcl_name);
     if (ours != medians_.end() && pcl != medians_.end() && ours->second > 0)
-      std::printf("median ours %.2f ms, PCL %.2f ms: ours is %.2fx PCL's speed (%s)\n", ours->second, pcl->second,
+      std::printf("%s: median ours %.2f ms, PCL %.2f ms, speedup %.2fx (%s)\n", what, ours->second, pcl->second,
                   pcl->second / ours->second, g_file.c_str());
   }
 

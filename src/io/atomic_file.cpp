@@ -69,15 +69,24 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
 }
 
 std::string readFile(const std::string& path) {
+  std::string out;
+  readFileInto(path, out);
+  return out;
+}
+
+void readFileInto(const std::string& path, std::string& out) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path, "no such file");
   if (fs::is_directory(path, ec)) throw Error(path, "is a folder, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw Error(path, "read error");
-  return s.str();
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(path, "cannot tell the file size");
+  in.seekg(0, std::ios::beg);
+  out.resize(static_cast<std::size_t>(size));
+  in.read(out.data(), size);
+  if (in.gcount() != size) throw Error(path, "read error (file shrank while reading?)");
 }
 
 }  // namespace rgbd_people

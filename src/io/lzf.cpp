@@ -88,9 +88,15 @@ std::string lzfCompress(std::string_view input) {
 }
 
 std::string lzfDecompress(std::string_view input, std::size_t expected_size, const std::string& source) {
+  std::string out;
+  lzfDecompressInto(input, expected_size, source, out);
+  return out;
+}
+
+void lzfDecompressInto(std::string_view input, std::size_t expected_size, const std::string& source, std::string& out) {
   const auto* in = reinterpret_cast<const unsigned char*>(input.data());
   const std::size_t n = input.size();
-  std::string out(expected_size, '\0');
+  out.resize(expected_size);
   auto* op = reinterpret_cast<unsigned char*>(out.data());
   std::size_t ip = 0;
   std::size_t o = 0;
@@ -119,14 +125,23 @@ std::string lzfDecompress(std::string_view input, std::size_t expected_size, con
       if (len > expected_size - o)
         throw Error(source, what + "decompresses to more than the " + std::to_string(expected_size) + " bytes announced");
       const std::size_t ref = o - distance;
-      for (std::size_t k = 0; k < len; ++k) op[o + k] = op[ref + k];  // may overlap: byte by byte
+      if (distance >= len) {
+        std::memcpy(op + o, op + ref, len);  // no overlap
+      } else {
+        // Overlapping: the output repeats with period `distance`. Copy from `ref` in chunks that
+        // only read bytes already written and double in length (k stays a multiple of distance).
+        for (std::size_t k = 0; k < len;) {
+          const std::size_t chunk = std::min(k + distance, len - k);
+          std::memcpy(op + o + k, op + ref, chunk);
+          k += chunk;
+        }
+      }
       o += len;
     }
   }
   if (o != expected_size)
     throw Error(source, what + "decompresses to " + std::to_string(o) + " bytes but " + std::to_string(expected_size) +
                             " were announced");
-  return out;
 }
 
 }  // namespace rgbd_people

@@ -395,6 +395,13 @@ const char* pcdEncodingName(PcdEncoding encoding) {
 }
 
 PcdCloud parsePcd(std::string_view bytes, const std::string& source) {
+  PcdCloud cloud;
+  std::string scratch;
+  parsePcdInto(bytes, source, cloud, scratch);
+  return cloud;
+}
+
+void parsePcdInto(std::string_view bytes, const std::string& source, PcdCloud& cloud, std::string& buffer) {
   const std::string& src = source;
   const Header h = parseHeader(bytes, src);
 
@@ -424,7 +431,6 @@ PcdCloud parsePcd(std::string_view bytes, const std::string& source) {
 
   const std::string_view data = bytes.substr(h.data_offset);
   const std::uint64_t total = h.points * layout.point_step;  // <= 2^28 * 2^20: no overflow
-  std::string buffer;
   switch (h.encoding) {
     case PcdEncoding::Ascii:
       buffer = decodeAscii(data, h, layout, src);
@@ -452,14 +458,13 @@ PcdCloud parsePcd(std::string_view bytes, const std::string& source) {
       if (total > compressed * kMaxLzfRatio)
         throw Error(src, "binary_compressed DATA: " + std::to_string(compressed) + " compressed bytes cannot expand to " +
                              std::to_string(total) + " (LZF expands at most " + std::to_string(kMaxLzfRatio) + "x)");
-      buffer = lzfDecompress(data.substr(8, static_cast<std::size_t>(compressed)), static_cast<std::size_t>(total), src);
+      lzfDecompressInto(data.substr(8, static_cast<std::size_t>(compressed)), static_cast<std::size_t>(total), src, buffer);
       layout.base = reinterpret_cast<const unsigned char*>(buffer.data());
       layout.field_major = true;
       break;
     }
   }
 
-  PcdCloud cloud;
   cloud.source = source;
   cloud.fields = h.fields;
   cloud.width = static_cast<int>(h.width);
@@ -470,10 +475,25 @@ PcdCloud parsePcd(std::string_view bytes, const std::string& source) {
   const PcdField &Fx = h.fields[static_cast<std::size_t>(fx)], &Fy = h.fields[static_cast<std::size_t>(fy)],
                  &Fz = h.fields[static_cast<std::size_t>(fz)];
   cloud.cloud.xyz.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    cloud.cloud.xyz[i] = Eigen::Vector3f(readAsFloat(layout.at(static_cast<std::size_t>(fx), i), Fx),
-                                         readAsFloat(layout.at(static_cast<std::size_t>(fy), i), Fy),
-                                         readAsFloat(layout.at(static_cast<std::size_t>(fz), i), Fz));
+  const auto isF4 = [](const PcdField& f) { return f.type == 'F' && f.size == 4; };
+  if (isF4(Fx) && isF4(Fy) && isF4(Fz)) {  // the common case (every Kinect/PCL file): plain float copies
+    const unsigned char *px = layout.at(static_cast<std::size_t>(fx), 0), *py = layout.at(static_cast<std::size_t>(fy), 0),
+                        *pz = layout.at(static_cast<std::size_t>(fz), 0);
+    const std::size_t step = layout.field_major ? sizeof(float) * static_cast<std::size_t>(Fx.count) : layout.point_step;
+    const std::size_t step_y = layout.field_major ? sizeof(float) * static_cast<std::size_t>(Fy.count) : layout.point_step;
+    const std::size_t step_z = layout.field_major ? sizeof(float) * static_cast<std::size_t>(Fz.count) : layout.point_step;
+    for (std::size_t i = 0; i < n; ++i) {
+      float* q = cloud.cloud.xyz[i].data();
+      std::memcpy(q, px + i * step, sizeof(float));
+      std::memcpy(q + 1, py + i * step_y, sizeof(float));
+      std::memcpy(q + 2, pz + i * step_z, sizeof(float));
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      cloud.cloud.xyz[i] = Eigen::Vector3f(readAsFloat(layout.at(static_cast<std::size_t>(fx), i), Fx),
+                                           readAsFloat(layout.at(static_cast<std::size_t>(fy), i), Fy),
+                                           readAsFloat(layout.at(static_cast<std::size_t>(fz), i), Fz));
+  }
   if (fc >= 0) {
     cloud.cloud.bgr.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -481,7 +501,7 @@ PcdCloud parsePcd(std::string_view bytes, const std::string& source) {
       cloud.cloud.bgr[i] = cv::Vec3b(p[0], p[1], p[2]);
     }
   }
-  return cloud;
+  if (fc < 0) cloud.cloud.bgr.clear();
 }
 
 PcdCloud readPcdFile(const std::string& path) { return parsePcd(readFile(path), path); }
@@ -522,6 +542,12 @@ std::optional<double> pcdStampFromName(const std::string& path) {
 }
 
 Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index) {
+  Frame frame;
+  pcdToFrameInto(cloud, options, index, frame);
+  return frame;
+}
+
+void pcdToFrameInto(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index, Frame& out) {
   const std::string& src = cloud.source;
   if (!cloud.organized())
     throw Error(src, "unorganized cloud (WIDTH " + std::to_string(cloud.width) + ", HEIGHT " + std::to_string(cloud.height) +
@@ -531,7 +557,12 @@ Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64
     throw Error(src, "cloud size does not match WIDTH x HEIGHT");
   if (cloud.width > std::numeric_limits<int>::max() / cloud.height) throw Error(src, "cloud too large for an image");
 
+  // Reuse the caller's image buffers when nobody else holds them (no page faults per frame on a
+  // stream); a buffer shared with an earlier frame the caller kept is never written into.
   Frame frame;
+  for (auto [from, to] : {std::pair{&out.points, &frame.points}, {&out.depth, &frame.depth}, {&out.color, &frame.color}})
+    if (from->u && from->u->refcount == 1) *to = *from;
+  out = Frame();
   frame.index = index;
   frame.source = src;
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -587,7 +618,7 @@ Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64
   // PcdCloud::viewpoint and never becomes frame.sensor_pose (docs/formats-pcd.md).
   if (auto stamp = pcdStampFromName(src)) frame.stamp = *stamp;
   else frame.stamp = static_cast<double>(index) * options.io.default_frame_period;
-  return frame;
+  out = std::move(frame);
 }
 
 PcdCloud frameToPcd(const Frame& frame) {
@@ -736,7 +767,10 @@ PcdSource::PcdSource(const std::string& path, SourceOptions options) : path_(pat
 bool PcdSource::next(Frame& frame) {
   if (position_ >= files_.size()) return false;
   const std::size_t i = position_++;  // a bad file is skipped by the next call
-  frame = pcdToFrame(readPcdFile(files_[i]), options_, static_cast<std::int64_t>(i));
+  // The file, decompression and cloud buffers are kept between frames.
+  readFileInto(files_[i], file_buffer_);
+  parsePcdInto(file_buffer_, files_[i], cloud_, data_buffer_);
+  pcdToFrameInto(cloud_, options_, static_cast<std::int64_t>(i), frame);
   return true;
 }
 

@@ -38,5 +38,7 @@ class AtomicFile {
 void writeFileAtomic(const std::string& path, const std::string& content);
 /// Reads a whole file; throws Error(path, "cannot open ...") / ("read error").
 std::string readFile(const std::string& path);
+/// The same into `out`, reusing its capacity (for readers that stream many files).
+void readFileInto(const std::string& path, std::string& out);
 
 }  // namespace rgbd_people

@@ -55,6 +55,8 @@ struct PcdCloud {
 /// Throws Error(source, problem) for any inconsistent header, unsupported field layout or
 /// truncated / corrupt data.
 PcdCloud parsePcd(std::string_view bytes, const std::string& source);
+/// The same into `cloud`, reusing its vectors and `scratch` (decompression buffer) between calls.
+void parsePcdInto(std::string_view bytes, const std::string& source, PcdCloud& cloud, std::string& scratch);
 
 /// Reads and parses a .pcd file. Throws Error(path, ...) when it is missing or bad.
 PcdCloud readPcdFile(const std::string& path);
@@ -67,6 +69,8 @@ PcdCloud readPcdFile(const std::string& path);
 /// `stamp` (from a PCL grabber file name, frame_YYYYMMDDTHHMMSS.ffffff.pcd, as UTC; else
 /// index * options.io.default_frame_period). Throws Error for an unorganized cloud.
 Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options = {}, std::int64_t index = 0);
+/// The same into `frame`, reusing its image buffers when `frame` is their only holder.
+void pcdToFrameInto(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index, Frame& frame);
 
 /// Seconds since the epoch (UTC) of a PCL grabber time stamp "YYYYMMDDTHHMMSS[.ffffff]" found in
 /// the file name of `path` (folders ignored); nullopt when the name holds none.
@@ -92,6 +96,8 @@ std::string lzfCompress(std::string_view input);
 /// LZF decompression into exactly `expected_size` bytes. Throws Error(source, ...) on corrupt or
 /// truncated input or when the output size differs from `expected_size`.
 std::string lzfDecompress(std::string_view input, std::size_t expected_size, const std::string& source);
+/// The same into `out` (resized to expected_size, its capacity reused).
+void lzfDecompressInto(std::string_view input, std::size_t expected_size, const std::string& source, std::string& out);
 
 /// Frames from one .pcd file or a folder of them (sorted by file name; seekable). Every file must
 /// hold an organized cloud. Frame i gets index i and its stamp from the file name (see pcdToFrame).
@@ -114,6 +120,8 @@ class PcdSource : public FrameSource {
   SourceOptions options_;
   std::vector<std::string> files_;
   std::size_t position_ = 0;
+  std::string file_buffer_, data_buffer_;  // reused between frames
+  PcdCloud cloud_;
 };
 
 }  // namespace rgbd_people
