@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include <spdlog/spdlog.h>
+
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/disparity_pgm.h"
@@ -16,7 +18,7 @@
 #include "rgbd_people/io/skeleton_io.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps the fields in the order they are written
 
 namespace rgbd_people::cli {
 
@@ -89,6 +91,7 @@ json skeletonInfo(const std::string& path, SkeletonKind kind, const Global& glob
 
 json frameInfo(const std::string& path, const SourceOptions& options, std::size_t max_frames, const Global& global) {
   std::unique_ptr<FrameSource> source = openFrameSource(path, options);
+  spdlog::debug("{}: opened as {}", path, kindOf(*source));
   json out = {{"input", path}, {"kind", kindOf(*source)}};
   if (auto n = source->frameCount()) out["frame_count"] = *n;
   const std::size_t total = std::min(source->frameCount().value_or(max_frames), max_frames);
