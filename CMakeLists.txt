@@ -63,8 +63,10 @@ endif()
 
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 
+rgbdp_room(sim DEPS rgbd_people_core opencv_core opencv_imgproc yaml-cpp)
+
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
