@@ -35,7 +35,15 @@ struct SourceFlags {
   SourceOptions options(const Global& global) const;
 };
 
-/// A progress bar on stderr, drawn only when stderr is a terminal and --quiet is off.
+/// Thrown by Progress::update() after SIGINT/SIGTERM: long loops stop there, and the outputs
+/// they were writing (AtomicFile, RecordingWriter) are discarded by their destructors, so an
+/// interrupted run leaves neither a half-written result nor temporary files.
+struct Interrupted {};
+/// Installs the SIGINT/SIGTERM handlers that Progress::update() checks.
+void installInterruptHandlers();
+
+/// A progress bar on stderr, drawn only when stderr is a terminal and --quiet is off. `update()`
+/// also checks for an interrupt (see Interrupted).
 class Progress {
  public:
   Progress(std::string label, std::size_t total, bool enabled);

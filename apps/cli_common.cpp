@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <sstream>
 
@@ -8,6 +9,16 @@
 #include "rgbd_people/core/error.h"
 
 namespace rgbd_people::cli {
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onInterrupt(int) { g_interrupted = 1; }
+}  // namespace
+
+void installInterruptHandlers() {
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+}
 
 void resolveConfig(Global& global) {
   spdlog::set_level(global.quiet ? spdlog::level::warn : global.verbose ? spdlog::level::debug : spdlog::level::info);
@@ -59,6 +70,7 @@ Progress::~Progress() {
 }
 
 void Progress::update(std::size_t done) {
+  if (g_interrupted) throw Interrupted{};
   if (!enabled_) return;
   const std::size_t percent = total_ ? done * 100 / total_ : 100;
   if (percent == last_percent_) return;

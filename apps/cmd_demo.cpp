@@ -91,7 +91,9 @@ void addDemo(CLI::App& app, Global& global) {
     VideoWriter video((out / "demo.mp4").string(), global.config.output);
     Frame f;
     cv::Mat first_annotated;
+    Progress progress("writing outputs", a->frames, !global.quiet);
     while (source->next(f)) {
+      progress.update(static_cast<std::size_t>(f.index) + 1);
       const DemoFrame d = renderDemoFrame(f.index);
       for (int v = 0; v < f.depth.rows; v += 7)
         for (int u = 0; u < f.depth.cols; u += 7) {

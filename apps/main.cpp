@@ -28,10 +28,14 @@ int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("rgbd-people");
   logger->set_pattern("%^%l%$: %v");
   spdlog::set_default_logger(logger);
+  cli::installInterruptHandlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const cli::Interrupted&) {
+    std::fprintf(stderr, "rgbd-people: interrupted; unfinished outputs were discarded\n");
+    return 130;
   } catch (const Error& e) {
     std::fprintf(stderr, "rgbd-people: error: %s\n", e.what());
     return 1;

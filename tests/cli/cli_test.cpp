@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -149,4 +150,22 @@ TEST(Cli, ConvertToRecording) {
   const CliRun info = run("info --json " + dir);
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_EQ(nlohmann::json::parse(info.out)["frames_read"], 3);
+}
+
+TEST(Cli, InterruptLeavesNoPartialOutput) {
+  const std::string dir = test::tempDir();
+  const std::string out = dir + "/demo";
+  // A long demo, interrupted after a moment: exit 130, nothing at the output path, no temporaries.
+  const std::string cmd = std::string(RGBDP_CLI) + " -q demo --frames 3000 --output " + out + " & pid=$!; sleep 2; " +
+                          "kill -INT $pid; wait $pid; echo $? > " + dir + "/status";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream status(dir + "/status");
+  int code = -1;
+  status >> code;
+  EXPECT_EQ(code, 130);
+  EXPECT_FALSE(fs::exists(out + "/recording"));
+  if (fs::exists(out))
+    for (const auto& e : fs::recursive_directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
