@@ -47,6 +47,13 @@ std::ofstream& AtomicFile::stream() {
   return stream_;
 }
 
+void AtomicFile::writeLine(const std::string& line) {
+  std::ofstream& out = stream();
+  out.write(line.data(), static_cast<std::streamsize>(line.size()));
+  out.put('\n');
+  if (!out) throw Error(path_, "write error on " + temp_path_ + " (disk full?)");
+}
+
 void AtomicFile::commit() {
   if (committed_) return;
   if (stream_.is_open()) {

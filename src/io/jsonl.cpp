@@ -379,10 +379,7 @@ void JsonlWriter<Frame>::write(const Frame& frame) {
   } catch (const Error& e) {
     throw Error(path_, e.source() + ": " + e.problem());
   }
-  line += '\n';
-  std::ofstream& out = file_->stream();
-  out.write(line.data(), static_cast<std::streamsize>(line.size()));
-  if (!out) throw Error(path_, "write error on " + file_->tempPath());
+  file_->writeLine(line);
   ++count_;
 }
 

@@ -233,10 +233,7 @@ void MotWriter::write(const MotRow& row) {
   } catch (const Error& e) {
     throw Error(path_, e.source() + ": " + e.problem());
   }
-  line += '\n';
-  std::ofstream& out = file_->stream();
-  out.write(line.data(), static_cast<std::streamsize>(line.size()));
-  if (!out) throw Error(path_, "write error on " + file_->tempPath());
+  file_->writeLine(line);
   ++rows_;
 }
 

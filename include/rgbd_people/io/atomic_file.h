@@ -23,6 +23,8 @@ class AtomicFile {
   const std::string& path() const { return path_; }
   /// A stream on the temporary path, opened on first use (binary mode).
   std::ofstream& stream();
+  /// Writes `line` and a newline to stream(); throws Error(path, ...) when the write fails.
+  void writeLine(const std::string& line);
   /// Flushes, closes and renames onto the final path. Throws Error(path, ...) when writing failed.
   void commit();
   bool committed() const { return committed_; }
