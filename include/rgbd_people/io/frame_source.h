@@ -33,7 +33,7 @@ class FrameSource {
 struct SourceOptions {
   IoOptions io;                      ///< defaults (Kinect intrinsics, depth scale, disparity model)
   std::optional<Intrinsics> intrinsics;  ///< overrides the file's / the default intrinsics
-  std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats.md)
+  std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats-images.md)
   std::string associations_file;     ///< TUM RGB-D associations file for image pairs
   bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
 };
