@@ -1,0 +1,234 @@
+// Kinect v1 sensor model (docs/simulator-sensor.md, "Sensor model").
+#include "rgbd_people/sim/sensor.h"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::sim {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+void need(bool ok, const std::string& key, const std::string& problem) {
+  if (!ok) throw Error("sim.sensor", key + ": " + problem);
+}
+
+}  // namespace
+
+void SensorOptions::validate() const {
+  auto finite = [](double v) { return std::isfinite(v); };
+  need(finite(resolution_scale) && resolution_scale > 0 && resolution_scale <= 4, "resolution_scale", "must lie in (0, 4]");
+  need(finite(frame_rate) && frame_rate > 0, "frame_rate", "must be positive");
+  need(finite(min_range) && min_range > 0, "min_range", "must be positive");
+  need(finite(max_range) && max_range > min_range, "max_range", "must be larger than min_range");
+  need(finite(disparity_noise) && disparity_noise >= 0, "disparity_noise", "must not be negative");
+  need(finite(baseline) && baseline >= 0, "baseline", "must not be negative");
+  need(projector_side == 1 || projector_side == -1, "projector_side", "must be 1 or -1");
+  need(finite(edge_jump) && edge_jump > 0, "edge_jump", "must be positive");
+  need(finite(edge_dropout) && edge_dropout >= 0 && edge_dropout <= 1, "edge_dropout", "must lie in [0, 1]");
+  need(finite(ir_threshold) && ir_threshold >= 0 && ir_threshold <= 1, "ir_threshold", "must lie in [0, 1]");
+  need(finite(color_noise) && color_noise >= 0, "color_noise", "must not be negative");
+  need(finite(exposure_step_probability) && exposure_step_probability >= 0 && exposure_step_probability <= 1,
+       "exposure_step_probability", "must lie in [0, 1]");
+  need(finite(exposure_step_size) && exposure_step_size >= 0 && exposure_step_size < 1, "exposure_step_size", "must lie in [0, 1)");
+  need(finite(exposure_recovery) && exposure_recovery >= 0 && exposure_recovery <= 1, "exposure_recovery", "must lie in [0, 1]");
+  need(finite(mount_height), "mount_height", "must be finite");
+  need(finite(mount_forward), "mount_forward", "must be finite");
+  need(finite(mount_tilt_deg) && std::abs(mount_tilt_deg) < 90, "mount_tilt_deg", "must lie in (-90, 90)");
+  need(finite(odom_trans_rel) && odom_trans_rel >= 0, "odom_trans_rel", "must not be negative");
+  need(finite(odom_rot_rel) && odom_rot_rel >= 0, "odom_rot_rel", "must not be negative");
+  need(finite(odom_rot_per_m) && odom_rot_per_m >= 0, "odom_rot_per_m", "must not be negative");
+}
+
+Pose baseToCamera(const SensorOptions& o) {
+  Eigen::Matrix3d R0;  // columns: camera x, y, z in the base frame (x right = -y_base, y down = -z_base, z = x_base)
+  R0 << 0, 0, 1,
+       -1, 0, 0,
+        0, -1, 0;
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(o.mount_tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() * R0;
+  T.translation() = Eigen::Vector3d(o.mount_forward, 0.0, o.mount_height);
+  return T;
+}
+
+Pose cameraPoseOnRobot(const Pose& T_world_base, const SensorOptions& o) { return T_world_base * baseToCamera(o); }
+
+Pose planarPose(double x, double y, double yaw) {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, 0.0);
+  return T;
+}
+
+double depthErrorStd(double z, const SensorOptions& o, const IoOptions& io) {
+  return std::abs(io.disparity_a) * z * z * std::sqrt(o.disparity_noise * o.disparity_noise + 1.0 / 12.0);
+}
+
+double measureDepth(double z, double noise, const SensorOptions& o, const IoOptions& io) {
+  if (!(z >= o.min_range && z <= o.max_range)) return std::numeric_limits<double>::quiet_NaN();
+  const double raw = std::round((1.0 / z - io.disparity_b) / io.disparity_a + noise);
+  const double inv = io.disparity_a * raw + io.disparity_b;
+  if (raw < 0 || raw >= io.disparity_invalid || !(inv > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double m = 1.0 / inv;
+  return (m >= o.min_range && m <= o.max_range) ? m : std::numeric_limits<double>::quiet_NaN();
+}
+
+KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
+    : options_(options), io_(io), rng_(static_cast<std::uint64_t>(options.seed)) {
+  options_.validate();
+  need(std::isfinite(io.disparity_a) && io.disparity_a != 0 && std::isfinite(io.disparity_b), "io.disparity_a/b",
+       "must be finite and a non-zero");
+  intrinsics_ = Intrinsics::kinectV1(io);
+  if (options_.resolution_scale != 1.0) intrinsics_ = intrinsics_.scaled(options_.resolution_scale);
+}
+
+void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& color) {
+  const int W = truth.depth.cols, H = truth.depth.rows;
+  require(W > 0 && H > 0 && truth.depth.type() == CV_32FC1, "sim::KinectSensor", "empty or non-float true depth");
+  // One 64-bit draw per frame seeds OpenCV's fast generator for the per-pixel noise.
+  cv::RNG prng(rng_() | 1u);
+  const SensorOptions& o = options_;
+
+  // --- depth ---
+  cv::Mat noise(H, W, CV_32FC1);
+  prng.fill(noise, cv::RNG::NORMAL, 0.0, std::max(o.disparity_noise, 1e-12));
+  cv::Mat drop(H, W, CV_32FC1);
+  prng.fill(drop, cv::RNG::UNIFORM, 0.0, 1.0);
+  depth.create(H, W, CV_32FC1);
+  // Shadow disparity in pixels of this image: fx B / z (scaled if the truth has another width).
+  const double fB = intrinsics_.fx * o.baseline * (W / double(intrinsics_.width));
+  std::vector<double> proj(W);
+  std::vector<std::uint8_t> shadow(W);
+  for (int v = 0; v < H; ++v) {
+    const float* t = truth.depth.ptr<float>(v);
+    const float* tu = v > 0 ? truth.depth.ptr<float>(v - 1) : nullptr;
+    const float* td = v + 1 < H ? truth.depth.ptr<float>(v + 1) : nullptr;
+    const float* refl = truth.reflectivity.empty() ? nullptr : truth.reflectivity.ptr<float>(v);
+    const float* nz = noise.ptr<float>(v);
+    const float* dr = drop.ptr<float>(v);
+    float* out = depth.ptr<float>(v);
+    // Projector shadow: with the projector at +side*B along x, a point at pixel u is seen by the projector
+    // at column u - side * fB / z; it is lit only if no pixel nearer to the projector maps beyond it.
+    std::fill(shadow.begin(), shadow.end(), 0);
+    if (fB > 0) {
+      for (int u = 0; u < W; ++u) proj[u] = std::isfinite(t[u]) ? u - o.projector_side * fB / t[u] : u;
+      if (o.projector_side > 0) {
+        double m = 1e300;
+        for (int u = W - 1; u >= 0; --u) {
+          if (std::isfinite(t[u]) && proj[u] > m + 0.5) shadow[u] = 1;
+          else m = std::min(m, proj[u]);
+        }
+      } else {
+        double m = -1e300;
+        for (int u = 0; u < W; ++u) {
+          if (std::isfinite(t[u]) && proj[u] < m - 0.5) shadow[u] = 1;
+          else m = std::max(m, proj[u]);
+        }
+      }
+    }
+    for (int u = 0; u < W; ++u) {
+      const double z = t[u];
+      if (!std::isfinite(z) || shadow[u] || (refl && refl[u] < o.ir_threshold)) {
+        out[u] = kNaN;
+        continue;
+      }
+      // Discontinuity: a 4-neighbour whose depth differs by more than edge_jump * z (or has none).
+      bool edge = false;
+      const double lim = o.edge_jump * z;
+      auto jump = [&](float n) { return !std::isfinite(n) || std::abs(n - z) > lim; };
+      if (u > 0 && jump(t[u - 1])) edge = true;
+      if (u + 1 < W && jump(t[u + 1])) edge = true;
+      if (tu && jump(tu[u])) edge = true;
+      if (td && jump(td[u])) edge = true;
+      if (edge && dr[u] < o.edge_dropout) {
+        out[u] = kNaN;
+        continue;
+      }
+      out[u] = static_cast<float>(measureDepth(z, o.disparity_noise > 0 ? nz[u] : 0.0, o, io_));
+    }
+  }
+
+  // --- colour: auto-exposure gain and mild noise ---
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  if (o.exposure_step_probability > 0 && uni(rng_) < o.exposure_step_probability)
+    gain_ = 1.0 + (2.0 * uni(rng_) - 1.0) * o.exposure_step_size;
+  else
+    gain_ = 1.0 + (gain_ - 1.0) * (1.0 - o.exposure_recovery);
+  cv::Mat c16;
+  truth.color.convertTo(c16, CV_16SC3, gain_);
+  if (o.color_noise > 0) {
+    cv::Mat cn(truth.color.size(), CV_16SC3);
+    prng.fill(cn, cv::RNG::NORMAL, 0.0, o.color_noise);
+    c16 += cn;
+  }
+  c16.convertTo(color, CV_8UC3);
+}
+
+SimulatedFrame KinectSensor::capture(const Scene& scene, const std::vector<Primitive>& people,
+                                     const Pose& T_world_camera, double stamp, const std::optional<Pose>& odometry) {
+  RenderOptions ro;
+  ro.far = options_.max_range * 1.5;  // beyond that no depth and no shadow effect
+  render(scene, people, intrinsics_, T_world_camera, render_, ro);
+  SimulatedFrame f;
+  corrupt(render_, f.frame.depth, f.frame.color);
+  f.frame.index = index_++;
+  f.frame.stamp = stamp;
+  f.frame.source = "sim:" + scene.name;
+  f.frame.color_intrinsics = intrinsics_;
+  f.frame.depth_intrinsics = intrinsics_;
+  f.frame.sensor_pose = T_world_camera;
+  f.frame.odometry = odometry;
+  f.true_depth = render_.depth.clone();
+  f.person = render_.person.clone();
+  f.part = render_.part.clone();
+  f.people = render_.people;
+  return f;
+}
+
+OdometrySimulator::OdometrySimulator(const SensorOptions& options, const Pose& start, std::uint64_t seed)
+    : options_(options), rng_(seed), true_(start) {
+  options_.validate();
+}
+
+const Pose& OdometrySimulator::update(const Pose& T_world_base) {
+  // True planar increment in the previous base frame.
+  const Pose inc = true_.inverse() * T_world_base;
+  const double dx = inc.translation().x(), dy = inc.translation().y();
+  const Eigen::Matrix3d R = inc.linear();
+  const double dyaw = std::atan2(R(1, 0), R(0, 0));
+  const double dist = std::hypot(dx, dy);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double s = 1.0 + options_.odom_trans_rel * n01(rng_);
+  const double yaw_sigma = options_.odom_rot_rel * std::abs(dyaw) + options_.odom_rot_per_m * dist;
+  const double nyaw = dyaw + yaw_sigma * n01(rng_);
+  Pose step = Pose::Identity();
+  step.linear() = Eigen::AngleAxisd(nyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  step.translation() = Eigen::Vector3d(dx * s, dy * s, 0.0);
+  odom_ = odom_ * step;
+  true_ = T_world_base;
+  return odom_;
+}
+
+const Pose& OdometrySimulator::step(double v, double omega, double dt) {
+  // Exact unicycle integration over dt.
+  const double th = omega * dt;
+  double fx, fy;
+  if (std::abs(th) < 1e-9) {
+    fx = v * dt;
+    fy = 0.0;
+  } else {
+    fx = v / omega * std::sin(th);
+    fy = v / omega * (1.0 - std::cos(th));
+  }
+  Pose inc = Pose::Identity();
+  inc.linear() = Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  inc.translation() = Eigen::Vector3d(fx, fy, 0.0);
+  return update(true_ * inc);
+}
+
+}  // namespace rgbd_people::sim
