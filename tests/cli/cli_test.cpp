@@ -156,7 +156,10 @@ TEST(Cli, InterruptLeavesNoPartialOutput) {
   const std::string dir = test::tempDir();
   const std::string out = dir + "/demo";
   // A long demo, interrupted after a moment: exit 130, nothing at the output path, no temporaries.
-  const std::string cmd = std::string(RGBDP_CLI) + " -q demo --frames 3000 --output " + out + " & pid=$!; sleep 2; " +
+  // The signal is sent once the run is under way (its temporary recording folder exists), so the
+  // handlers are installed; a slow (sanitizer) build just takes longer to get there.
+  const std::string cmd = std::string(RGBDP_CLI) + " -q demo --frames 3000 --output " + out + " & pid=$!; " +
+                          "for i in $(seq 600); do ls " + out + " 2>/dev/null | grep -q tmp && break; sleep 0.1; done; " +
                           "kill -INT $pid; wait $pid; echo $? > " + dir + "/status";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream status(dir + "/status");
