@@ -9,3 +9,8 @@ if(PCL_FOUND)
   target_compile_definitions(bench_pcd PRIVATE ${PCL_DEFINITIONS} RGBDP_SHARED_DATA="${RGBDP_SHARED_DATA}")
   rgbdp_warnings(bench_pcd)
 endif()
+
+# Synthetic-world renderer and sensor model (issue 3: one VGA frame with five people in <= 20 ms).
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE rgbd_people_sim benchmark::benchmark)
+rgbdp_warnings(bench_render)

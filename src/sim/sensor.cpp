@@ -13,6 +13,16 @@ namespace rgbd_people::sim {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr std::size_t kNoiseTable = std::size_t(1) << 18;
+
+/// Uniform [0, 1) from a hash of (frame key, pixel index).
+inline double hashUniform(std::uint64_t key, std::uint64_t i) {
+  std::uint64_t z = key + 0x9E3779B97F4A7C15ULL * (i + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return (z >> 11) * (1.0 / 9007199254740992.0);
+}
 
 void need(bool ok, const std::string& key, const std::string& problem) {
   if (!ok) throw Error("sim.sensor", key + ": " + problem);
@@ -85,20 +95,24 @@ KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
        "must be finite and a non-zero");
   intrinsics_ = Intrinsics::kinectV1(io);
   if (options_.resolution_scale != 1.0) intrinsics_ = intrinsics_.scaled(options_.resolution_scale);
+  // Per-pixel noise comes from fixed tables of Gaussian samples read at a fresh random offset for
+  // every image row of every frame: marginally N(0, sigma) per pixel, and ~20x cheaper than drawing.
+  std::normal_distribution<double> n01(0.0, 1.0);
+  depth_noise_.resize(kNoiseTable + 9 * std::size_t(intrinsics_.width));
+  for (float& x : depth_noise_) x = static_cast<float>(n01(rng_));
+  color_noise_.resize(kNoiseTable + 9 * std::size_t(intrinsics_.width));
+  for (std::int16_t& x : color_noise_) x = static_cast<std::int16_t>(std::lround(std::clamp(n01(rng_) * options_.color_noise, -100.0, 100.0)));
 }
 
 void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& color) {
   const int W = truth.depth.cols, H = truth.depth.rows;
   require(W > 0 && H > 0 && truth.depth.type() == CV_32FC1, "sim::KinectSensor", "empty or non-float true depth");
-  // One 64-bit draw per frame seeds OpenCV's fast generator for the per-pixel noise.
-  cv::RNG prng(rng_() | 1u);
+  require(W <= 3 * intrinsics_.width, "sim::KinectSensor", "true depth wider than the sensor's noise tables");
   const SensorOptions& o = options_;
+  const std::uint64_t key = rng_();
+  std::uniform_int_distribution<std::size_t> offset(0, kNoiseTable - 1);
 
   // --- depth ---
-  cv::Mat noise(H, W, CV_32FC1);
-  prng.fill(noise, cv::RNG::NORMAL, 0.0, std::max(o.disparity_noise, 1e-12));
-  cv::Mat drop(H, W, CV_32FC1);
-  prng.fill(drop, cv::RNG::UNIFORM, 0.0, 1.0);
   depth.create(H, W, CV_32FC1);
   // Shadow disparity in pixels of this image: fx B / z (scaled if the truth has another width).
   const double fB = intrinsics_.fx * o.baseline * (W / double(intrinsics_.width));
@@ -109,8 +123,7 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
     const float* tu = v > 0 ? truth.depth.ptr<float>(v - 1) : nullptr;
     const float* td = v + 1 < H ? truth.depth.ptr<float>(v + 1) : nullptr;
     const float* refl = truth.reflectivity.empty() ? nullptr : truth.reflectivity.ptr<float>(v);
-    const float* nz = noise.ptr<float>(v);
-    const float* dr = drop.ptr<float>(v);
+    const float* nz = depth_noise_.data() + offset(rng_);
     float* out = depth.ptr<float>(v);
     // Projector shadow: with the projector at +side*B along x, a point at pixel u is seen by the projector
     // at column u - side * fB / z; it is lit only if no pixel nearer to the projector maps beyond it.
@@ -145,11 +158,11 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
       if (u + 1 < W && jump(t[u + 1])) edge = true;
       if (tu && jump(tu[u])) edge = true;
       if (td && jump(td[u])) edge = true;
-      if (edge && dr[u] < o.edge_dropout) {
+      if (edge && hashUniform(key, std::uint64_t(v) * W + u) < o.edge_dropout) {
         out[u] = kNaN;
         continue;
       }
-      out[u] = static_cast<float>(measureDepth(z, o.disparity_noise > 0 ? nz[u] : 0.0, o, io_));
+      out[u] = static_cast<float>(measureDepth(z, o.disparity_noise * nz[u], o, io_));
     }
   }
 
@@ -159,14 +172,19 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
     gain_ = 1.0 + (2.0 * uni(rng_) - 1.0) * o.exposure_step_size;
   else
     gain_ = 1.0 + (gain_ - 1.0) * (1.0 - o.exposure_recovery);
-  cv::Mat c16;
-  truth.color.convertTo(c16, CV_16SC3, gain_);
-  if (o.color_noise > 0) {
-    cv::Mat cn(truth.color.size(), CV_16SC3);
-    prng.fill(cn, cv::RNG::NORMAL, 0.0, o.color_noise);
-    c16 += cn;
+  color.create(truth.color.size(), CV_8UC3);
+  const int n = truth.color.cols * 3;
+  // Gain in 1/256 steps, so the common case is integer arithmetic.
+  const int g = static_cast<int>(std::lround(gain_ * 256.0));
+  for (int v = 0; v < truth.color.rows; ++v) {
+    const std::uint8_t* in = truth.color.ptr<std::uint8_t>(v);
+    std::uint8_t* outc = color.ptr<std::uint8_t>(v);
+    const std::int16_t* cn = color_noise_.data() + offset(rng_);
+    for (int i = 0; i < n; ++i) {
+      const int x = ((in[i] * g + 128) >> 8) + cn[i];
+      outc[i] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
+    }
   }
-  c16.convertTo(color, CV_8UC3);
 }
 
 SimulatedFrame KinectSensor::capture(const Scene& scene, const std::vector<Primitive>& people,

@@ -138,6 +138,8 @@ class KinectSensor {
   double gain_ = 1.0;
   std::int64_t index_ = 0;
   RenderOutput render_;
+  std::vector<float> depth_noise_;        // N(0, 1) samples; rows read at random offsets each frame
+  std::vector<std::int16_t> color_noise_; // N(0, color_noise) samples, rounded
 };
 
 /// Wheel odometry with drift: integrates noisy copies of the robot's true planar motion increments.

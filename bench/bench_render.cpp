@@ -1,0 +1,56 @@
+// Renderer and sensor speed: 640x480, five 16-capsule mannequins in the furnished "lab" room.
+// Target (issue 3): one frame in at most 20 ms on one core. Run: bench_render --benchmark_repetitions=5
+#include <benchmark/benchmark.h>
+
+#include "rgbd_people/sim/render.h"
+#include "rgbd_people/sim/scene.h"
+#include "rgbd_people/sim/sensor.h"
+
+namespace {
+
+using namespace rgbd_people;
+using namespace rgbd_people::sim;
+
+std::vector<Primitive> fivePeople() {
+  std::vector<Primitive> all;
+  const double at[5][3] = {{2.2, 0.4, 3.0}, {3.0, -0.6, 2.5}, {3.8, 1.0, 3.3}, {4.5, -0.2, 0.5}, {5.2, 0.9, 1.2}};
+  for (int i = 0; i < 5; ++i) {
+    const auto p = mannequin(i + 1, at[i][0], at[i][1], at[i][2], 1.6 + 0.08 * i);
+    all.insert(all.end(), p.begin(), p.end());
+  }
+  return all;
+}
+
+void BM_RenderVgaFivePeopleLab(benchmark::State& state) {
+  const Scene lab = scene("lab");
+  const auto people = fivePeople();
+  const Intrinsics K = Intrinsics::kinectV1().scaled(state.range(0) / 640.0);
+  const Pose T = cameraPoseOnRobot(planarPose(0, 0, 0), SensorOptions());
+  RenderOutput out;
+  for (auto _ : state) {
+    render(lab, people, K, T, out);
+    benchmark::DoNotOptimize(out.depth.data);
+  }
+  state.counters["primitives"] = double(lab.objects.size() + people.size());
+}
+BENCHMARK(BM_RenderVgaFivePeopleLab)->Arg(640)->Arg(160)->Unit(benchmark::kMillisecond);
+
+void BM_CaptureVgaFivePeopleLab(benchmark::State& state) {
+  const Scene lab = scene("lab");
+  const auto people = fivePeople();
+  SensorOptions o;
+  o.resolution_scale = state.range(0) / 640.0;
+  KinectSensor sensor(o);
+  const Pose T = cameraPoseOnRobot(planarPose(0, 0, 0), o);
+  double t = 0;
+  for (auto _ : state) {
+    SimulatedFrame f = sensor.capture(lab, people, T, t);
+    t += 1.0 / 30;
+    benchmark::DoNotOptimize(f.frame.depth.data);
+  }
+}
+BENCHMARK(BM_CaptureVgaFivePeopleLab)->Arg(640)->Arg(160)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
