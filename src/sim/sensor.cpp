@@ -50,9 +50,9 @@ void SensorOptions::validate() const {
   need(finite(mount_height), "mount_height", "must be finite");
   need(finite(mount_forward), "mount_forward", "must be finite");
   need(finite(mount_tilt_deg) && std::abs(mount_tilt_deg) < 90, "mount_tilt_deg", "must lie in (-90, 90)");
-  need(finite(odom_trans_rel) && odom_trans_rel >= 0, "odom_trans_rel", "must not be negative");
-  need(finite(odom_rot_rel) && odom_rot_rel >= 0, "odom_rot_rel", "must not be negative");
-  need(finite(odom_rot_per_m) && odom_rot_per_m >= 0, "odom_rot_per_m", "must not be negative");
+  need(finite(odom_trans_noise) && odom_trans_noise >= 0, "odom_trans_noise", "must not be negative");
+  need(finite(odom_rot_noise) && odom_rot_noise >= 0, "odom_rot_noise", "must not be negative");
+  need(finite(odom_heading_noise) && odom_heading_noise >= 0, "odom_heading_noise", "must not be negative");
 }
 
 Pose baseToCamera(const SensorOptions& o) {
@@ -221,12 +221,14 @@ const Pose& OdometrySimulator::update(const Pose& T_world_base) {
   const double dyaw = std::atan2(R(1, 0), R(0, 0));
   const double dist = std::hypot(dx, dy);
   std::normal_distribution<double> n01(0.0, 1.0);
-  const double s = 1.0 + options_.odom_trans_rel * n01(rng_);
-  const double yaw_sigma = options_.odom_rot_rel * std::abs(dyaw) + options_.odom_rot_per_m * dist;
-  const double nyaw = dyaw + yaw_sigma * n01(rng_);
+  const double nt = n01(rng_), nr = n01(rng_);
+  const double trans_sigma = options_.odom_trans_noise * std::sqrt(dist);
+  const double yaw_sigma = std::sqrt(options_.odom_rot_noise * options_.odom_rot_noise * std::abs(dyaw) +
+                                     options_.odom_heading_noise * options_.odom_heading_noise * dist);
+  const double scale = dist > 0 ? 1.0 + trans_sigma * nt / dist : 1.0;  // noise along the motion
   Pose step = Pose::Identity();
-  step.linear() = Eigen::AngleAxisd(nyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  step.translation() = Eigen::Vector3d(dx * s, dy * s, 0.0);
+  step.linear() = Eigen::AngleAxisd(dyaw + yaw_sigma * nr, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  step.translation() = Eigen::Vector3d(dx * scale, dy * scale, 0.0);
   odom_ = odom_ * step;
   true_ = T_world_base;
   return odom_;

@@ -51,11 +51,12 @@ struct SensorOptions {
   double mount_height = 1.1;      ///< m (thesis robots: Kinect at about 1.1 m)
   double mount_forward = 0.0;     ///< m along base x
   double mount_tilt_deg = 0.0;    ///< pitch, positive looking down, degrees
-  /// Odometry drift: std of translation increments relative to distance, std of rotation increments
-  /// relative to the rotation, and extra heading std per metre driven (wheel odometry, project choice).
-  double odom_trans_rel = 0.02;
-  double odom_rot_rel = 0.05;
-  double odom_rot_per_m = 0.01;   ///< rad/m
+  /// Odometry drift as random walks whose variance grows linearly with the motion (independent of the
+  /// frame rate): translation std odom_trans_noise * sqrt(distance), heading std
+  /// sqrt(odom_rot_noise^2 |rotation| + odom_heading_noise^2 distance) (wheel odometry, project choice).
+  double odom_trans_noise = 0.02;    ///< m/sqrt(m): 2 cm after 1 m
+  double odom_rot_noise = 0.03;      ///< rad/sqrt(rad)
+  double odom_heading_noise = 0.01;  ///< rad/sqrt(m)
   /// Seed of the sensor's random generator (determinism by seed).
   int seed = 1;
 
@@ -78,9 +79,9 @@ struct SensorOptions {
     v("mount_height", mount_height, "m", "camera height above the robot base (floor)", "thesis robots (about 1.1 m)");
     v("mount_forward", mount_forward, "m", "camera offset along the robot's forward axis", "project choice");
     v("mount_tilt_deg", mount_tilt_deg, "deg", "camera pitch, positive looking down", "project choice");
-    v("odom_trans_rel", odom_trans_rel, "-", "odometry translation noise std relative to distance", "project choice (wheel odometry)");
-    v("odom_rot_rel", odom_rot_rel, "-", "odometry rotation noise std relative to rotation", "project choice (wheel odometry)");
-    v("odom_rot_per_m", odom_rot_per_m, "rad/m", "odometry heading noise std per metre driven", "project choice (wheel odometry)");
+    v("odom_trans_noise", odom_trans_noise, "m/sqrt(m)", "odometry translation random walk", "project choice (wheel odometry)");
+    v("odom_rot_noise", odom_rot_noise, "rad/sqrt(rad)", "odometry heading random walk per rotation", "project choice (wheel odometry)");
+    v("odom_heading_noise", odom_heading_noise, "rad/sqrt(m)", "odometry heading random walk per distance", "project choice (wheel odometry)");
     v("seed", seed, "-", "seed of the sensor's random generator", "project choice");
   }
 
