@@ -377,12 +377,12 @@ double PathMotion::headingAt(double s) const {
   double h = segHeading(i);
   const double blend = 0.35;  // metres each side of a corner
   auto wrap = [](double a) { return std::atan2(std::sin(a), std::cos(a)); };
+  // Across a corner at arc length c the heading turns with smoothstep((s - c + blend) / 2 blend).
   if (i + 2 < points_.size() && cumulative_[i + 1] - s < blend) {
-    const double w = 0.5 * smoothstep((s - (cumulative_[i + 1] - blend)) / (2 * blend));
+    const double w = smoothstep((s - (cumulative_[i + 1] - blend)) / (2 * blend));
     h += w * wrap(segHeading(i + 1) - h);
-  }
-  if (i > 0 && s - cumulative_[i] < blend) {
-    const double w = 0.5 - 0.5 * smoothstep((s - cumulative_[i] + blend) / (2 * blend));
+  } else if (i > 0 && s - cumulative_[i] < blend) {
+    const double w = 1.0 - smoothstep((s - cumulative_[i] + blend) / (2 * blend));
     h += w * wrap(segHeading(i - 1) - h);
   }
   return h;
@@ -508,18 +508,25 @@ Clip actionClip(const std::string& name, std::mt19937& rng, const BodyShape& sha
     key(0, rest); key(0.7, half); key(1.4, lean); key(2.0, sit); key(2.5, sit);
   } else if (name == "kick") {
     clip.anchor = Clip::Anchor::Left;
-    JointAngles back = rest, hit = rest, down = rest;
+    // Knee and ankle follow the hip so the foot stays level until it is off the floor.
+    JointAngles lift = rest, back = rest, hit = rest, down = rest;
+    lift.leg_right.flex = 25; lift.leg_right.knee = 50; lift.leg_right.ankle = -25;
     back.leg_right.flex = -20; back.leg_right.knee = 70; back.arm_left.flex = 20; back.trunk = -4;
     hit.leg_right.flex = 70; hit.leg_right.knee = 8; hit.leg_right.ankle = 20; hit.trunk = -10;
     hit.arm_left.flex = -20; hit.arm_right.flex = 25; hit.arm_left.abd = hit.arm_right.abd = 25;
-    down.leg_right.flex = 20; down.leg_right.knee = 40;
-    key(0, rest); key(0.45, back); key(0.75, hit); key(1.1, down); key(1.6, rest);
+    back.leg_right.ankle = -10;
+    down.leg_right.flex = 20; down.leg_right.knee = 40; down.leg_right.ankle = -20;
+    JointAngles through = hit;  // the shank trails while the thigh swings through
+    through.leg_right.flex = 25; through.leg_right.knee = 65; through.leg_right.ankle = -20;
+    key(0, rest); key(0.25, lift); key(0.55, back); key(0.68, through); key(0.85, hit); key(1.2, down);
+    key(1.7, rest);
   } else if (name == "pick_up") {
     JointAngles b = rest;
-    b.trunk = 70; b.neck = -25;
-    b.leg_left.flex = b.leg_right.flex = 25; b.leg_left.knee = b.leg_right.knee = 45;
-    b.leg_left.ankle = b.leg_right.ankle = -15;
-    b.arm_right.flex = 50; b.arm_right.elbow = 10; b.arm_left.flex = 20;
+    // The pelvis tilts forward with the trunk; hips, knees and ankles keep the feet flat.
+    b.pelvis_flex = 30; b.trunk = 45; b.neck = -25;
+    b.leg_left.flex = b.leg_right.flex = 60; b.leg_left.knee = b.leg_right.knee = 60;
+    b.leg_left.ankle = b.leg_right.ankle = -30;
+    b.arm_right.flex = 75; b.arm_right.elbow = 10; b.arm_left.flex = 60;
     key(0, rest); key(1.0, b); key(1.5, b); key(2.6, rest);
   } else if (name == "point") {
     JointAngles p = rest;
@@ -533,9 +540,9 @@ Clip actionClip(const std::string& name, std::mt19937& rng, const BodyShape& sha
     key(2.0, rest);
   } else if (name == "scratch_head") {
     JointAngles s1 = rest, s2 = rest;
-    s1.arm_right.abd = 105; s1.arm_right.twist = 80; s1.arm_right.elbow = 135; s1.arm_right.flex = 20;
-    s1.neck_side = 10;
-    s2 = s1; s2.arm_right.elbow = 120; s2.arm_right.abd = 112;
+    s1.arm_right.abd = 140; s1.arm_right.twist = 75; s1.arm_right.elbow = 120; s1.arm_right.flex = -15;
+    s1.neck_side = 8;
+    s2 = s1; s2.arm_right.elbow = 128; s2.arm_right.abd = 134;
     key(0, rest); key(0.9, s1); key(1.15, s2); key(1.4, s1); key(1.65, s2); key(1.9, s1); key(2.8, rest);
   } else if (name == "standing") {
     std::mt19937 r(sub_seed);
@@ -543,7 +550,7 @@ Clip actionClip(const std::string& name, std::mt19937& rng, const BodyShape& sha
     key(0, rest);
     for (int i = 1; i <= 4; ++i) {
       JointAngles a = rest;
-      a.trunk_side = 2.0 * d(r); a.trunk = 2.0 * d(r); a.neck_yaw = 8.0 * d(r);
+      a.trunk_side = 1.5 * d(r); a.trunk = 1.5 * d(r); a.neck_yaw = 8.0 * d(r);
       a.arm_left.flex = 4.0 * d(r); a.arm_right.flex = 4.0 * d(r);
       key(1.0 * i, a);
     }
@@ -570,15 +577,14 @@ Clip actionClip(const std::string& name, std::mt19937& rng, const BodyShape& sha
   } else if (name == "turn_around" || name == "walk") {
     clip.anchor = Clip::Anchor::None;
     clip.ease = false;
-    const double dt = 1.0 / 15.0;
-    if (name == "walk") {
-      const Gait g = Gait::forSpeed(shape, 1.1 + 0.35 * uni(rng) * amp);
-      const double dur = 3.0 * speed;
-      for (double t = 0; t <= dur + 1e-9; t += dt) clip.keys.push_back({t, locomotionPose(shape, g, t)});
-    } else {
-      const double dur = 2.2 * speed;
-      const double rate = kPi / dur;
-      for (double t = 0; t <= dur + 1e-9; t += dt) clip.keys.push_back({t, turningPose(shape, t, rate)});
+    const bool walk = name == "walk";
+    const double dur = (walk ? 3.0 : 2.2) * speed;
+    const int n = static_cast<int>(std::ceil(dur * 15.0));  // keys at >= 15 Hz
+    const Gait g = Gait::forSpeed(shape, 1.1 + 0.35 * uni(rng) * amp);
+    const double rate = kPi / dur;
+    for (int i = 0; i <= n; ++i) {
+      const double t = dur * i / n;
+      clip.keys.push_back({t, walk ? locomotionPose(shape, g, t) : turningPose(shape, t, rate)});
     }
     return clip;
   } else {

@@ -218,7 +218,9 @@ double maxJointDisplacement(const Skeleton& a, const Skeleton& b) {
 
 TEST(Motion, EveryActionMovesTheBodyAndVariesByActor) {
   const BodyShape s = BodyShape::standard(1.72);
-  const Skeleton rest = skeletonKinect20(s, Pose());
+  std::mt19937 r0(0);
+  const Clip standing = actionClip("standing", r0, s);
+  const Skeleton rest = skeletonKinect20(s, standing.at(s, 0.0));  // relaxed upright pose
   ASSERT_EQ(actionNames().size(), 15u);
   for (const std::string& name : actionNames()) {
     SCOPED_TRACE(name);
@@ -272,7 +274,8 @@ TEST(Motion, ActionsPutTheLimbsWhereTheyBelong) {
   }
   {
     const Skeleton k = middleOf("scratch_head", s, 0.45);
-    EXPECT_LT((k[K::HandRight].position - k[K::Head].position).norm(), 0.2);
+    EXPECT_LT((k[K::HandRight].position - k[K::Head].position).norm(), 0.25);
+    EXPECT_GT(k[K::HandRight].position.z(), k[K::ShoulderRight].position.z() + 0.2);
   }
   {
     const Skeleton k = middleOf("point", s);
@@ -316,7 +319,7 @@ TEST(Motion, ActionsPutTheLimbsWhereTheyBelong) {
     EXPECT_GT(c.at(s, c.duration()).position.x(), 2.0);
   }
   {
-    const Skeleton k = middleOf("kick", s, 0.45);
+    const Skeleton k = middleOf("kick", s, 0.48);
     EXPECT_GT(k[K::FootRight].position.z(), 0.3);
     EXPECT_LT(k[K::FootLeft].position.z(), 0.05);
   }
