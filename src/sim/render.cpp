@@ -9,6 +9,9 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <string>
+
+#include "rgbd_people/core/error.h"
 
 namespace rgbd_people::sim {
 namespace {
@@ -110,6 +113,9 @@ inline double hitUnitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& dl)
   return (-B - std::sqrt(h)) / A;
 }
 
+/// A pixel index clamped to [-1, n] before the conversion to int (no overflow for far-off values).
+inline int clampIndex(double x, int n) { return static_cast<int>(std::clamp(x, -1.0, double(n))); }
+
 struct Rect {
   int u0 = 0, u1 = -1, v0 = 0, v1 = -1;  // inclusive
   bool empty() const { return u1 < u0 || v1 < v0; }
@@ -131,10 +137,11 @@ Rect projectBounds(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const I
     umin = std::min(umin, u); umax = std::max(umax, u);
     vmin = std::min(vmin, v); vmax = std::max(vmax, v);
   }
-  r.u0 = std::max(0, static_cast<int>(std::floor(umin)));
-  r.u1 = std::min(K.width - 1, static_cast<int>(std::ceil(umax)));
-  r.v0 = std::max(0, static_cast<int>(std::floor(vmin)));
-  r.v1 = std::min(K.height - 1, static_cast<int>(std::ceil(vmax)));
+  r.u0 = clampIndex(std::floor(umin), K.width);
+  r.u1 = clampIndex(std::ceil(umax), K.width);
+  r.v0 = clampIndex(std::floor(vmin), K.height);
+  r.v1 = clampIndex(std::ceil(vmax), K.height);
+  if (umax < 0 || vmax < 0 || umin > K.width || vmin > K.height) r.u1 = r.u0 - 1;
   return r;
 }
 
@@ -245,8 +252,8 @@ struct Renderer {
           vmin = std::min(vmin, py[i]);
           vmax = std::max(vmax, py[i]);
         }
-        const int v0 = std::max(0, static_cast<int>(std::ceil(vmin)));
-        const int v1 = std::min(H - 1, static_cast<int>(std::floor(vmax)));
+        const int v0 = std::max(0, clampIndex(std::ceil(vmin), H));
+        const int v1 = std::min(H - 1, clampIndex(std::floor(vmax), H));
         const int surface = p.surface + axis * 2 + side;
         for (int v = v0; v <= v1; ++v) {
           double ul = 1e300, ur = -1e300;
@@ -263,8 +270,8 @@ struct Renderer {
               ur = std::max(ur, x);
             }
           }
-          const int u0 = std::max(0, static_cast<int>(std::ceil(ul)));
-          const int u1 = std::min(W - 1, static_cast<int>(std::floor(ur)));
+          const int u0 = std::max(0, clampIndex(std::ceil(ul), W));
+          const int u1 = std::min(W - 1, clampIndex(std::floor(ur), W));
           const double row = n.y() * ys[v] + n.z();
           for (int u = u0; u <= u1; ++u) {
             const double z = k / (n.x() * xs[u] + row);
@@ -281,6 +288,33 @@ struct Renderer {
 void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& planes, const Light& light,
             const Intrinsics& K, const Pose& T_world_camera, RenderOutput& out, const RenderOptions& options) {
   K.validate("sim::render intrinsics");
+  require(T_world_camera.matrix().allFinite(), "sim::render", "camera pose is not finite");
+  require(std::isfinite(options.near) && std::isfinite(options.far) && options.near > 0 && options.far > options.near,
+          "sim::render", "need 0 < near < far");
+  for (std::size_t i = 0; i < primitives.size(); ++i) {
+    const Primitive& p = primitives[i];
+    const std::string what = "primitive " + std::to_string(i) + ": ";
+    require(p.person >= 0 && p.person <= 65535, "sim::render", what + "person id must lie in [0, 65535]");
+    switch (p.kind) {
+      case Primitive::Kind::Capsule:
+        require(p.capsule.a.allFinite() && p.capsule.b.allFinite() && std::isfinite(p.capsule.radius) &&
+                    p.capsule.radius > 0, "sim::render", what + "capsule needs finite ends and a positive radius");
+        break;
+      case Primitive::Kind::Ellipsoid:
+        require(p.ellipsoid.centre.allFinite() && p.ellipsoid.rotation.allFinite() && p.ellipsoid.radii.allFinite() &&
+                    p.ellipsoid.radii.minCoeff() > 0, "sim::render", what + "ellipsoid needs a finite pose and positive radii");
+        break;
+      case Primitive::Kind::Box:
+        require(p.box.centre.allFinite() && p.box.rotation.allFinite() && p.box.half.allFinite() &&
+                    p.box.half.minCoeff() > 0, "sim::render", what + "box needs a finite pose and positive half sizes");
+        break;
+    }
+  }
+  for (std::size_t i = 0; i < planes.size(); ++i)
+    require(planes[i].normal.allFinite() && planes[i].normal.norm() > 1e-12 && std::isfinite(planes[i].offset),
+            "sim::render", "plane " + std::to_string(i) + ": needs a finite non-zero normal and offset");
+  require(light.direction.allFinite() && light.direction.norm() > 1e-12 && std::isfinite(light.ambient) &&
+              std::isfinite(light.diffuse), "sim::render", "light needs a finite non-zero direction");
   const int W = K.width, H = K.height;
   out.depth.create(H, W, CV_32FC1);
   out.depth.setTo(cv::Scalar(kInf));

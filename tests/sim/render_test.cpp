@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"
@@ -286,6 +287,30 @@ TEST(Render, CameraInsideOrBehindShapesIsHandled) {
   const Eigen::Vector3d d = ray(camera(1.0), 100, 240);
   const double t = (0.95 - 0.0) / d.y();  // plane y = 0.95
   EXPECT_NEAR(out.depth.at<float>(240, 100), t, 1e-4);
+}
+
+TEST(Render, InvalidShapesThrowInsteadOfDrawingGarbage) {
+  RenderOutput out;
+  Primitive bad = sphere(Eigen::Vector3d(3, 0, NAN), 0.2);
+  EXPECT_THROW(render({bad}, {}, Light(), K, camera(), out), Error);
+  bad = sphere(Eigen::Vector3d(3, 0, 1), -0.2);
+  EXPECT_THROW(render({bad}, {}, Light(), K, camera(), out), Error);
+  Primitive box;
+  box.kind = Primitive::Kind::Box;
+  box.box.half = Eigen::Vector3d(0.1, 0, 0.1);
+  EXPECT_THROW(render({box}, {}, Light(), K, camera(), out), Error);
+  Pose nan_pose = camera();
+  nan_pose.translation().x() = NAN;
+  EXPECT_THROW(render({}, {Plane()}, Light(), K, nan_pose, out), Error);
+  // Far-off but finite shapes are fine (no integer overflow in the screen bounds).
+  render({sphere(Eigen::Vector3d(1e12, 1e15, -1e15), 1.0), sphere(Eigen::Vector3d(0.5, 0, 1.0), 1e9)}, {}, Light(), K,
+         camera(), out);
+  Primitive far_box;
+  far_box.kind = Primitive::Kind::Box;
+  far_box.box.centre = Eigen::Vector3d(0.06, 1e13, 1.0);
+  far_box.box.half = Eigen::Vector3d(0.01, 1e13, 1e13);
+  render({far_box}, {}, Light(), K, camera(), out);
+  SUCCEED();
 }
 
 }  // namespace
