@@ -140,10 +140,11 @@ BodyShape BodyShape::standard(double h, bool female) {
   s.waist_depth = (female ? 0.110 : 0.120) * h;
   s.hip_depth = (female ? 0.130 : 0.125) * h;
   s.neck_radius = 0.033 * h;
-  s.upper_arm_radius = 0.027 * h;
-  s.forearm_radius = 0.021 * h;
-  s.thigh_radius = 0.040 * h;
-  s.shank_radius = 0.028 * h;
+  // Limb radii include the clothes over them (loose sleeves and trousers).
+  s.upper_arm_radius = 0.029 * h;
+  s.forearm_radius = 0.023 * h;
+  s.thigh_radius = 0.046 * h;
+  s.shank_radius = 0.033 * h;
   return s;
 }
 
@@ -301,9 +302,9 @@ Clothing Clothing::sample(std::mt19937& rng) {
 
 // ---- pose & kinematics -----------------------------------------------------------------------
 
-Pose::Pose() { rotation.fill(Quaterniond::Identity()); }
+BodyPose::BodyPose() { rotation.fill(Quaterniond::Identity()); }
 
-BodyFrames forwardKinematics(const BodyShape& s, const Pose& pose) {
+BodyFrames forwardKinematics(const BodyShape& s, const BodyPose& pose) {
   BodyFrames f;
   const auto off = restOffsets(s);
   const Matrix3d yaw = Eigen::AngleAxisd(pose.heading, Vector3d::UnitZ()).toRotationMatrix();
@@ -330,7 +331,7 @@ BodyFrames forwardKinematics(const BodyShape& s, const Pose& pose) {
   return f;
 }
 
-Skeleton bodySkeleton(const BodyShape& s, const Pose& pose, JointSet set, int person_id) {
+Skeleton bodySkeleton(const BodyShape& s, const BodyPose& pose, JointSet set, int person_id) {
   const BodyFrames f = forwardKinematics(s, pose);
   const auto off = restOffsets(s);
   const Vector3d fwd = Vector3d::UnitX(), up = Vector3d::UnitZ();
@@ -414,7 +415,7 @@ Skeleton bodySkeleton(const BodyShape& s, const Pose& pose, JointSet set, int pe
 
 // ---- primitives ------------------------------------------------------------------------------
 
-void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const Pose& pose, int person_id,
+void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose& pose, int person_id,
                           std::vector<Primitive>& out) {
   const BodyFrames f = forwardKinematics(s, pose);
   const double H = s.height;
@@ -449,8 +450,8 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const Pose& pos
   // Trunk.
   ellipsoid(BodyPart::Pelvis, c.lower, J::Pelvis, Vector3d(-0.005 * H, 0, -s.pelvis_drop),
             Vector3d(0.5 * s.hip_depth, 0.5 * s.hip_width, 0.075 * H));
-  ellipsoid(BodyPart::Torso, c.upper, J::Lumbar, Vector3d(0, 0, 0.07 * H),
-            Vector3d(0.5 * s.waist_depth, 0.5 * s.waist_width, 0.09 * H));
+  ellipsoid(BodyPart::Torso, c.upper, J::Lumbar, Vector3d(0, 0, 0.075 * H),
+            Vector3d(0.5 * s.waist_depth, 0.5 * s.waist_width, 0.105 * H));
   const double chest_half_height = 0.5 * (s.upper_trunk + 0.03 * H);
   ellipsoid(BodyPart::Torso, c.upper, J::Thorax,
             Vector3d(0, 0, s.upper_trunk + 0.02 * H - chest_half_height),
@@ -510,14 +511,14 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const Pose& pos
 }
 
 std::vector<Primitive> bodyPrimitives(const BodyShape& shape, const Clothing& clothing,
-                                      const Pose& pose, int person_id) {
+                                      const BodyPose& pose, int person_id) {
   std::vector<Primitive> out;
   out.reserve(kBodyPrimitiveCount);
   appendBodyPrimitives(shape, clothing, pose, person_id, out);
   return out;
 }
 
-std::array<double, 2> soleHeights(const BodyShape& s, const Pose& pose) {
+std::array<double, 2> soleHeights(const BodyShape& s, const BodyPose& pose) {
   const BodyFrames f = forwardKinematics(s, pose);
   Vector3d c, h;
   shoeBox(s, c, h);

@@ -53,7 +53,7 @@ double soleLowest(const BodyShape& s, double ankle_z, double pitch) {
 /// target's yaw and pitch. `hip` is the hip joint in the person's frame, `pelvis` the pelvis
 /// rotation in that frame.
 void solveLeg(const BodyShape& s, const Matrix3d& pelvis, const Vector3d& hip, const FootTarget& t,
-              J hip_joint, Pose& pose) {
+              J hip_joint, BodyPose& pose) {
   const double a = s.thigh, b = s.shank;
   Vector3d d = t.ankle - hip;
   double len = d.norm();
@@ -90,7 +90,7 @@ Vector3d hipJoint(const BodyShape& s, const Vector3d& root, const Matrix3d& pelv
   return root + pelvis * Vector3d(0, left ? hy : -hy, -s.pelvis_drop);
 }
 
-Matrix3d pelvisRotation(const Pose& p) { return p[J::Pelvis].toRotationMatrix(); }
+Matrix3d pelvisRotation(const BodyPose& p) { return p[J::Pelvis].toRotationMatrix(); }
 
 /// Foot half-spacing (ankle y) while walking and standing.
 double footY(const BodyShape& s) { return 0.5 * s.hipJointSeparation() * 0.9; }
@@ -99,8 +99,8 @@ double footY(const BodyShape& s) { return 0.5 * s.hipJointSeparation() * 0.9; }
 
 // ---- angles -> pose --------------------------------------------------------------------------
 
-Pose poseFromAngles(const JointAngles& a) {
-  Pose p;
+BodyPose poseFromAngles(const JointAngles& a) {
+  BodyPose p;
   p[J::Pelvis] = rz(a.pelvis_yaw * kDeg) * rx(a.pelvis_roll * kDeg) * ry(a.pelvis_flex * kDeg);
   auto trunk = [&](double share) {
     return rz(a.trunk_twist * share * kDeg) * rx(-a.trunk_side * share * kDeg) * ry(a.trunk * share * kDeg);
@@ -147,7 +147,7 @@ Gait Gait::forSpeed(const BodyShape& shape, double speed, bool running) {
   return g;
 }
 
-Pose locomotionPose(const BodyShape& s, const Gait& g, double t) {
+BodyPose locomotionPose(const BodyShape& s, const Gait& g, double t) {
   const double T = g.stridePeriod();
   const double stride = 2.0 * g.step_length;
   const double beta = g.duty;
@@ -173,7 +173,7 @@ Pose locomotionPose(const BodyShape& s, const Gait& g, double t) {
   a.arm_left.elbow = elbow0 + (g.running ? 15.0 : 12.0) * std::max(0.0, -c);
   a.arm_right.elbow = elbow0 + (g.running ? 15.0 : 12.0) * std::max(0.0, c);
   a.arm_left.abd = a.arm_right.abd = g.running ? 10.0 : 6.0;
-  Pose pose = poseFromAngles(a);
+  BodyPose pose = poseFromAngles(a);
   const Matrix3d pelvis = pelvisRotation(pose);
 
   const double lateral = (g.running ? 0.008 : 0.02) * sway / std::max(1.0, speed_norm);
@@ -264,7 +264,7 @@ Pose locomotionPose(const BodyShape& s, const Gait& g, double t) {
   return pose;
 }
 
-Pose standingPose(const BodyShape& s, double t, unsigned seed) {
+BodyPose standingPose(const BodyShape& s, double t, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 2 * kPi);
   const double p1 = u(rng), p2 = u(rng), p3 = u(rng);
@@ -274,7 +274,7 @@ Pose standingPose(const BodyShape& s, double t, unsigned seed) {
   a.neck_yaw = 5.0 * std::sin(0.35 * t + p1);
   a.arm_left.flex = 3.0 * std::sin(0.7 * t + p3);
   a.arm_right.flex = 3.0 * std::sin(0.75 * t + p1);
-  Pose pose = poseFromAngles(a);
+  BodyPose pose = poseFromAngles(a);
   const Matrix3d pelvis = pelvisRotation(pose);
   const Vector3d root(0.0, 0.012 * std::sin(1.3 * t + p1), s.hipCentreHeight() - 0.004 * s.height);
   pose.position = Vector2d(root.x(), root.y());
@@ -287,11 +287,11 @@ Pose standingPose(const BodyShape& s, double t, unsigned seed) {
   return pose;
 }
 
-Pose turningPose(const BodyShape& s, double t, double rate) {
+BodyPose turningPose(const BodyShape& s, double t, double rate) {
   const double step_time = 0.45;  // each foot steps once per 2 step_time
   const double heading = rate * t;
   const double y = footY(s);
-  Pose pose = poseFromAngles(JointAngles{});
+  BodyPose pose = poseFromAngles(JointAngles{});
   const Matrix3d pelvis = pelvisRotation(pose);  // identity: turning is carried by the heading
   const Vector3d root(0, 0, s.hipCentreHeight() - 0.01 * s.height);
   pose.pelvis_offset = root.z() - s.hipCentreHeight();
@@ -325,8 +325,8 @@ Pose turningPose(const BodyShape& s, double t, double rate) {
   return pose;
 }
 
-Pose placePose(const Pose& local, const Vector2d& position, double heading) {
-  Pose p = local;
+BodyPose placePose(const BodyPose& local, const Vector2d& position, double heading) {
+  BodyPose p = local;
   const double c = std::cos(heading), s = std::sin(heading);
   p.position = position + Vector2d(c * local.position.x() - s * local.position.y(),
                                    s * local.position.x() + c * local.position.y());
@@ -388,12 +388,12 @@ double PathMotion::headingAt(double s) const {
   return h;
 }
 
-Pose PathMotion::at(double t) const {
+BodyPose PathMotion::at(double t) const {
   const double tl = t - start_;
   if (tl <= 0.0) return placePose(standingPose(shape_, t), points_.front(), headingAt(0.0));
   const double s = gait_.speed * tl;
   if (s >= length_) return placePose(standingPose(shape_, t), points_.back(), headingAt(length_));
-  Pose local = locomotionPose(shape_, gait_, tl);
+  BodyPose local = locomotionPose(shape_, gait_, tl);
   // The gait advances along local x; map that distance onto the path, keep the lateral sway.
   const double along = local.position.x();
   local.position.x() = 0.0;
@@ -402,7 +402,7 @@ Pose PathMotion::at(double t) const {
 
 // ---- clips -----------------------------------------------------------------------------------
 
-Pose Clip::at(const BodyShape& shape, double t) const {
+BodyPose Clip::at(const BodyShape& shape, double t) const {
   if (keys.empty()) throw Error("clip " + name, "has no keyframes");
   for (std::size_t i = 1; i < keys.size(); ++i)
     if (!(keys[i].time >= keys[i - 1].time)) throw Error("clip " + name, "keyframes out of time order");
@@ -416,7 +416,7 @@ Pose Clip::at(const BodyShape& shape, double t) const {
     const double span = k1.time - k0.time;
     double u = span > 0 ? (tt - k0.time) / span : 1.0;
     if (ease) u = smoothstep(u);
-    Pose p;
+    BodyPose p;
     for (std::size_t j = 0; j < kBodyJointCount; ++j)
       p.rotation[j] = k0.pose.rotation[j].slerp(u, k1.pose.rotation[j]);
     p.position = (1 - u) * k0.pose.position + u * k1.pose.position;
@@ -424,22 +424,22 @@ Pose Clip::at(const BodyShape& shape, double t) const {
     p.heading = (1 - u) * k0.pose.heading + u * k1.pose.heading;
     return p;
   };
-  Pose p = interpolate(t);
+  BodyPose p = interpolate(t);
   if (anchor == Anchor::None) return p;
-  auto anchorPoint = [&](const Pose& q) {
+  auto anchorPoint = [&](const BodyPose& q) {
     const BodyFrames f = forwardKinematics(shape, q);
     const Vector3d l = f.foot_left, r = f.foot_right;
     const Vector3d m = anchor == Anchor::Left ? l : anchor == Anchor::Right ? r : Vector3d(0.5 * (l + r));
     return Vector2d(m.x(), m.y());
   };
-  auto ground = [&](Pose& q) {
+  auto ground = [&](BodyPose& q) {
     const auto soles = soleHeights(shape, q);
     const double low = anchor == Anchor::Left ? soles[0]
                        : anchor == Anchor::Right ? soles[1]
                                                  : std::min(soles[0], soles[1]);
     q.pelvis_offset -= low;
   };
-  Pose first = keys.front().pose;
+  BodyPose first = keys.front().pose;
   ground(first);
   ground(p);
   p.position += anchorPoint(first) - anchorPoint(p);

@@ -13,8 +13,8 @@ namespace rgbd_people::sim {
 namespace {
 
 /// A varied set of poses: rest, gait phases, running, turning, every action clip at a few times.
-std::vector<Pose> samplePoses(const BodyShape& shape) {
-  std::vector<Pose> poses{Pose()};
+std::vector<BodyPose> samplePoses(const BodyShape& shape) {
+  std::vector<BodyPose> poses{BodyPose()};
   const Gait walk = Gait::forSpeed(shape, 1.3), run = Gait::forSpeed(shape, 3.2, true);
   for (double t = 0; t < 1.2; t += 0.1) {
     poses.push_back(locomotionPose(shape, walk, t));
@@ -26,7 +26,7 @@ std::vector<Pose> samplePoses(const BodyShape& shape) {
     const Clip clip = actionClip(name, rng, shape);
     for (double u = 0; u <= 1.0; u += 0.25) poses.push_back(clip.at(shape, u * clip.duration()));
   }
-  Pose odd;  // an arbitrary placement
+  BodyPose odd;  // an arbitrary placement
   odd.position = Eigen::Vector2d(3.0, -2.0);
   odd.heading = 2.0;
   odd.pelvis_offset = -0.1;
@@ -49,7 +49,7 @@ TEST(Body, StandardShapeUsesTheTableRatios) {
   EXPECT_NEAR(s.thigh, 0.245 * 1.80, 1e-12);
   EXPECT_NEAR(s.shank, 0.246 * 1.80, 1e-12);
   EXPECT_NEAR(s.hipHeight(), 0.530 * 1.80, 1e-12);  // Winter's hip (greater trochanter) height
-  const Skeleton sk = skeletonKinect20(s, Pose());
+  const Skeleton sk = skeletonKinect20(s, BodyPose());
   EXPECT_NEAR(sk[KinectJoint::ShoulderLeft].position.z(), 0.818 * 1.80, 1e-9);
   EXPECT_NEAR(sk[KinectJoint::ElbowLeft].position.z(), (0.818 - 0.186) * 1.80, 1e-9);
   EXPECT_NEAR(sk[KinectJoint::AnkleRight].position.z(), 0.039 * 1.80, 1e-9);
@@ -61,7 +61,7 @@ TEST(Body, StandardShapeUsesTheTableRatios) {
 
 TEST(Body, RestPoseStandsOnTheFloorAndIsAsTallAsItsStature) {
   for (const BodyShape& s : sampleShapes()) {
-    const auto prims = bodyPrimitives(s, Clothing(), Pose(), 1);
+    const auto prims = bodyPrimitives(s, Clothing(), BodyPose(), 1);
     ASSERT_EQ(prims.size(), kBodyPrimitiveCount);
     double top = -1e9;
     for (const Primitive& p : prims) {
@@ -71,7 +71,7 @@ TEST(Body, RestPoseStandsOnTheFloorAndIsAsTallAsItsStature) {
         top = std::max(top, p.ellipsoid.centre.z() + (p.ellipsoid.rotation * p.ellipsoid.radii.asDiagonal()).row(2).cwiseAbs().sum());
     }
     EXPECT_NEAR(top, s.height, 0.012) << "stature " << s.height;
-    const auto soles = soleHeights(s, Pose());
+    const auto soles = soleHeights(s, BodyPose());
     EXPECT_NEAR(soles[0], 0.0, 1e-9);
     EXPECT_NEAR(soles[1], 0.0, 1e-9);
   }
@@ -79,7 +79,7 @@ TEST(Body, RestPoseStandsOnTheFloorAndIsAsTallAsItsStature) {
 
 TEST(Body, JointsLieInsideTheBody) {
   for (const BodyShape& s : sampleShapes()) {
-    for (const Pose& pose : samplePoses(s)) {
+    for (const BodyPose& pose : samplePoses(s)) {
       const auto prims = bodyPrimitives(s, Clothing(), pose, 3);
       for (JointSet set : {JointSet::Kinect20, JointSet::Nite15}) {
         const Skeleton sk = bodySkeleton(s, pose, set);
@@ -115,7 +115,7 @@ TEST(Body, DistanceToPrimitiveIsZeroInsideAndExactOutside) {
 
 TEST(Body, BoneLengthsAreTheShapesInEveryPose) {
   for (const BodyShape& s : sampleShapes()) {
-    for (const Pose& pose : samplePoses(s)) {
+    for (const BodyPose& pose : samplePoses(s)) {
       for (JointSet set : {JointSet::Kinect20, JointSet::Nite15}) {
         const Skeleton sk = bodySkeleton(s, pose, set);
         const auto& bones = Skeleton::bones(set);
@@ -135,7 +135,7 @@ TEST(Body, BoneLengthsAreTheShapesInEveryPose) {
 
 TEST(Body, LinkOrientationsHaveYAlongTheBone) {
   const BodyShape s = BodyShape::standard();
-  for (const Pose& pose : samplePoses(s)) {
+  for (const BodyPose& pose : samplePoses(s)) {
     const Skeleton sk = skeletonKinect20(s, pose);
     EXPECT_EQ(sk.frame_id, "world");
     for (const auto& [parent, child] : Skeleton::bones(JointSet::Kinect20)) {
@@ -148,7 +148,7 @@ TEST(Body, LinkOrientationsHaveYAlongTheBone) {
     }
   }
   // Rest pose: the upper arm's z axis faces forward (+x for heading 0), its y points down.
-  const Skeleton rest = skeletonKinect20(s, Pose());
+  const Skeleton rest = skeletonKinect20(s, BodyPose());
   const Eigen::Matrix3d m = rest[KinectJoint::ElbowLeft].orientation->toRotationMatrix();
   EXPECT_NEAR(m(2, 1), -1.0, 1e-9);
   EXPECT_NEAR(m(0, 2), 1.0, 1e-9);
@@ -158,7 +158,7 @@ TEST(Body, LinkOrientationsHaveYAlongTheBone) {
 
 TEST(Body, KinectToNiteConversionEqualsTheNiteSkeleton) {
   for (const BodyShape& s : sampleShapes()) {
-    for (const Pose& pose : samplePoses(s)) {
+    for (const BodyPose& pose : samplePoses(s)) {
       const Skeleton converted = skeletonKinect20(s, pose).toJointSet(JointSet::Nite15);
       const Skeleton nite = skeletonNite15(s, pose);
       ASSERT_EQ(nite.size(), 15u);
@@ -203,7 +203,7 @@ TEST(Body, ShapeSpreadIsRealistic) {
     shoulders_wider += s.shoulder_width > s.hip_width;
     female += s.female;
     // Leg and trunk still stack up to the shoulder height 0.818 H.
-    EXPECT_NEAR(skeletonKinect20(s, Pose())[KinectJoint::ShoulderCenter].position.z(), 0.818 * s.height, 1e-9);
+    EXPECT_NEAR(skeletonKinect20(s, BodyPose())[KinectJoint::ShoulderCenter].position.z(), 0.818 * s.height, 1e-9);
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 1.69, 0.03);   // men 1.757, women 1.629
@@ -218,7 +218,7 @@ TEST(Body, ShapeSpreadIsRealistic) {
 
 TEST(Body, SilhouetteHasShouldersWiderThanTheWaist) {
   const BodyShape s = BodyShape::standard();
-  const auto prims = bodyPrimitives(s, Clothing(), Pose(), 1);
+  const auto prims = bodyPrimitives(s, Clothing(), BodyPose(), 1);
   // Outer breadth at shoulder height (upper arms) and at the waist (abdomen ellipsoid).
   double shoulder = 0, waist = 0;
   for (const Primitive& p : prims) {
@@ -237,7 +237,7 @@ TEST(Body, MaterialsFollowTheClothing) {
   c.upper.bgr = {1, 2, 3};
   c.lower.bgr = {4, 5, 6};
   c.skin.bgr = {7, 8, 9};
-  const auto prims = bodyPrimitives(BodyShape::standard(), c, Pose(), 2);
+  const auto prims = bodyPrimitives(BodyShape::standard(), c, BodyPose(), 2);
   for (const Primitive& p : prims) {
     if (p.part == BodyPart::Torso || p.part == BodyPart::UpperArmLeft) {
       EXPECT_EQ(p.material.bgr, c.upper.bgr);
@@ -272,7 +272,7 @@ TEST(Body, PrimitivesForOnePoseTakeMicroseconds) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) {
     out.clear();
-    const Pose p = locomotionPose(s, g, 0.01 * i);
+    const BodyPose p = locomotionPose(s, g, 0.01 * i);
     appendBodyPrimitives(s, c, p, 1, out);
     checksum += out[0].ellipsoid.centre.z();
   }

@@ -21,7 +21,7 @@ struct ContactStats {
 };
 
 /// The four bottom corners of each shoe box (left, right) in the world.
-std::array<std::array<Vector3d, 4>, 2> soleCorners(const BodyShape& s, const Pose& p) {
+std::array<std::array<Vector3d, 4>, 2> soleCorners(const BodyShape& s, const BodyPose& p) {
   std::array<std::array<Vector3d, 4>, 2> out;
   for (const Primitive& prim : bodyPrimitives(s, Clothing(), p, 1)) {
     if (prim.part != BodyPart::FootLeft && prim.part != BodyPart::FootRight) continue;
@@ -46,7 +46,7 @@ ContactStats contactStats(const BodyShape& s, F poseAt, double t0, double t1) {
   std::array<double, 2> slide{0, 0};
   auto prev = soleCorners(s, poseAt(t0));
   for (double t = t0; t <= t1; t += 0.004) {
-    const Pose p = poseAt(t);
+    const BodyPose p = poseAt(t);
     const auto soles = soleHeights(s, p);
     const auto corners = soleCorners(s, p);
     bool any = false;
@@ -130,7 +130,7 @@ TEST(Motion, WalkingLooksLikeWalking) {
   const double T = g.stridePeriod();
   double zmin = 1e9, zmax = -1e9, knee_max = 0, arm_min = 1e9, arm_max = -1e9;
   for (double t = 0; t < T; t += 0.005) {
-    const Pose p = locomotionPose(s, g, t);
+    const BodyPose p = locomotionPose(s, g, t);
     const Skeleton sk = skeletonKinect20(s, p);
     const double z = sk[KinectJoint::HipCenter].position.z();
     zmin = std::min(zmin, z);
@@ -177,7 +177,7 @@ TEST(Motion, StandingAndTurningKeepTheFeetPlanted) {
   EXPECT_LT(turn.max_slide, 0.03);
   EXPECT_GE(turn.contacts, 6);  // it steps
   EXPECT_NEAR(turningPose(s, 2.0, rate).heading, 2.4, 1e-12);
-  const Pose p = turningPose(s, 2.0, rate);
+  const BodyPose p = turningPose(s, 2.0, rate);
   EXPECT_LT(p.position.norm(), 1e-12);  // on the spot
 }
 
@@ -186,19 +186,19 @@ TEST(Motion, PathFollowingWalksAlongThePolyline) {
   const PathMotion path(s, {{0, 0}, {4, 0}, {4, 3}}, 1.2, false, 1.0);
   EXPECT_NEAR(path.length(), 7.0, 1e-12);
   EXPECT_NEAR(path.endTime(), 1.0 + 7.0 / 1.2, 1e-12);
-  const Pose before = path.at(0.5);
+  const BodyPose before = path.at(0.5);
   EXPECT_LT(before.position.norm(), 0.02);
-  const Pose mid = path.at(1.0 + 2.0 / 1.2);  // 2 m along the first leg
+  const BodyPose mid = path.at(1.0 + 2.0 / 1.2);  // 2 m along the first leg
   EXPECT_NEAR(mid.position.x(), 2.0, 1e-9);
   EXPECT_LT(std::abs(mid.position.y()), 0.03);  // lateral sway only
   EXPECT_NEAR(mid.heading, 0.0, 1e-9);
-  const Pose second = path.at(1.0 + 5.5 / 1.2);  // 1.5 m up the second leg
+  const BodyPose second = path.at(1.0 + 5.5 / 1.2);  // 1.5 m up the second leg
   EXPECT_NEAR(second.position.y(), 1.5, 0.03);
   EXPECT_NEAR(second.position.x(), 4.0, 0.03);
   EXPECT_NEAR(second.heading, M_PI / 2, 1e-9);
-  const Pose corner = path.at(1.0 + 4.0 / 1.2);
+  const BodyPose corner = path.at(1.0 + 4.0 / 1.2);
   EXPECT_NEAR(corner.heading, M_PI / 4, 1e-6);  // smoothed at the corner
-  const Pose after = path.at(100.0);
+  const BodyPose after = path.at(100.0);
   EXPECT_LT((after.position - Vector2d(4, 3)).norm(), 0.02);
   EXPECT_THROW(PathMotion(s, {{0, 0}}, 1.0), Error);
   EXPECT_THROW(PathMotion(s, {{0, 0}, {0, 0}}, 1.0), Error);
@@ -231,7 +231,7 @@ TEST(Motion, EveryActionMovesTheBodyAndVariesByActor) {
     double displacement = 0, differ = 0;
     double min_sole = 1e9;
     for (double u = 0; u <= 1.0; u += 0.02) {
-      const Pose p1 = c1.at(s, u * c1.duration());
+      const BodyPose p1 = c1.at(s, u * c1.duration());
       const Skeleton k1 = skeletonKinect20(s, p1);
       displacement = std::max(displacement, maxJointDisplacement(k1, rest));
       differ = std::max(differ, maxJointDisplacement(k1, skeletonKinect20(s, c2.at(s, u * c2.duration()))));
@@ -329,7 +329,7 @@ TEST(Motion, ClipsRejectBadKeys) {
   Clip c;
   c.name = "bad";
   EXPECT_THROW(c.at(BodyShape::standard(), 0.0), Error);
-  c.keys = {{1.0, Pose()}, {0.5, Pose()}};
+  c.keys = {{1.0, BodyPose()}, {0.5, BodyPose()}};
   EXPECT_THROW(c.at(BodyShape::standard(), 0.7), Error);
 }
 

@@ -105,17 +105,18 @@ constexpr std::size_t kBodyJointCount = static_cast<std::size_t>(BodyJoint::Coun
 int bodyJointParent(BodyJoint j);
 const char* toString(BodyJoint j);
 
-/// A body pose. Rotations are relative to the parent segment and expressed in the parent's rest
+/// A body pose (named BodyPose so that it never shadows rgbd_people::Pose, the rigid transform).
+/// Rotations are relative to the parent segment and expressed in the parent's rest
 /// axes: x forward, y to the person's left, z up (the rest pose is standing upright, arms hanging,
 /// palms facing the thighs). Identity everywhere is the rest pose. Sign conventions of the helpers
 /// in motion.h: flexion of hip/shoulder moves the limb forward, knee flexion moves the shank back.
-struct Pose {
+struct BodyPose {
   Eigen::Vector2d position{0, 0};  ///< world (x, y) of the floor point below the HipCenter at rest
   double heading = 0.0;            ///< yaw about world z; 0 faces world +x
   double pelvis_offset = 0.0;      ///< HipCenter height minus its standing height (m)
   std::array<Eigen::Quaterniond, kBodyJointCount> rotation;
 
-  Pose();
+  BodyPose();
   Eigen::Quaterniond& operator[](BodyJoint j) { return rotation[static_cast<std::size_t>(j)]; }
   const Eigen::Quaterniond& operator[](BodyJoint j) const {
     return rotation[static_cast<std::size_t>(j)];
@@ -133,19 +134,19 @@ struct BodyFrames {
 };
 
 /// Forward kinematics. Microseconds; no allocation.
-BodyFrames forwardKinematics(const BodyShape& shape, const Pose& pose);
+BodyFrames forwardKinematics(const BodyShape& shape, const BodyPose& pose);
 
 /// The true skeleton in the WORLD frame (frame_id "world"), every joint Tracked, with absolute link
 /// orientations: the rotation whose columns are the link's axes in world coordinates, y along the
 /// bone that ends at the joint (parent -> joint), z towards the person's front in the rest pose
 /// (towards up for the foot bone), x = y cross z. HipCenter (and Nite Torso for the hips) take the
 /// pelvis frame with y up, z forward.
-Skeleton bodySkeleton(const BodyShape& shape, const Pose& pose, JointSet set = JointSet::Kinect20,
+Skeleton bodySkeleton(const BodyShape& shape, const BodyPose& pose, JointSet set = JointSet::Kinect20,
                       int person_id = -1);
-inline Skeleton skeletonKinect20(const BodyShape& shape, const Pose& pose) {
+inline Skeleton skeletonKinect20(const BodyShape& shape, const BodyPose& pose) {
   return bodySkeleton(shape, pose, JointSet::Kinect20);
 }
-inline Skeleton skeletonNite15(const BodyShape& shape, const Pose& pose) {
+inline Skeleton skeletonNite15(const BodyShape& shape, const BodyPose& pose) {
   return bodySkeleton(shape, pose, JointSet::Nite15);
 }
 
@@ -156,13 +157,13 @@ constexpr std::size_t kBodyPrimitiveCount = 19;
 /// shoulder girdle, neck and limbs, ellipsoids for the hands, boxes for the shoes; each labelled
 /// with its BodyPart and `person_id`.
 std::vector<Primitive> bodyPrimitives(const BodyShape& shape, const Clothing& clothing,
-                                      const Pose& pose, int person_id);
+                                      const BodyPose& pose, int person_id);
 /// Same, appending to `out` (no allocation once `out` has the capacity).
-void appendBodyPrimitives(const BodyShape& shape, const Clothing& clothing, const Pose& pose,
+void appendBodyPrimitives(const BodyShape& shape, const Clothing& clothing, const BodyPose& pose,
                           int person_id, std::vector<Primitive>& out);
 
 /// Lowest z of each shoe sole (box corners) for a pose: {left, right}.
-std::array<double, 2> soleHeights(const BodyShape& shape, const Pose& pose);
+std::array<double, 2> soleHeights(const BodyShape& shape, const BodyPose& pose);
 
 /// Distance from a point to the surface-or-inside of a primitive (0 inside): used by tests and by
 /// ground truth that asks whether a point is on the body.

@@ -26,7 +26,7 @@ struct JointAngles {
 };
 
 /// The rotations of a pose from angles (root position, heading and pelvis offset left at zero).
-Pose poseFromAngles(const JointAngles& a);
+BodyPose poseFromAngles(const JointAngles& a);
 
 /// Gait parameters of one person at one speed.
 struct Gait {
@@ -44,22 +44,22 @@ struct Gait {
   static Gait forSpeed(const BodyShape& shape, double speed, bool running = false);
 };
 
-/// Pose of a person walking or running along +x of the world from x = 0 at t = 0 (phase 0 = left
+/// BodyPose of a person walking or running along +x of the world from x = 0 at t = 0 (phase 0 = left
 /// heel strike): root x = speed * t, feet planted during stance (leg inverse kinematics), heel-off
 /// roll, swing with toe clearance, counter-phase arm swing, pelvis rotation, list and lateral sway,
 /// vertical bob from the legs' reach.
-Pose locomotionPose(const BodyShape& shape, const Gait& gait, double t);
+BodyPose locomotionPose(const BodyShape& shape, const Gait& gait, double t);
 
 /// Standing with a small idle sway (feet planted), phases from `seed`.
-Pose standingPose(const BodyShape& shape, double t, unsigned seed = 0);
+BodyPose standingPose(const BodyShape& shape, double t, unsigned seed = 0);
 
 /// Turning on the spot at `rate` rad/s (positive: counter-clockwise seen from above), stepping:
 /// each foot keeps its place and direction while on the floor.
-Pose turningPose(const BodyShape& shape, double t, double rate);
+BodyPose turningPose(const BodyShape& shape, double t, double rate);
 
 /// Places a pose (in the person's own frame: walking along +x from the origin) at a world position
 /// and heading.
-Pose placePose(const Pose& local, const Eigen::Vector2d& position, double heading);
+BodyPose placePose(const BodyPose& local, const Eigen::Vector2d& position, double heading);
 
 /// Walking (or running) along a polyline at a constant speed, heading along the path (smoothed at
 /// the corners), standing before the start and after the end.
@@ -70,7 +70,7 @@ class PathMotion {
   PathMotion(const BodyShape& shape, std::vector<Eigen::Vector2d> waypoints, double speed,
              bool running = false, double start_time = 0.0);
 
-  Pose at(double t) const;
+  BodyPose at(double t) const;
   double startTime() const { return start_; }
   double endTime() const { return start_ + length_ / gait_.speed; }
   double length() const { return length_; }
@@ -90,7 +90,7 @@ class PathMotion {
 /// One keyframe: the full pose (rotations and root motion) at a time.
 struct Keyframe {
   double time = 0;
-  Pose pose;
+  BodyPose pose;
 };
 
 /// A keyframe animation. Rotations are slerped, root position, pelvis offset and heading are
@@ -106,9 +106,9 @@ struct Clip {
   bool ease = true;
 
   double duration() const { return keys.empty() ? 0.0 : keys.back().time - keys.front().time; }
-  /// Pose at time t (clamped to the clip), in the actor's own frame; the body is needed for
+  /// BodyPose at time t (clamped to the clip), in the actor's own frame; the body is needed for
   /// anchoring. Throws Error for an empty clip or keys out of time order.
-  Pose at(const BodyShape& shape, double t) const;
+  BodyPose at(const BodyShape& shape, double t) const;
 };
 
 /// Names of the 15 built-in IAS-Lab actions, in the dataset's order: check_watch, cross_arms,
