@@ -5,6 +5,7 @@ floor:
   tilt_deg: 1.5
   tilt_axis_deg: 90
   material: {rgb: [120, 125, 130], rgb2: [105, 110, 115], texture: noise, texture_scale: 0.2}
+ceiling: {height: 2.6, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [0.0, 0.2, 1.0], ambient: 0.45, diffuse: 0.55}
 walls:
   - {from: [-2.0, -1.3], to: [18.0, -1.3], material: {rgb: [225, 225, 215], rgb2: [205, 205, 195], texture: stripes, texture_scale: 1.2},

@@ -4,6 +4,7 @@ name: lab
 floor:
   tilt_deg: 0
   material: {rgb: [150, 140, 125], rgb2: [135, 125, 110], texture: checks, texture_scale: 0.5}
+ceiling: {height: 2.8, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [0.4, -0.3, 1.0], ambient: 0.4, diffuse: 0.6}
 walls:
   - {from: [-1.5, -3.5], to: [8.5, -3.5], material: {rgb: [215, 210, 200]}}

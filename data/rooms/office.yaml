@@ -4,6 +4,7 @@ name: office
 floor:
   tilt_deg: 0
   material: {rgb: [90, 100, 120], rgb2: [80, 90, 110], texture: noise, texture_scale: 0.05}
+ceiling: {height: 2.7, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [-0.3, 0.3, 1.0], ambient: 0.35, diffuse: 0.65}
 walls:
   - {from: [-1.0, -3.0], to: [6.0, -3.0], material: {rgb: [230, 225, 210]}}

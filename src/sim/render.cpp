@@ -385,7 +385,7 @@ void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& 
     else if (p.kind == Primitive::Kind::Ellipsoid) r.ellipsoid(cams[i]);
   }
 
-  // Deferred shading and labels.
+  // Deferred shading and labels (once per pixel).
   out.color.create(H, W, CV_8UC3);
   out.person.create(H, W, CV_16UC1);
   out.part.create(H, W, CV_8UC1);
@@ -393,14 +393,48 @@ void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& 
   const Eigen::Vector3d l = Rcw * light.direction.normalized();
   const Eigen::Vector3d up_cam = Rcw * Eigen::Vector3d::UnitZ();
   std::vector<int> visible(slot_person.size(), 0);
-  // Plane texture bases (world).
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> plane_basis;
-  for (const Plane& pl : planes) {
-    const Eigen::Vector3d n = pl.normal.normalized();
-    Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - n.x() * n;
-    if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitY() - n.y() * n;
-    e1.normalize();
-    plane_basis.emplace_back(e1, n.cross(e1));
+  auto lambert = [&](const Eigen::Vector3d& n_towards_camera) {
+    return light.ambient + light.diffuse * std::max(0.0, n_towards_camera.dot(l));
+  };
+  // Flat surfaces (planes, box faces) have one normal: their shade is per surface, and their texture
+  // coordinates are affine in the camera point X = z d.
+  struct Flat {
+    double shade[2] = {0, 0};        // normal as stored / flipped
+    Eigen::Vector3d n{0, 0, 0};      // camera frame
+    Eigen::Vector3d e1{0, 0, 0}, e2{0, 0, 0}, e3{0, 0, 0};  // texture axes (camera frame)
+    Eigen::Vector3d o{0, 0, 0};      // texture origin (camera frame)
+    int stripe = 0;                  // which of e1, e2, e3 the stripes follow
+  };
+  std::vector<Flat> flats(surfaces.size());
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const Surface& sf = surfaces[i];
+    Flat& f = flats[i];
+    if (sf.kind == SurfKind::Plane) {
+      const Plane& pl = planes[sf.index];
+      const Eigen::Vector3d nw = pl.normal.normalized();
+      Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - nw.x() * nw;
+      if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitY() - nw.y() * nw;
+      e1.normalize();
+      f.n = Rcw * nw;
+      f.e1 = Rcw * e1;
+      f.e2 = Rcw * nw.cross(e1);
+      f.e3 = f.n;
+      f.o = Rcw * (-cw);  // world origin in the camera frame: world coordinates = R (X - o)
+      f.stripe = 0;
+    } else if (sf.kind == SurfKind::BoxFace) {
+      const CamPrim& c = cams[sf.index];
+      const int axis = sf.face / 2;
+      f.n = c.rot.col(axis) * ((sf.face & 1) ? -1.0 : 1.0);
+      f.e1 = c.rot.col((axis + 1) % 3);
+      f.e2 = c.rot.col((axis + 2) % 3);
+      f.e3 = c.rot.col(axis);
+      f.o = c.centre;
+      f.stripe = axis == 2 ? ((axis + 1) % 3 == 0 ? 0 : 1) : ((axis + 1) % 3 == 2 ? 0 : 1);
+    } else {
+      continue;
+    }
+    f.shade[0] = lambert(f.n);
+    f.shade[1] = lambert(-f.n);
   }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int v = 0; v < H; ++v) {
@@ -409,8 +443,9 @@ void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& 
     std::uint16_t* prow = out.person.ptr<std::uint16_t>(v);
     std::uint8_t* lrow = out.part.ptr<std::uint8_t>(v);
     float* rrow = out.reflectivity.ptr<float>(v);
+    const int* srow = r.surf.data() + std::size_t(v) * W;
     for (int u = 0; u < W; ++u) {
-      const int s = r.surf[std::size_t(v) * W + u];
+      const int s = srow[u];
       if (s < 0) {
         drow[u] = nan;
         crow[u] = cv::Vec3b(0, 0, 0);
@@ -421,59 +456,68 @@ void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& 
       }
       const double z = drow[u];
       const Eigen::Vector3d d(r.xs[u], r.ys[v], 1.0);
-      const Eigen::Vector3d X = z * d;
       const Surface& sf = surfaces[s];
-      Eigen::Vector3d n;
       const Material* mat;
       cv::Vec3b alb;
-      if (sf.kind == SurfKind::Plane) {
-        const Plane& pl = planes[sf.index];
-        mat = &pl.material;
-        n = Rcw * pl.normal.normalized();
-        const Eigen::Vector3d Xw = Rwc * X + cw;
-        const double ts = Xw.dot(plane_basis[sf.index].first), tt = Xw.dot(plane_basis[sf.index].second);
-        alb = albedo(*mat, ts, tt, 0.0, ts);
-        prow[u] = 0;
-        lrow[u] = 0;
-      } else {
+      double shade = 1.0;
+      if (sf.kind == SurfKind::Plane || sf.kind == SurfKind::BoxFace) {
+        const Flat& f = flats[s];
+        mat = sf.kind == SurfKind::Plane ? &planes[sf.index].material : &cams[sf.index].prim->material;
+        shade = f.shade[f.n.dot(d) > 0 ? 1 : 0];
+        if (mat->texture == 0) {
+          alb = mat->bgr;
+        } else {
+          const Eigen::Vector3d q = z * d - f.o;
+          const double a = q.dot(f.e1), b = q.dot(f.e2);
+          alb = albedo(*mat, a, b, sf.kind == SurfKind::Plane ? 0.0 : q.dot(f.e3), f.stripe == 0 ? a : b);
+        }
+        if (sf.kind == SurfKind::Plane) {
+          prow[u] = 0;
+          lrow[u] = 0;
+        }
+      }
+      if (sf.kind != SurfKind::Plane) {
         const CamPrim& c = cams[sf.index];
         const Primitive& p = *c.prim;
         mat = &p.material;
         if (sf.kind == SurfKind::Capsule) {
+          const Eigen::Vector3d X = z * d;
           const Eigen::Vector3d ba = c.b - c.a;
           const double baba = ba.dot(ba);
           const double t = baba > 0 ? std::clamp((X - c.a).dot(ba) / baba, 0.0, 1.0) : 0.0;
-          n = (X - (c.a + t * ba)).normalized();
-          // Texture: length along the axis and arc length around it (reference: world up).
-          const Eigen::Vector3d axis = baba > 0 ? Eigen::Vector3d(ba / std::sqrt(baba)) : Eigen::Vector3d::UnitZ();
-          Eigen::Vector3d e1 = up_cam.cross(axis);
-          if (e1.norm() < 1e-6) e1 = Eigen::Vector3d(Rcw * Eigen::Vector3d::UnitX()).cross(axis);
-          e1.normalize();
-          const Eigen::Vector3d e2 = axis.cross(e1);
-          const double along = (X - c.a).dot(axis);
-          const double arc = std::atan2(n.dot(e2), n.dot(e1)) * p.capsule.radius;
-          alb = albedo(*mat, along, arc, 0.0, along);
+          Eigen::Vector3d n = (X - (c.a + t * ba)) / p.capsule.radius;
+          if (n.dot(d) > 0) n = -n;
+          shade = lambert(n);
+          if (mat->texture == 0) {
+            alb = mat->bgr;
+          } else {
+            // Length along the axis and arc length around it (reference direction from world up).
+            const Eigen::Vector3d axis = baba > 0 ? Eigen::Vector3d(ba / std::sqrt(baba)) : Eigen::Vector3d::UnitZ();
+            const double along = (X - c.a).dot(axis);
+            double arc = 0.0;
+            if (mat->texture != 1) {
+              Eigen::Vector3d e1 = up_cam.cross(axis);
+              if (e1.norm() < 1e-6) e1 = Eigen::Vector3d(Rcw * Eigen::Vector3d::UnitX()).cross(axis);
+              e1.normalize();
+              const Eigen::Vector3d e2 = axis.cross(e1);
+              arc = std::atan2(n.dot(e2), n.dot(e1)) * p.capsule.radius;
+            }
+            alb = albedo(*mat, along, arc, 0.0, along);
+          }
         } else if (sf.kind == SurfKind::Ellipsoid) {
-          const Eigen::Vector3d q = c.rot.transpose() * (X - c.centre);
+          const Eigen::Vector3d q = c.rot.transpose() * (z * d - c.centre);
           const Eigen::Vector3d& rad = p.ellipsoid.radii;
-          n = (c.rot * Eigen::Vector3d(q.x() / (rad.x() * rad.x()), q.y() / (rad.y() * rad.y()),
-                                       q.z() / (rad.z() * rad.z())))
-                  .normalized();
-          alb = albedo(*mat, q.x(), q.y(), q.z(), q.z());
-        } else {
-          const int axis = sf.face / 2;
-          n = c.rot.col(axis) * ((sf.face & 1) ? -1.0 : 1.0);
-          const Eigen::Vector3d q = c.rot.transpose() * (X - c.centre);
-          const int j = (axis + 1) % 3, k = (axis + 2) % 3;
-          const double stripe = axis == 2 ? q.x() : q.z();
-          alb = albedo(*mat, q[j], q[k], axis == 0 ? 0.0 : 0.0, stripe);
+          Eigen::Vector3d n = (c.rot * Eigen::Vector3d(q.x() / (rad.x() * rad.x()), q.y() / (rad.y() * rad.y()),
+                                                       q.z() / (rad.z() * rad.z())))
+                                  .normalized();
+          if (n.dot(d) > 0) n = -n;
+          shade = lambert(n);
+          alb = mat->texture == 0 ? mat->bgr : albedo(*mat, q.x(), q.y(), q.z(), q.z());
         }
-        prow[u] = static_cast<std::uint16_t>(std::clamp(p.person, 0, 65535));
+        prow[u] = static_cast<std::uint16_t>(p.person);
         lrow[u] = static_cast<std::uint8_t>(p.part);
         if (c.slot >= 0) ++visible[c.slot];
       }
-      if (n.dot(d) > 0) n = -n;
-      const double shade = light.ambient + light.diffuse * std::max(0.0, n.dot(l));
       crow[u] = cv::Vec3b(cv::saturate_cast<std::uint8_t>(alb[0] * shade),
                           cv::saturate_cast<std::uint8_t>(alb[1] * shade),
                           cv::saturate_cast<std::uint8_t>(alb[2] * shade));

@@ -151,7 +151,8 @@ void addWall(Scene& s, const Reader& r, const YAML::Node& n, const std::string& 
   r.keys(n, key, allowed);
   const Eigen::Vector2d a = r.vec(r.required(n, key, "from"), Reader::join(key, "from"), 2);
   const Eigen::Vector2d b = r.vec(r.required(n, key, "to"), Reader::join(key, "to"), 2);
-  const double height = r.positive(n, key, "height", allow_openings ? 2.6 : 1.8);
+  const double height =
+      r.positive(n, key, "height", allow_openings ? (s.ceiling_height > 0 ? s.ceiling_height : 2.6) : 1.8);
   const double thick = r.positive(n, key, "thickness", allow_openings ? 0.12 : 0.05);
   const Material m = material(r, n["material"], Reader::join(key, "material"), defm);
   const double len = (b - a).norm();
@@ -319,6 +320,7 @@ floor:
   tilt_deg: 1.5
   tilt_axis_deg: 90
   material: {rgb: [120, 125, 130], rgb2: [105, 110, 115], texture: noise, texture_scale: 0.2}
+ceiling: {height: 2.6, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [0.0, 0.2, 1.0], ambient: 0.45, diffuse: 0.55}
 walls:
   - {from: [-2.0, -1.3], to: [18.0, -1.3], material: {rgb: [225, 225, 215], rgb2: [205, 205, 195], texture: stripes, texture_scale: 1.2},
@@ -339,6 +341,7 @@ name: lab
 floor:
   tilt_deg: 0
   material: {rgb: [150, 140, 125], rgb2: [135, 125, 110], texture: checks, texture_scale: 0.5}
+ceiling: {height: 2.8, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [0.4, -0.3, 1.0], ambient: 0.4, diffuse: 0.6}
 walls:
   - {from: [-1.5, -3.5], to: [8.5, -3.5], material: {rgb: [215, 210, 200]}}
@@ -363,6 +366,7 @@ name: office
 floor:
   tilt_deg: 0
   material: {rgb: [90, 100, 120], rgb2: [80, 90, 110], texture: noise, texture_scale: 0.05}
+ceiling: {height: 2.7, material: {rgb: [235, 235, 230]}}   # walls default to this height
 light: {direction: [-0.3, 0.3, 1.0], ambient: 0.35, diffuse: 0.65}
 walls:
   - {from: [-1.0, -3.0], to: [6.0, -3.0], material: {rgb: [230, 225, 210]}}
@@ -396,7 +400,7 @@ Scene parseScene(const std::string& yaml, const std::string& source) {
   }
   const Reader r(source);
   if (!root.IsMap()) r.fail("", "a room file must be a YAML mapping");
-  r.keys(root, "", {"name", "floor", "light", "walls", "objects"});
+  r.keys(root, "", {"name", "floor", "ceiling", "light", "walls", "objects"});
   Scene s;
   s.name = root["name"] ? r.text(root["name"], "name") : std::string("room");
   Plane floor;
@@ -411,6 +415,17 @@ Scene parseScene(const std::string& yaml, const std::string& source) {
   floor.normal = s.floorNormal();
   floor.offset = 0.0;
   s.planes.push_back(floor);
+  if (const YAML::Node c = root["ceiling"]) {
+    r.keys(c, "ceiling", {"height", "material"});
+    r.required(c, "ceiling", "height");
+    s.ceiling_height = r.positive(c, "ceiling", "height", 2.7);
+    Plane ceiling;
+    ceiling.normal = -Eigen::Vector3d::UnitZ();
+    ceiling.offset = -s.ceiling_height;
+    ceiling.material.bgr = cv::Vec3b(235, 235, 235);
+    ceiling.material = material(r, c["material"], "ceiling.material", ceiling.material);
+    s.planes.push_back(ceiling);
+  }
   if (const YAML::Node l = root["light"]) {
     r.keys(l, "light", {"direction", "ambient", "diffuse"});
     if (l["direction"]) {

@@ -79,13 +79,25 @@ double depthErrorStd(double z, const SensorOptions& o, const IoOptions& io) {
   return std::abs(io.disparity_a) * z * z * std::sqrt(o.disparity_noise * o.disparity_noise + 1.0 / 12.0);
 }
 
-double measureDepth(double z, double noise, const SensorOptions& o, const IoOptions& io) {
-  if (!(z >= o.min_range && z <= o.max_range)) return std::numeric_limits<double>::quiet_NaN();
-  const double raw = std::round((1.0 / z - io.disparity_b) / io.disparity_a + noise);
-  const double inv = io.disparity_a * raw + io.disparity_b;
-  if (raw < 0 || raw >= io.disparity_invalid || !(inv > 0)) return std::numeric_limits<double>::quiet_NaN();
+namespace {
+
+/// The disparity round trip (see measureDepth), inlined for the per-pixel loop.
+inline double measure(double z, double noise, double min_range, double max_range, double a, double b, int invalid) {
+  if (!(z >= min_range && z <= max_range)) return std::numeric_limits<double>::quiet_NaN();
+  const double x = (1.0 / z - b) / a + noise;
+  // round() without the libm call: x >= 0 here, and a negative x is an invalid raw value anyway.
+  if (!(x >= 0.0) || x >= invalid) return std::numeric_limits<double>::quiet_NaN();
+  const double raw = static_cast<double>(static_cast<long>(x + 0.5));
+  const double inv = a * raw + b;
+  if (raw >= invalid || !(inv > 0)) return std::numeric_limits<double>::quiet_NaN();
   const double m = 1.0 / inv;
-  return (m >= o.min_range && m <= o.max_range) ? m : std::numeric_limits<double>::quiet_NaN();
+  return (m >= min_range && m <= max_range) ? m : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+double measureDepth(double z, double noise, const SensorOptions& o, const IoOptions& io) {
+  return measure(z, noise, o.min_range, o.max_range, io.disparity_a, io.disparity_b, io.disparity_invalid);
 }
 
 KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
@@ -162,7 +174,8 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
         out[u] = kNaN;
         continue;
       }
-      out[u] = static_cast<float>(measureDepth(z, o.disparity_noise * nz[u], o, io_));
+      out[u] = static_cast<float>(measure(z, o.disparity_noise * nz[u], o.min_range, o.max_range, io_.disparity_a,
+                                          io_.disparity_b, io_.disparity_invalid));
     }
   }
 
@@ -201,9 +214,13 @@ SimulatedFrame KinectSensor::capture(const Scene& scene, const std::vector<Primi
   f.frame.depth_intrinsics = intrinsics_;
   f.frame.sensor_pose = T_world_camera;
   f.frame.odometry = odometry;
-  f.true_depth = render_.depth.clone();
-  f.person = render_.person.clone();
-  f.part = render_.part.clone();
+  // Hand the render's images over (the next render allocates new ones).
+  f.true_depth = render_.depth;
+  f.person = render_.person;
+  f.part = render_.part;
+  render_.depth = cv::Mat();
+  render_.person = cv::Mat();
+  render_.part = cv::Mat();
   f.people = render_.people;
   return f;
 }

@@ -49,7 +49,8 @@ TEST(Scene, BuiltinRoomsMatchTheirFilesAndLoad) {
     const Scene f = scene(path);
     EXPECT_EQ(s.name, n);
     EXPECT_EQ(s.objects.size(), f.objects.size());
-    EXPECT_EQ(s.planes.size(), 1u);
+    EXPECT_EQ(s.planes.size(), 2u);  // floor and ceiling
+    EXPECT_GT(s.ceiling_height, 2.0);
     EXPECT_GT(s.objects.size(), 15u) << n;  // walls + furniture + clutter
     for (const Primitive& p : s.objects) EXPECT_EQ(p.person, 0);
   }
@@ -187,7 +188,9 @@ TEST(Scene, ErrorsNameTheFileAndTheKey) {
   EXPECT_EQ(errorOf("objects:\n  - {type: box, centre: [0, 0, x], size: [1, 1, 1]}\n"),
             "room.yaml: objects[0].centre[2]: expected a number, got 'x'");
   EXPECT_EQ(errorOf("- 1\n- 2\n"), "room.yaml: a room file must be a YAML mapping");
-  EXPECT_EQ(errorOf("ceiling: 3\n"), "room.yaml: ceiling: unknown key");
+  EXPECT_EQ(errorOf("roof: 3\n"), "room.yaml: roof: unknown key");
+  EXPECT_EQ(errorOf("ceiling: 3\n"), "room.yaml: ceiling: expected a mapping");
+  EXPECT_EQ(errorOf("ceiling: {material: {rgb: [1, 2, 3]}}\n"), "room.yaml: ceiling.height: missing");
   const std::string bad = errorOf("objects: [\n");
   EXPECT_EQ(bad.rfind("room.yaml: not valid YAML (line ", 0), 0u) << bad;
   EXPECT_EQ(bad.find('\n'), std::string::npos);

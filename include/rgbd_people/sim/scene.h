@@ -37,6 +37,7 @@ struct Scene {
   Light light;
   double floor_tilt_deg = 0.0;
   double floor_tilt_axis_deg = 0.0;
+  double ceiling_height = 0.0;  ///< height of the horizontal ceiling plane (in planes), 0 = no ceiling
 
   /// The floor plane's upward unit normal.
   Eigen::Vector3d floorNormal() const;
