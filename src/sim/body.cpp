@@ -304,7 +304,18 @@ Clothing Clothing::sample(std::mt19937& rng) {
 
 BodyPose::BodyPose() { rotation.fill(Quaterniond::Identity()); }
 
+void BodyPose::validate() const {
+  if (!position.allFinite() || !std::isfinite(heading) || !std::isfinite(pelvis_offset))
+    throw Error("body pose", "position, heading and pelvis offset must be finite");
+  for (std::size_t i = 0; i < kBodyJointCount; ++i) {
+    const double n = rotation[i].coeffs().squaredNorm();
+    if (!rotation[i].coeffs().allFinite() || !(n > 1e-12))
+      throw Error("body pose", std::string("rotation of ") + kNames[i] + " is not a finite non-zero quaternion");
+  }
+}
+
 BodyFrames forwardKinematics(const BodyShape& s, const BodyPose& pose) {
+  pose.validate();
   BodyFrames f;
   const auto off = restOffsets(s);
   const Matrix3d yaw = Eigen::AngleAxisd(pose.heading, Vector3d::UnitZ()).toRotationMatrix();

@@ -148,6 +148,11 @@ Gait Gait::forSpeed(const BodyShape& shape, double speed, bool running) {
 }
 
 BodyPose locomotionPose(const BodyShape& s, const Gait& g, double t) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!std::isfinite(t)) throw Error("gait", "time must be finite");
+  if (!positive(g.speed) || !positive(g.step_length) || !positive(g.cadence) || !(g.duty > 0.2 && g.duty < 0.9) ||
+      !std::isfinite(g.arm_swing))
+    throw Error("gait", "speed, step length and cadence must be finite and positive, duty in (0.2, 0.9)");
   const double T = g.stridePeriod();
   const double stride = 2.0 * g.step_length;
   const double beta = g.duty;
@@ -265,6 +270,7 @@ BodyPose locomotionPose(const BodyShape& s, const Gait& g, double t) {
 }
 
 BodyPose standingPose(const BodyShape& s, double t, unsigned seed) {
+  if (!std::isfinite(t)) throw Error("standing", "time must be finite");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 2 * kPi);
   const double p1 = u(rng), p2 = u(rng), p3 = u(rng);
@@ -288,6 +294,7 @@ BodyPose standingPose(const BodyShape& s, double t, unsigned seed) {
 }
 
 BodyPose turningPose(const BodyShape& s, double t, double rate) {
+  if (!std::isfinite(t) || !std::isfinite(rate)) throw Error("turning", "time and rate must be finite");
   const double step_time = 0.45;  // each foot steps once per 2 step_time
   const double heading = rate * t;
   const double y = footY(s);
@@ -326,6 +333,7 @@ BodyPose turningPose(const BodyShape& s, double t, double rate) {
 }
 
 BodyPose placePose(const BodyPose& local, const Vector2d& position, double heading) {
+  if (!position.allFinite() || !std::isfinite(heading)) throw Error("body pose", "placement must be finite");
   BodyPose p = local;
   const double c = std::cos(heading), s = std::sin(heading);
   p.position = position + Vector2d(c * local.position.x() - s * local.position.y(),
@@ -404,6 +412,7 @@ BodyPose PathMotion::at(double t) const {
 
 BodyPose Clip::at(const BodyShape& shape, double t) const {
   if (keys.empty()) throw Error("clip " + name, "has no keyframes");
+  if (!std::isfinite(t)) throw Error("clip " + name, "time must be finite");
   for (std::size_t i = 1; i < keys.size(); ++i)
     if (!(keys[i].time >= keys[i - 1].time)) throw Error("clip " + name, "keyframes out of time order");
   auto interpolate = [&](double tt) {

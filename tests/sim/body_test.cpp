@@ -261,6 +261,22 @@ TEST(Body, BadShapesAreRejected) {
   EXPECT_THROW(BodyShape::sample(rng, 2.0, 1.5), Error);
 }
 
+TEST(Body, BadPosesAreRejected) {
+  const BodyShape s = BodyShape::standard();
+  BodyPose p;
+  p.heading = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(bodyPrimitives(s, Clothing(), p, 1), Error);
+  p = BodyPose();
+  p[BodyJoint::KneeLeft].coeffs().setZero();
+  EXPECT_THROW(skeletonKinect20(s, p), Error);
+  p = BodyPose();
+  p[BodyJoint::Neck].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(forwardKinematics(s, p), Error);
+  p = BodyPose();
+  p[BodyJoint::Neck] = Eigen::Quaterniond(2, 0, 0, 0);  // not unit: normalised, accepted
+  EXPECT_NO_THROW(forwardKinematics(s, p));
+}
+
 TEST(Body, PrimitivesForOnePoseTakeMicroseconds) {
   const BodyShape s = BodyShape::standard();
   const Clothing c;

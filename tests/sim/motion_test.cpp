@@ -325,6 +325,23 @@ TEST(Motion, ActionsPutTheLimbsWhereTheyBelong) {
   }
 }
 
+TEST(Motion, BadArgumentsAreRejected) {
+  const BodyShape s = BodyShape::standard();
+  const double nan = std::nan("");
+  Gait g = Gait::forSpeed(s, 1.2);
+  EXPECT_THROW(locomotionPose(s, g, nan), Error);
+  g.cadence = 0;
+  EXPECT_THROW(locomotionPose(s, g, 1.0), Error);
+  g = Gait::forSpeed(s, 1.2);
+  g.duty = 1.0;
+  EXPECT_THROW(locomotionPose(s, g, 1.0), Error);
+  EXPECT_THROW(standingPose(s, nan), Error);
+  EXPECT_THROW(turningPose(s, 1.0, nan), Error);
+  EXPECT_THROW(placePose(BodyPose(), Vector2d(nan, 0), 0.0), Error);
+  std::mt19937 rng(1);
+  EXPECT_THROW(actionClip("wave", rng, s).at(s, nan), Error);
+}
+
 TEST(Motion, ClipsRejectBadKeys) {
   Clip c;
   c.name = "bad";

@@ -117,6 +117,9 @@ struct BodyPose {
   std::array<Eigen::Quaterniond, kBodyJointCount> rotation;
 
   BodyPose();
+  /// Throws Error("body pose", ...) when a coordinate, the heading or the offset is not finite or
+  /// a rotation is not a finite non-zero quaternion (forwardKinematics calls it).
+  void validate() const;
   Eigen::Quaterniond& operator[](BodyJoint j) { return rotation[static_cast<std::size_t>(j)]; }
   const Eigen::Quaterniond& operator[](BodyJoint j) const {
     return rotation[static_cast<std::size_t>(j)];
@@ -133,7 +136,7 @@ struct BodyFrames {
   Eigen::Vector3d hand_left, hand_right, foot_left, foot_right;
 };
 
-/// Forward kinematics. Microseconds; no allocation.
+/// Forward kinematics. Microseconds; no allocation. Throws Error for an invalid pose.
 BodyFrames forwardKinematics(const BodyShape& shape, const BodyPose& pose);
 
 /// The true skeleton in the WORLD frame (frame_id "world"), every joint Tracked, with absolute link

@@ -47,10 +47,12 @@ struct Gait {
 /// BodyPose of a person walking or running along +x of the world from x = 0 at t = 0 (phase 0 = left
 /// heel strike): root x = speed * t, feet planted during stance (leg inverse kinematics), heel-off
 /// roll, swing with toe clearance, counter-phase arm swing, pelvis rotation, list and lateral sway,
-/// vertical bob from the legs' reach.
+/// vertical bob from the legs' reach. Throws Error for a non-finite t or a gait with a non-positive
+/// or non-finite speed, step length or cadence, or a duty outside (0.2, 0.9).
 BodyPose locomotionPose(const BodyShape& shape, const Gait& gait, double t);
 
-/// Standing with a small idle sway (feet planted), phases from `seed`.
+/// Standing with a small idle sway (feet planted), phases from `seed`. Throws Error for a
+/// non-finite t (as do turningPose, placePose and Clip::at for non-finite arguments).
 BodyPose standingPose(const BodyShape& shape, double t, unsigned seed = 0);
 
 /// Turning on the spot at `rate` rad/s (positive: counter-clockwise seen from above), stepping:
