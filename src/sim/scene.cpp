@@ -39,7 +39,8 @@ class Reader {
   void keys(const YAML::Node& n, const std::string& key, const std::set<std::string>& allowed) const {
     if (!n.IsMap()) fail(key, "expected a mapping");
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(key, "keys must be plain names");
+      const std::string k = kv.first.Scalar();
       if (!allowed.count(k)) fail(join(key, k), "unknown key");
     }
   }
@@ -391,6 +392,10 @@ objects:
 
 }  // namespace
 
+namespace {
+Scene buildScene(const YAML::Node& root, const std::string& source);
+}  // namespace
+
 Scene parseScene(const std::string& yaml, const std::string& source) {
   YAML::Node root;
   try {
@@ -398,6 +403,16 @@ Scene parseScene(const std::string& yaml, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw Error(source, "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
   }
+  try {
+    return buildScene(root, source);
+  } catch (const YAML::Exception& e) {  // safety net: a node of an unexpected shape
+    throw Error(source, "malformed room (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
+  }
+}
+
+namespace {
+
+Scene buildScene(const YAML::Node& root, const std::string& source) {
   const Reader r(source);
   if (!root.IsMap()) r.fail("", "a room file must be a YAML mapping");
   r.keys(root, "", {"name", "floor", "ceiling", "light", "walls", "objects"});
@@ -448,6 +463,8 @@ Scene parseScene(const std::string& yaml, const std::string& source) {
   }
   return s;
 }
+
+}  // namespace
 
 Scene loadScene(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

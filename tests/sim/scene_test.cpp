@@ -188,6 +188,8 @@ TEST(Scene, ErrorsNameTheFileAndTheKey) {
   EXPECT_EQ(errorOf("objects:\n  - {type: box, centre: [0, 0, x], size: [1, 1, 1]}\n"),
             "room.yaml: objects[0].centre[2]: expected a number, got 'x'");
   EXPECT_EQ(errorOf("- 1\n- 2\n"), "room.yaml: a room file must be a YAML mapping");
+  EXPECT_EQ(errorOf("walls:\n  - {from: [0, 0], to: [1, 0], material: {rgb: , [1, 2]: 3}}\n"),
+            "room.yaml: walls[0].material: keys must be plain names");  // found by fuzzing
   EXPECT_EQ(errorOf("roof: 3\n"), "room.yaml: roof: unknown key");
   EXPECT_EQ(errorOf("ceiling: 3\n"), "room.yaml: ceiling: expected a mapping");
   EXPECT_EQ(errorOf("ceiling: {material: {rgb: [1, 2, 3]}}\n"), "room.yaml: ceiling.height: missing");
