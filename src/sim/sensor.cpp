@@ -120,6 +120,11 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
   const int W = truth.depth.cols, H = truth.depth.rows;
   require(W > 0 && H > 0 && truth.depth.type() == CV_32FC1, "sim::KinectSensor", "empty or non-float true depth");
   require(W <= 3 * intrinsics_.width, "sim::KinectSensor", "true depth wider than the sensor's noise tables");
+  require(truth.color.type() == CV_8UC3 && truth.color.size() == truth.depth.size(), "sim::KinectSensor",
+          "true colour must be CV_8UC3 of the depth's size");
+  require(truth.reflectivity.empty() ||
+              (truth.reflectivity.type() == CV_32FC1 && truth.reflectivity.size() == truth.depth.size()),
+          "sim::KinectSensor", "reflectivity must be CV_32FC1 of the depth's size");
   const SensorOptions& o = options_;
   const std::uint64_t key = rng_();
   std::uniform_int_distribution<std::size_t> offset(0, kNoiseTable - 1);

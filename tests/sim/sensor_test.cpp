@@ -361,6 +361,16 @@ TEST(Sensor, InvalidOptionsAreRejected) {
   o = SensorOptions();
   o.projector_side = 0;
   EXPECT_THROW(KinectSensor{o}, Error);
+  // Mismatched true images.
+  KinectSensor sensor;
+  RenderOutput truth;
+  truth.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(2.0f));
+  truth.color = cv::Mat(240, 320, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::Mat d, c;
+  EXPECT_THROW(sensor.corrupt(truth, d, c), Error);
+  truth.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar(100, 100, 100));
+  EXPECT_NO_THROW(sensor.corrupt(truth, d, c));  // no reflectivity image: every surface reflects
+  EXPECT_EQ(cv::countNonZero(d == d), 640 * 480);
 }
 
 }  // namespace
