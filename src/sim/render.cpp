@@ -137,10 +137,10 @@ Rect projectBounds(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const I
     umin = std::min(umin, u); umax = std::max(umax, u);
     vmin = std::min(vmin, v); vmax = std::max(vmax, v);
   }
-  r.u0 = clampIndex(std::floor(umin), K.width);
-  r.u1 = clampIndex(std::ceil(umax), K.width);
-  r.v0 = clampIndex(std::floor(vmin), K.height);
-  r.v1 = clampIndex(std::ceil(vmax), K.height);
+  r.u0 = std::max(0, clampIndex(std::floor(umin), K.width));
+  r.u1 = std::min(K.width - 1, clampIndex(std::ceil(umax), K.width));
+  r.v0 = std::max(0, clampIndex(std::floor(vmin), K.height));
+  r.v1 = std::min(K.height - 1, clampIndex(std::ceil(vmax), K.height));
   if (umax < 0 || vmax < 0 || umin > K.width || vmin > K.height) r.u1 = r.u0 - 1;
   return r;
 }

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <tuple>
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/render.h"
@@ -287,6 +288,24 @@ TEST(Render, CameraInsideOrBehindShapesIsHandled) {
   const Eigen::Vector3d d = ray(camera(1.0), 100, 240);
   const double t = (0.95 - 0.0) / d.y();  // plane y = 0.95
   EXPECT_NEAR(out.depth.at<float>(240, 100), t, 1e-4);
+}
+
+TEST(Render, ShapesCrossingTheImageBorderAreClipped) {
+  const Pose T = camera();
+  // Spheres and an ellipsoid over the right/bottom and left/top corners (screen bounds beyond the image).
+  const Eigen::Vector3d c1 = T * Eigen::Vector3d(1.2, 0.9, 2.0), c2 = T * Eigen::Vector3d(-1.2, -0.9, 2.0);
+  Primitive e;
+  e.kind = Primitive::Kind::Ellipsoid;
+  e.ellipsoid.centre = T * Eigen::Vector3d(1.25, -0.95, 2.0);
+  e.ellipsoid.radii = Eigen::Vector3d(0.3, 0.2, 0.25);
+  RenderOutput out;
+  render({sphere(c1, 0.4), sphere(c2, 0.4), e}, {}, Light(), K, T, out);
+  for (const auto& [u, v, c] : {std::tuple{639, 479, c1}, std::tuple{0, 0, c2}}) {
+    const double t = sphereT(T.translation(), ray(T, u, v), c, 0.4);
+    ASSERT_FALSE(std::isnan(t));
+    EXPECT_NEAR(out.depth.at<float>(v, u), t, 1e-4);
+  }
+  EXPECT_TRUE(std::isfinite(out.depth.at<float>(0, 639)));
 }
 
 TEST(Render, InvalidShapesThrowInsteadOfDrawingGarbage) {
