@@ -29,8 +29,12 @@ void need(bool ok, const std::string& key, const std::string& problem) {
 }
 
 }  // namespace
+}  // namespace rgbd_people::sim
+
+namespace rgbd_people {
 
 void SensorOptions::validate() const {
+  using namespace sim;  // need()
   auto finite = [](double v) { return std::isfinite(v); };
   need(finite(resolution_scale) && resolution_scale > 0 && resolution_scale <= 4, "resolution_scale", "must lie in (0, 4]");
   need(finite(frame_rate) && frame_rate > 0, "frame_rate", "must be positive");
@@ -54,6 +58,11 @@ void SensorOptions::validate() const {
   need(finite(odom_rot_noise) && odom_rot_noise >= 0, "odom_rot_noise", "must not be negative");
   need(finite(odom_heading_noise) && odom_heading_noise >= 0, "odom_heading_noise", "must not be negative");
 }
+
+}  // namespace rgbd_people
+
+namespace rgbd_people::sim {
+
 
 Pose baseToCamera(const SensorOptions& o) {
   Eigen::Matrix3d R0;  // columns: camera x, y, z in the base frame (x right = -y_base, y down = -z_base, z = x_base)
