@@ -42,19 +42,6 @@ std::string dumpLine(const Json& j, const char* what, std::int64_t frame) {
 
 // ---- reading -----------------------------------------------------------------------------------
 
-/// `s` reduced to printable ASCII (at most `max_len` characters) for error messages.
-std::string printable(const std::string& s, std::size_t max_len = 40) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= max_len) {
-      out += "...";
-      break;
-    }
-    const auto u = static_cast<unsigned char>(c);
-    out += (u >= 0x20 && u < 0x7f) ? c : '?';
-  }
-  return out;
-}
 
 const char* typeName(const Json& j) {
   switch (j.type()) {
@@ -85,7 +72,7 @@ class LineReader {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       bool known = false;
       for (const char* name : allowed) known = known || it.key() == name;
-      if (!known) fail(where, "unknown member \"" + printable(it.key()) + "\"");
+      if (!known) fail(where, "unknown member \"" + printableExcerpt(it.key()) + "\"");
     }
   }
 
@@ -194,7 +181,7 @@ void forEachLine(const std::string& text, const std::string& source, Fn&& fn) {
       std::string msg = e.what();
       const std::size_t pos = msg.find("] ");
       if (pos != std::string::npos) msg = msg.substr(pos + 2);
-      reader.fail("", "invalid JSON: " + printable(msg, 200));
+      reader.fail("", "invalid JSON: " + printableExcerpt(msg, 200));
     }
     fn(j, reader);
   }
@@ -252,7 +239,7 @@ TrackFrame readTrackFrame(const Json& j, const LineReader& r) {
     else if (state == "validated") tr.state = TrackState::Validated;
     else if (state == "occluded") tr.state = TrackState::Occluded;
     else if (state == "deleted") tr.state = TrackState::Deleted;
-    else r.fail(w + ".state", "unknown track state \"" + printable(state) + "\" (new, validated, occluded, deleted)");
+    else r.fail(w + ".state", "unknown track state \"" + printableExcerpt(state) + "\" (new, validated, occluded, deleted)");
     tr.world_xyz = r.vec3(t, w, "world_xyz");
     double v[16];
     r.fixedNumbers(t, w, "velocity", v, 2);

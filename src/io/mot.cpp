@@ -18,18 +18,6 @@ void appendNumber(std::string& out, double v) {
   out.append(buf, res.ptr);
 }
 
-std::string printable(const std::string& s, std::size_t max_len = 30) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= max_len) {
-      out += "...";
-      break;
-    }
-    const auto u = static_cast<unsigned char>(c);
-    out += (u >= 0x20 && u < 0x7f) ? c : '?';
-  }
-  return out;
-}
 
 std::string trim(const std::string& s) {
   const std::size_t b = s.find_first_not_of(" \t");
@@ -60,18 +48,18 @@ class RowParser {
     const char* last = f.data() + f.size();
     if (*first == '+') ++first;
     const auto res = std::from_chars(first, last, v);
-    if (res.ec == std::errc::result_out_of_range) fail(col, "number out of range \"" + printable(f) + "\"");
-    if (res.ec != std::errc() || res.ptr != last) fail(col, "not a number \"" + printable(f) + "\"");
-    if (!std::isfinite(v)) fail(col, "non-finite number \"" + printable(f) + "\"");
+    if (res.ec == std::errc::result_out_of_range) fail(col, "number out of range \"" + printableExcerpt(f, 30) + "\"");
+    if (res.ec != std::errc() || res.ptr != last) fail(col, "not a number \"" + printableExcerpt(f, 30) + "\"");
+    if (!std::isfinite(v)) fail(col, "non-finite number \"" + printableExcerpt(f, 30) + "\"");
     return v;
   }
 
   /// An integer, also accepted as a number with an integral value ("3.0", written by some tools).
   std::int64_t integer(std::size_t col, std::int64_t lo, std::int64_t hi) const {
     const double v = number(col);
-    if (v != std::floor(v)) fail(col, "expected an integer, got \"" + printable(fields_[col]) + "\"");
+    if (v != std::floor(v)) fail(col, "expected an integer, got \"" + printableExcerpt(fields_[col], 30) + "\"");
     if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail(col, "integer out of range \"" + printable(fields_[col]) + "\"");
+      fail(col, "integer out of range \"" + printableExcerpt(fields_[col], 30) + "\"");
     return static_cast<std::int64_t>(v);
   }
 

@@ -30,15 +30,7 @@ constexpr std::uint64_t kMaxPointStep = std::uint64_t(1) << 20;  // bytes per po
 constexpr std::uint64_t kMaxLzfRatio = 88;  // a 3-byte LZF back-reference yields at most 264 bytes
 
 // A token of the file shown in a message: printable, short, quoted.
-std::string shown(std::string_view token) {
-  std::string s = "'";
-  for (std::size_t i = 0; i < token.size() && i < 40; ++i) {
-    const unsigned char c = static_cast<unsigned char>(token[i]);
-    s += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
-  }
-  if (token.size() > 40) s += "...";
-  return s + "'";
-}
+std::string shown(std::string_view token) { return "'" + printableExcerpt(token, 40) + "'"; }
 
 std::vector<std::string_view> splitWords(std::string_view line) {
   std::vector<std::string_view> words;

@@ -52,13 +52,7 @@ void forEachLine(const std::string& text, F&& f) {
   }
 }
 
-std::string quoted(std::string_view token) {
-  constexpr std::size_t kMax = 24;
-  std::string s(token.substr(0, kMax));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-  return "'" + s + (token.size() > kMax ? "...'" : "'");
-}
+std::string quoted(std::string_view token) { return "'" + printableExcerpt(token, 24) + "'"; }
 
 double parseNumber(std::string_view token, const std::string& source, std::size_t line, const char* what) {
   double v = 0.0;

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace rgbd_people {
 
@@ -25,6 +26,10 @@ class Error : public std::runtime_error {
   std::string source_;
   std::string problem_;
 };
+
+/// A piece of input text fit to quote in a one-line message: at most `max_len` characters,
+/// control and non-ASCII bytes shown as '?', "..." appended when cut.
+std::string printableExcerpt(std::string_view text, std::size_t max_len = 40);
 
 /// Throws Error(source, problem) when `condition` is false.
 inline void require(bool condition, const std::string& source, const std::string& problem) {
