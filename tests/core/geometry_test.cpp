@@ -134,3 +134,10 @@ TEST(Track, StateNames) {
     EXPECT_EQ(trackStateFromString(toString(s)), s);
   EXPECT_THROW(trackStateFromString("lost"), Error);
 }
+
+TEST(Error, PrintableExcerpt) {
+  EXPECT_EQ(printableExcerpt("abc"), "abc");
+  EXPECT_EQ(printableExcerpt("a\nb\x01\xff", 10), "a?b??");
+  EXPECT_EQ(printableExcerpt("0123456789", 4), "0123...");
+  EXPECT_EQ(printableExcerpt("", 4), "");
+}
