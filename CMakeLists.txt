@@ -19,8 +19,8 @@ set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "
 option(RGBDP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RGBDP_BUILD_BENCH "Build the benchmarks" ON)
 option(RGBDP_BUILD_FUZZ "Build the libFuzzer targets with clang in a sub-build and run them briefly as tests" ON)
-# Set by the fuzz sub-build itself: only the readers and the fuzz targets.
-option(RGBDP_FUZZ_ONLY "Internal: build only core + io and the fuzz targets (clang, libFuzzer)" OFF)
+# Set by the fuzz sub-build itself: only the parsing rooms (core, io, sim) and the fuzz targets.
+option(RGBDP_FUZZ_ONLY "Internal: build only core, io, sim and the fuzz targets (clang, libFuzzer)" OFF)
 
 if(RGBDP_FUZZ_ONLY)
   # Instrument the readers for libFuzzer and catch memory errors and UB while fuzzing.
@@ -55,6 +55,7 @@ rgbdp_room(core DEPS Eigen3::Eigen opencv_core)
 target_link_libraries(rgbd_people_core PRIVATE yaml-cpp)
 rgbdp_room(io DEPS rgbd_people_core opencv_imgcodecs opencv_imgproc)
 target_link_libraries(rgbd_people_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+rgbdp_room(sim DEPS rgbd_people_core opencv_core opencv_imgproc yaml-cpp)
 
 if(RGBDP_FUZZ_ONLY)
   add_subdirectory(fuzz)
@@ -62,8 +63,6 @@ if(RGBDP_FUZZ_ONLY)
 endif()
 
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
-
-rgbdp_room(sim DEPS rgbd_people_core opencv_core opencv_imgproc yaml-cpp)
 
 add_library(rgbd_people INTERFACE)
 target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim)

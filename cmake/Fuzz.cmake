@@ -1,5 +1,5 @@
 # libFuzzer targets need clang; the main build may use g++. So the fuzz targets live in a clang
-# sub-build of this same source tree (RGBDP_FUZZ_ONLY: core + io + fuzz/), and each target gets a
+# sub-build of this same source tree (RGBDP_FUZZ_ONLY: core, io, sim + fuzz/), and each target gets a
 # short bounded run as a CTest test (fuzz.<name>), seeded with the real files from ../shared/data
 # and the small seeds in fuzz/seeds/, after replaying its saved regressions in fuzz/regressions/.
 find_program(RGBDP_CLANGXX NAMES clang++ clang++-14)
