@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "rgbd_people/core/error.h"
+#include "text_lines.h"
 #include "rgbd_people/io/atomic_file.h"
 
 namespace rgbd_people {
@@ -162,17 +163,7 @@ class LineReader {
 /// Splits `text` into lines and calls fn(json, reader) for each non-blank one.
 template <class Fn>
 void forEachLine(const std::string& text, const std::string& source, Fn&& fn) {
-  std::size_t start = 0;
-  std::size_t line_no = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    ++line_no;
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-
+  io_detail::forEachNonBlankLine(text, [&](std::size_t line_no, const std::string& line) {
     LineReader reader(source + ":" + std::to_string(line_no));
     Json j;
     try {
@@ -184,7 +175,7 @@ void forEachLine(const std::string& text, const std::string& source, Fn&& fn) {
       reader.fail("", "invalid JSON: " + printableExcerpt(msg, 200));
     }
     fn(j, reader);
-  }
+  });
 }
 
 constexpr std::int64_t kI64Min = std::numeric_limits<std::int64_t>::min();

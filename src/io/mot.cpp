@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "rgbd_people/core/error.h"
+#include "text_lines.h"
 #include "rgbd_people/io/atomic_file.h"
 
 namespace rgbd_people {
@@ -182,18 +183,9 @@ std::string toMotLine(const MotRow& row) {
 
 std::vector<MotRow> parseMot(const std::string& text, const std::string& source) {
   std::vector<MotRow> rows;
-  std::size_t start = 0;
-  std::size_t line_no = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    ++line_no;
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
+  io_detail::forEachNonBlankLine(text, [&](std::size_t line_no, const std::string& line) {
     rows.push_back(parseRow(line, source + ":" + std::to_string(line_no)));
-  }
+  });
   return rows;
 }
 

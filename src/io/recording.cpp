@@ -13,6 +13,7 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/atomic_file.h"
+#include "text_lines.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -95,13 +96,7 @@ std::string relativePath(const json& j, const std::string& src, const char* what
 
 template <class F>
 void forEachLine(const std::string& text, const std::string& source, F&& f) {
-  std::istringstream in(text);
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+  io_detail::forEachNonBlankLine(text, [&](std::size_t number, const std::string& line) {
     const std::string src = source + ":" + std::to_string(number);
     json j;
     try {
@@ -115,7 +110,7 @@ void forEachLine(const std::string& text, const std::string& source, F&& f) {
     } catch (const json::exception& e) {
       throw Error(src, std::string("malformed entry: ") + e.what());
     }
-  }
+  });
 }
 
 // ---- intrinsics in YAML -----------------------------------------------------------------
