@@ -33,6 +33,23 @@ double number(const json& j, const std::string& src, const char* what) {
   return j.get<double>();
 }
 
+// An integer in [lo, hi]; floats and out-of-range values are errors (nlohmann's get<int>() on a
+// float like 2e24 would be undefined behaviour).
+template <class T>
+T integer(const json& j, const std::string& src, const char* what) {
+  const auto lo = std::numeric_limits<T>::min(), hi = std::numeric_limits<T>::max();
+  if (j.is_number_unsigned()) {
+    const auto v = j.get<std::uint64_t>();
+    if (v > static_cast<std::uint64_t>(hi)) throw Error(src, std::string(what) + " is out of range");
+    return static_cast<T>(v);
+  }
+  if (!j.is_number_integer()) throw Error(src, std::string(what) + " must be an integer");
+  const auto v = j.get<std::int64_t>();
+  if (v < static_cast<std::int64_t>(lo) || v > static_cast<std::int64_t>(hi))
+    throw Error(src, std::string(what) + " is out of range");
+  return static_cast<T>(v);
+}
+
 double finiteNumber(const json& j, const std::string& src, const char* what) {
   const double v = number(j, src, what);
   if (!std::isfinite(v)) throw Error(src, std::string(what) + " must be a finite number");
@@ -173,7 +190,7 @@ Skeleton skeletonFrom(const json& j, const std::string& src) {
   else if (set == "nite15") js = JointSet::Nite15;
   else throw Error(src, "unknown skeleton joint set '" + set + "' (kinect20 or nite15)");
   Skeleton s(js);
-  if (j.contains("person")) s.person_id = field(j, "person", src).get<int>();
+  if (j.contains("person")) s.person_id = integer<int>(field(j, "person", src), src, "person");
   const json& joints = field(j, "joints", src);
   if (!joints.is_array() || joints.size() != s.size())
     throw Error(src, "skeleton " + set + " needs " + std::to_string(s.size()) + " joints");
@@ -181,7 +198,7 @@ Skeleton skeletonFrom(const json& j, const std::string& src) {
     const json& r = joints[i];
     if (!r.is_array() || r.size() != 4) throw Error(src, "each joint must be [x, y, z, state]");
     s[i].position = {number(r[0], src, "joint"), number(r[1], src, "joint"), number(r[2], src, "joint")};
-    const int state = r[3].get<int>();
+    const int state = integer<int>(r[3], src, "joint state");
     if (state < 0 || state > 2) throw Error(src, "joint state must be 0 (not tracked), 1 (inferred) or 2 (tracked)");
     s[i].state = static_cast<JointState>(state);
   }
@@ -251,7 +268,7 @@ std::vector<FrameRecord> parseFrameIndex(const std::string& jsonl, const std::st
   std::vector<FrameRecord> out;
   forEachLine(jsonl, source, [&](const json& j, const std::string& src) {
     FrameRecord r;
-    r.index = field(j, "index", src).get<std::int64_t>();
+    r.index = integer<std::int64_t>(field(j, "index", src), src, "index");
     if (r.index != static_cast<std::int64_t>(out.size()))
       throw Error(src, "frame index " + std::to_string(r.index) + " out of order (expected " +
                            std::to_string(out.size()) + ")");
@@ -271,7 +288,7 @@ std::vector<FrameTruth> parseGroundTruth(const std::string& jsonl, const std::st
   std::vector<FrameTruth> out;
   forEachLine(jsonl, source, [&](const json& j, const std::string& src) {
     FrameTruth t;
-    t.index = field(j, "index", src).get<std::int64_t>();
+    t.index = integer<std::int64_t>(field(j, "index", src), src, "index");
     if (t.index < 0) throw Error(src, "negative frame index");
     t.stamp = finiteNumber(field(j, "stamp", src), src, "stamp");
     if (j.contains("person_mask")) t.person_mask = relativePath(j["person_mask"], src, "person_mask");
@@ -281,7 +298,7 @@ std::vector<FrameTruth> parseGroundTruth(const std::string& jsonl, const std::st
     for (const json& p : persons) {
       if (!p.is_object()) throw Error(src, "each person must be an object");
       PersonTruth pt;
-      pt.id = field(p, "id", src).get<int>();
+      pt.id = integer<int>(field(p, "id", src), src, "id");
       pt.head_world = vec3(field(p, "head_world", src), src, "head_world");
       pt.centroid_world = vec3(field(p, "centroid_world", src), src, "centroid_world");
       pt.head_camera = vec3(field(p, "head_camera", src), src, "head_camera");
@@ -305,11 +322,11 @@ std::vector<ActionTruth> parseActions(const std::string& jsonl, const std::strin
   std::vector<ActionTruth> out;
   forEachLine(jsonl, source, [&](const json& j, const std::string& src) {
     ActionTruth a;
-    a.person = field(j, "person", src).get<int>();
+    a.person = integer<int>(field(j, "person", src), src, "person");
     a.label = field(j, "label", src).get<std::string>();
     if (a.label.empty()) throw Error(src, "empty action label");
-    a.start = field(j, "start", src).get<std::int64_t>();
-    a.end = field(j, "end", src).get<std::int64_t>();
+    a.start = integer<std::int64_t>(field(j, "start", src), src, "start");
+    a.end = integer<std::int64_t>(field(j, "end", src), src, "end");
     if (a.start < 0 || a.end < a.start) throw Error(src, "action needs 0 <= start <= end");
     out.push_back(std::move(a));
   });

@@ -227,6 +227,8 @@ TEST(Recording, IndexParserChecks) {
       R"({"index":0,"stamp":0,"depth":"../../x.png"})",                   // leaves the folder
       R"({"index":0,"stamp":0,"depth":"d.png","sensor_pose":[0,0,0,0,0,0,2]})",  // not a unit quaternion
       R"([1,2])",
+      R"({"index":2222222222222222222222220,"stamp":0,"depth":"d.png"})",  // huge float (found by fuzzing)
+      R"({"index":0.5,"stamp":0,"depth":"d.png"})",                       // not an integer
   };
   for (const char* line : bad) EXPECT_THROW(parseFrameIndex(line, "frames.jsonl"), Error) << line;
   EXPECT_THROW(parseFrameIndex("{\"index\":0,\"stamp\":1,\"depth\":\"a\"}\n{\"index\":1,\"stamp\":0.5,\"depth\":\"b\"}",
