@@ -19,7 +19,7 @@ Vector3d bodyCentroid(const std::vector<Primitive>& primitives, int id) {
   for (const Primitive& p : primitives) {
     if (p.person != id) continue;
     double volume = 0.0;
-    Vector3d centre;
+    Vector3d centre = Vector3d::Zero();
     switch (p.kind) {
       case Primitive::Kind::Capsule: {
         const double r = p.capsule.radius;
