@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "rgbd_people/core/error.h"
+#include "yaml_reader.h"
 
 namespace rgbd_people::sim {
 
@@ -27,71 +28,8 @@ double Scene::floorHeight(double x, double y) const {
 
 namespace {
 
-/// Reads one YAML document with the source and key path for one-line errors.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw Error(source_, key.empty() ? problem : key + ": " + problem);
-  }
-
-  void keys(const YAML::Node& n, const std::string& key, const std::set<std::string>& allowed) const {
-    if (!n.IsMap()) fail(key, "expected a mapping");
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) fail(key, "keys must be plain names");
-      const std::string k = kv.first.Scalar();
-      if (!allowed.count(k)) fail(join(key, k), "unknown key");
-    }
-  }
-
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(key, "must be finite, got '" + n.Scalar() + "'");
-    return v;
-  }
-  double number(const YAML::Node& map, const std::string& key, const std::string& name, double def) const {
-    const YAML::Node n = map[name];
-    return n ? number(n, join(key, name)) : def;
-  }
-  double positive(const YAML::Node& map, const std::string& key, const std::string& name, double def) const {
-    const double v = number(map, key, name, def);
-    if (!(v > 0)) fail(join(key, name), "must be positive, got " + fmt(v));
-    return v;
-  }
-  const YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& name) const {
-    const YAML::Node n = map[name];
-    if (!n) fail(join(key, name), "missing");
-    return n;
-  }
-  Eigen::VectorXd vec(const YAML::Node& n, const std::string& key, int size) const {
-    if (!n.IsSequence() || int(n.size()) != size)
-      fail(key, "expected a list of " + std::to_string(size) + " numbers");
-    Eigen::VectorXd v(size);
-    for (int i = 0; i < size; ++i) v[i] = number(n[i], key + "[" + std::to_string(i) + "]");
-    return v;
-  }
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a string");
-    return n.Scalar();
-  }
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
-
- private:
-  std::string source_;
-};
+using detail::Reader;
+using detail::readLight;
 
 cv::Vec3b colour(const Reader& r, const YAML::Node& n, const std::string& key) {
   const Eigen::VectorXd v = r.vec(n, key, 3);
@@ -397,12 +335,7 @@ Scene buildScene(const YAML::Node& root, const std::string& source);
 }  // namespace
 
 Scene parseScene(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw Error(source, "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
-  }
+  const YAML::Node root = detail::loadYaml(yaml, source);
   try {
     return buildScene(root, source);
   } catch (const YAML::Exception& e) {  // safety net: a node of an unexpected shape
@@ -441,16 +374,7 @@ Scene buildScene(const YAML::Node& root, const std::string& source) {
     ceiling.material = material(r, c["material"], "ceiling.material", ceiling.material);
     s.planes.push_back(ceiling);
   }
-  if (const YAML::Node l = root["light"]) {
-    r.keys(l, "light", {"direction", "ambient", "diffuse"});
-    if (l["direction"]) {
-      s.light.direction = r.vec(l["direction"], "light.direction", 3);
-      if (s.light.direction.norm() < 1e-9) r.fail("light.direction", "must not be zero");
-    }
-    s.light.ambient = r.number(l, "light", "ambient", s.light.ambient);
-    s.light.diffuse = r.number(l, "light", "diffuse", s.light.diffuse);
-    if (s.light.ambient < 0 || s.light.diffuse < 0) r.fail("light", "ambient and diffuse must not be negative");
-  }
+  if (const YAML::Node l = root["light"]) s.light = readLight(r, l, "light", s.light);
   Material wall;
   wall.bgr = cv::Vec3b(200, 205, 210);
   if (const YAML::Node ws = root["walls"]) {
