@@ -55,7 +55,7 @@ rgbdp_room(core DEPS Eigen3::Eigen opencv_core)
 target_link_libraries(rgbd_people_core PRIVATE yaml-cpp)
 rgbdp_room(io DEPS rgbd_people_core opencv_imgcodecs opencv_imgproc)
 target_link_libraries(rgbd_people_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
-rgbdp_room(sim DEPS rgbd_people_core opencv_core opencv_imgproc yaml-cpp)
+rgbdp_room(sim DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc yaml-cpp)
 
 if(RGBDP_FUZZ_ONLY)
   add_subdirectory(fuzz)

@@ -62,5 +62,6 @@ void addInfo(CLI::App& app, Global& global);
 void addConfig(CLI::App& app, Global& global);
 void addConvert(CLI::App& app, Global& global);
 void addDemo(CLI::App& app, Global& global);
+void addSimulate(CLI::App& app, Global& global);
 
 }  // namespace rgbd_people::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::addConfig(app, global);
   cli::addConvert(app, global);
   cli::addDemo(app, global);
+  cli::addSimulate(app, global);
 
   auto logger = spdlog::stderr_color_mt("rgbd-people");
   logger->set_pattern("%^%l%$: %v");

@@ -1,0 +1,53 @@
+// rgbd-people simulate: runs a scenario of the synthetic world and writes a recording with ground truth.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli.h"
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+
+namespace rgbd_people::cli {
+
+void addSimulate(CLI::App& app, Global& global) {
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "generate a synthetic RGB-D recording with exact ground truth (docs/simulator.md)");
+  struct Args {
+    std::string scenario, output;
+    std::uint64_t seed = 1;
+    std::size_t frames = 0;
+    int people = 0;
+    bool list = false, print = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--scenario", a->scenario, "built-in scenario name (see --list) or scenario file (.yaml)");
+  cmd->add_option("--seed", a->seed, "seed of everything random (bodies, clothes, paths, noise)");
+  cmd->add_option("--frames", a->frames, "number of frames (default: the scenario's duration)");
+  cmd->add_option("--people", a->people, "number of people where a built-in scenario leaves it free");
+  cmd->add_option("-o,--output", a->output, "recording folder to write (replaced only when complete)");
+  cmd->add_flag("--list", a->list, "list the built-in scenarios and exit");
+  cmd->add_flag("--print", a->print, "print the scenario as a scenario file (YAML) and exit");
+  cmd->callback([&global, a] {
+    if (a->list) {
+      for (const auto& [name, description] : sim::builtinScenarios())
+        std::cout << name << std::string(name.size() < 32 ? 32 - name.size() : 1, ' ') << description << "\n";
+      return;
+    }
+    if (a->scenario.empty()) throw Error("simulate", "--scenario NAME|FILE.yaml is required (--list names the built-in ones)");
+    resolveConfig(global);
+    const sim::Scenario scenario = sim::scenario(a->scenario, a->seed, a->people);
+    if (a->print) {
+      std::cout << sim::scenarioToYaml(scenario);
+      return;
+    }
+    if (a->output.empty()) throw Error("simulate", "--output DIR is required");
+    sim::World world(scenario, global.config, a->seed, a->frames);
+    Progress progress("simulating", world.frameCount(), !global.quiet);
+    sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); });
+    spdlog::info("wrote {} frames of scenario {} (seed {}, {} people) to {}", world.frameCount(), scenario.name,
+                 a->seed, world.people().size(), a->output);
+  });
+}
+
+}  // namespace rgbd_people::cli
