@@ -141,17 +141,82 @@ struct SensorOptions {
   void validate() const;
 };
 
+/// The simulated depth-based skeletal tracker (Kinect SDK / NiTE-like skeletons of the synthetic world,
+/// docs/simulator-skeleton.md). Distances are the depth of the skeleton's root joint (HipCenter / Torso).
+struct SimSkeletonOptions {
+  /// Per-axis std of a Tracked torso joint's position error at noise_reference_distance, m.
+  double position_noise = 0.02;
+  double noise_reference_distance = 2.0;  ///< m
+  /// Error std grows as (distance / reference)^exponent (project choice: linear).
+  double noise_distance_exponent = 1.0;
+  /// Error multiplier of hands, wrists, feet and ankles (distal joints are the least accurate).
+  double extremity_noise_factor = 2.0;
+  /// Error multiplier of Inferred / NotTracked joints (extrapolated from the body).
+  double inferred_noise_factor = 3.0;
+  /// Correlation time of the first-order autoregressive error, s (30 Hz: 0.15 s -> 0.8 per frame).
+  double noise_correlation_time = 0.15;
+  /// Per-axis std of the link-orientation jitter at the reference distance, degrees.
+  double orientation_noise_deg = 5.0;
+  /// Skeleton range of the root joint's depth, m (thesis A.1: Kinect SDK 0.8-4 m).
+  double min_range = 0.8;
+  double max_range = 4.0;
+  /// No skeleton when less of the body is visible (PersonPixels::visibleFraction).
+  double min_visible_fraction = 0.4;
+  /// No skeleton when fewer joints project inside the image.
+  double min_in_view_fraction = 0.5;
+  /// Frames without skeleton after a person (re)appears: Kinect20 and Nite15 trackers.
+  int acquisition_frames = 5;
+  int nite_acquisition_frames = 15;
+  /// Nite15: error multiplier of every joint while any joint is not visible (thesis A.2, B.2.2).
+  double nite_partial_noise_factor = 2.0;
+  /// Kinect20: left/right swapped when the person faces away (thesis A.1); NiTE never flips (A.2).
+  bool flip_facing_away = true;
+  /// Facing away: angle between the torso's front and the direction to the camera above this, degrees.
+  double facing_away_angle_deg = 90.0;
+  /// jointVisibility: half side of the pixel neighbourhood, px, and how far in front of the joint an
+  /// other surface must be to occlude it, m (larger than the body's half-depth at a joint).
+  int visibility_radius_px = 2;
+  double occlusion_margin = 0.2;
+
+  template <class V>
+  void visit(V& v) {
+    v("position_noise", position_noise, "m", "per-axis joint position error std of a tracked torso joint at the reference distance", "Kinect v1 skeleton accuracy literature (a few cm at 2 m); value project choice");
+    v("noise_reference_distance", noise_reference_distance, "m", "distance at which position_noise / orientation_noise_deg apply", "project choice");
+    v("noise_distance_exponent", noise_distance_exponent, "-", "error std grows as (distance / reference)^exponent", "project choice (linear)");
+    v("extremity_noise_factor", extremity_noise_factor, "-", "error multiplier of hands, wrists, feet, ankles", "Kinect v1 accuracy studies (distal joints worst); value project choice");
+    v("inferred_noise_factor", inferred_noise_factor, "-", "error multiplier of Inferred / NotTracked joints", "Kinect SDK joint smoothing white paper (inferred joints noisier); value project choice");
+    v("noise_correlation_time", noise_correlation_time, "s", "correlation time of the autoregressive joint error", "project choice");
+    v("orientation_noise_deg", orientation_noise_deg, "deg", "per-axis link orientation jitter std at the reference distance", "project choice");
+    v("min_range", min_range, "m", "nearest root-joint depth with a skeleton", "thesis A.1 (Kinect SDK 0.8-4 m)");
+    v("max_range", max_range, "m", "farthest root-joint depth with a skeleton", "thesis A.1 (Kinect SDK 0.8-4 m)");
+    v("min_visible_fraction", min_visible_fraction, "-", "no skeleton below this visible fraction of the body", "project choice (thesis A.1: occlusion)");
+    v("min_in_view_fraction", min_in_view_fraction, "-", "no skeleton when fewer joints project inside the image", "project choice (thesis A.1, Fig. A.2a)");
+    v("acquisition_frames", acquisition_frames, "frames", "Kinect20: frames without skeleton after (re)appearing", "project choice (a few frames)");
+    v("nite_acquisition_frames", nite_acquisition_frames, "frames", "Nite15: frames without skeleton after (re)appearing", "project choice (thesis A.2: NiTE needs motion to detect)");
+    v("nite_partial_noise_factor", nite_partial_noise_factor, "-", "Nite15: error multiplier of all joints while some joint is not visible", "thesis A.2 / B.2.2; value project choice");
+    v("flip_facing_away", flip_facing_away, "-", "Kinect20: swap left and right when the person faces away", "thesis A.1 (NiTE does not flip, A.2)");
+    v("facing_away_angle_deg", facing_away_angle_deg, "deg", "facing away above this angle between torso front and camera direction", "project choice");
+    v("visibility_radius_px", visibility_radius_px, "px", "half side of the joint's pixel neighbourhood for occlusion", "project choice");
+    v("occlusion_margin", occlusion_margin, "m", "an other surface this much nearer than the joint occludes it", "project choice");
+  }
+
+  /// Throws Error("sim_skeleton", "<key>: ...") for an invalid value (defined in src/sim/tracker_skeleton.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
   OutputOptions output;
   SensorOptions sensor;
+  SimSkeletonOptions sim_skeleton;
 
   template <class V>
   void visit(V& v) {
     v.section("io", io);
     v.section("output", output);
     v.section("sensor", sensor);
+    v.section("sim_skeleton", sim_skeleton);
   }
 };
 
