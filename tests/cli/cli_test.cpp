@@ -46,7 +46,7 @@ int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), 
 }  // namespace
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo"}) {
+  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
@@ -86,7 +86,12 @@ TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
       {"info --intrinsics 0,525,319.5,239.5 " + dir + "/trunc.pcd", "fx"},
       {"convert " + dir + "/trunc.pcd -o " + dir + "/out", "trunc.pcd"},
       {"--config " + dir + "/nope.yaml info " + dir, "nope.yaml"},
+      {"simulate --scenario " + dir + "/nope.yaml -o " + dir + "/out", "nope.yaml"},
+      {"simulate --scenario ktp-nothing -o " + dir + "/out", "ktp-nothing"},
+      {"simulate --scenario " + dir + "/bad_scenario.yaml -o " + dir + "/out", "bad_scenario.yaml: people[0].script[0]"},
+      {"simulate --scenario ktp-still", "--output"},
   };
+  write(dir + "/bad_scenario.yaml", "people: [{script: [{fly: 1}]}]\n");
   for (const Case& c : cases) {
     const CliRun r = run(c.args);
     EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
@@ -171,4 +176,32 @@ TEST(Cli, InterruptLeavesNoPartialOutput) {
     for (const auto& e : fs::recursive_directory_iterator(out)) ADD_FAILURE() << "left behind: " << e.path();
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
+  const CliRun list = run("simulate --list");
+  ASSERT_EQ(list.status, 0) << list.err;
+  EXPECT_EQ(lines(list.out), 28) << list.out;
+  EXPECT_NE(list.out.find("ktp-group-rotation"), std::string::npos);
+  const std::string dir = test::tempDir();
+  // --print gives a scenario file that simulate takes back.
+  const CliRun print = run("simulate --scenario ktp-random-walk-still --seed 4 --print");
+  ASSERT_EQ(print.status, 0) << print.err;
+  write(dir + "/rw.yaml", print.out);
+  const CliRun a = run("-q --set sensor.resolution_scale=0.25 simulate --scenario " + dir + "/rw.yaml --seed 4 --frames 6 -o " + dir + "/a");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const CliRun b = run("-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --seed 4 --frames 6 -o " + dir + "/b");
+  ASSERT_EQ(b.status, 0) << b.err;
+  // Same scenario, same seed: the same recording, byte for byte.
+  for (const char* f : {"frames.jsonl", "groundtruth.jsonl", "depth/000005.png", "color/000005.png", "mask/000005.png"}) {
+    std::ifstream fa(dir + "/a/" + f, std::ios::binary), fb(dir + "/b/" + f, std::ios::binary);
+    const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_FALSE(sa.empty()) << f;
+    EXPECT_EQ(sa, sb) << f;
+  }
+  const CliRun info = run("info --json " + dir + "/b");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["frames_read"], 6);
+  EXPECT_EQ(j["depth_resolution"], "160x120");
 }
