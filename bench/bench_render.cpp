@@ -5,6 +5,7 @@
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"
+#include "rgbd_people/sim/world.h"
 
 namespace {
 
@@ -50,6 +51,31 @@ void BM_CaptureVgaFivePeopleLab(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CaptureVgaFivePeopleLab)->Arg(640)->Arg(160)->Unit(benchmark::kMillisecond);
+
+/// A whole world frame: five articulated people (19 primitives each) animated by their scripts, the
+/// moving robot, render, sensor model, odometry and the ground truth of every person. The frames are
+/// taken while all five people of the KTP group situation stand in view.
+void BM_WorldFrameKtpGroup(benchmark::State& state) {
+  Config config;
+  config.sensor.resolution_scale = state.range(0) / 640.0;
+  World world(builtinScenario("ktp-group-translation", 1), config, 1);
+  WorldFrame f;
+  // Skip to the gathering (frame 200 of the situation): every person visible.
+  while (world.nextIndex() < 200) world.next(f);
+  std::size_t people = 0, frames = 0;
+  for (auto _ : state) {
+    if (!world.next(f)) {
+      world.rewind();
+      while (world.nextIndex() < 200) world.next(f);
+      world.next(f);
+    }
+    people += f.truth.persons.size();
+    ++frames;
+    benchmark::DoNotOptimize(f.sensor.frame.depth.data);
+  }
+  state.counters["people_in_truth"] = frames ? double(people) / double(frames) : 0.0;
+}
+BENCHMARK(BM_WorldFrameKtpGroup)->Arg(640)->Arg(160)->Unit(benchmark::kMillisecond)->Iterations(150);
 
 }  // namespace
 
