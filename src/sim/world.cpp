@@ -7,6 +7,7 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/motion.h"
+#include "rgbd_people/sim/tracker_skeleton.h"
 #include "rgbd_people/sim/truth.h"
 
 namespace rgbd_people::sim {
@@ -208,6 +209,7 @@ struct World::Impl {
   std::vector<PersonAnimator> animators;
   std::unique_ptr<KinectSensor> sensor;
   std::unique_ptr<OdometrySimulator> odometry;
+  std::vector<TrackerSkeletonSimulator> trackers;  // one simulated skeletal tracker per person
   std::vector<Primitive> primitives;
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // per person: [begin, end) in primitives
 };
@@ -250,6 +252,8 @@ const Intrinsics& World::intrinsics() const { return impl_->sensor->intrinsics()
 void World::rewind() {
   impl_->sensor = std::make_unique<KinectSensor>(config_.sensor, config_.io);
   impl_->odometry = std::make_unique<OdometrySimulator>(config_.sensor, robotPose(0.0), mix(seed_, 5));
+  impl_->trackers.clear();
+  for (const WorldPerson& p : people_) impl_->trackers.emplace_back(config_.sim_skeleton, mix(seed_, 6, std::uint64_t(p.id)));
   next_ = 0;
 }
 
@@ -326,17 +330,27 @@ bool World::next(WorldFrame& out) {
   const Pose T_camera_world = T_world_camera.inverse();
   const Intrinsics& in = out.sensor.frame.color_intrinsics.valid() ? out.sensor.frame.color_intrinsics
                                                                     : out.sensor.frame.depth_intrinsics;
-  const Eigen::Quaterniond q_cw(T_camera_world.linear());
   for (std::size_t i = 0; i < people_.size(); ++i) {
-    if (im.ranges[i].second == im.ranges[i].first) continue;
+    if (im.ranges[i].second == im.ranges[i].first) {  // absent: the skeletal tracker loses the person
+      im.trackers[i].reset();
+      continue;
+    }
     const int id = people_[i].id;
     const auto px = std::find_if(out.sensor.people.begin(), out.sensor.people.end(),
                                  [&](const PersonPixels& p) { return p.person == id; });
+    const BodyShape& shape = people_[i].shape;
+    const Vector3d up(0, 0, lift[i]);
+    Skeleton world_sk = bodySkeleton(shape, poses[i], scenario_.skeleton, id);
+    for (std::size_t j = 0; j < world_sk.size(); ++j) world_sk[j].position += up;
+    Skeleton sk = toFrame(world_sk, T_camera_world, out.sensor.frame.frame_id);
+    sk.stamp = t;
+    const double visible = px == out.sensor.people.end() ? 0.0 : px->visibleFraction();
+    const auto joints = jointVisibility(sk, out.sensor.frame.depth_intrinsics, out.sensor.true_depth,
+                                        out.sensor.person, id, config_.sim_skeleton);
+    std::optional<Skeleton> reported = im.trackers[i].observe(sk, joints, visible, t);
     if (px == out.sensor.people.end() || px->visible == 0) continue;
     PersonTruth pt;
     pt.id = id;
-    const BodyShape& shape = people_[i].shape;
-    const Vector3d up(0, 0, lift[i]);
     pt.head_world = headTop(shape, forwardKinematics(shape, poses[i])) + up;
     const std::vector<Primitive> mine(im.primitives.begin() + long(im.ranges[i].first),
                                       im.primitives.begin() + long(im.ranges[i].second));
@@ -346,17 +360,10 @@ bool World::next(WorldFrame& out) {
     pt.height = shape.height;
     pt.box = ktpBoxWorld(pt.head_world, scene_.floorNormal(), scene_.floorHeight(pt.head_world.x(), pt.head_world.y()),
                          T_world_camera, in);
-    pt.visible_fraction = px->visibleFraction();
+    pt.visible_fraction = visible;
     pt.occluded = pt.visible_fraction < kOccludedBelow;
-    Skeleton sk = bodySkeleton(shape, poses[i], scenario_.skeleton, id);
-    for (std::size_t j = 0; j < sk.size(); ++j) {
-      Joint& joint = sk[j];
-      joint.position = T_camera_world * (joint.position + up);
-      if (joint.orientation) joint.orientation = (q_cw * *joint.orientation).normalized();
-    }
-    sk.stamp = t;
-    sk.frame_id = out.sensor.frame.frame_id;
     pt.skeleton = std::move(sk);
+    pt.tracker_skeleton = std::move(reported);
     truth.persons.push_back(std::move(pt));
   }
   ++next_;

@@ -13,6 +13,7 @@
 #include "rgbd_people/sim/motion.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/sensor.h"
+#include "rgbd_people/sim/tracker_skeleton.h"
 #include "rgbd_people/sim/truth.h"
 #include "rgbd_people/sim/world.h"
 #include "support/test_support.h"
@@ -203,6 +204,46 @@ TEST(World, GroundTruthIsConsistentWithTheImages) {
       EXPECT_GT(occluded, 3) << "a group occludes itself";
     }
   }
+}
+
+TEST(World, TrackerSkeletonsAsAKinectWouldReportThem) {
+  // One person walks up to the robot, turns on the spot and walks away: the reported skeleton exists
+  // only within the tracker's range, is noisy, and is mirrored left-right while the person faces away.
+  World w(builtinScenario("reid-a", 1, 1), smallConfig(), 1);
+  WorldFrame f;
+  int near_frames = 0, near_reported = 0, far_reported = 0, away = 0, away_flipped = 0, facing = 0, facing_flipped = 0;
+  while (w.next(f)) {
+    for (const PersonTruth& p : f.truth.persons) {
+      const double z = (*p.skeleton)[KinectJoint::HipCenter].position.z();
+      const bool in_image = p.box.x > 1 && p.box.y > 1 && p.box.x + p.box.width < 319 && p.box.y + p.box.height < 239;
+      if (z > 4.2) far_reported += p.tracker_skeleton.has_value();
+      if (z > 1.5 && z < 3.8 && p.visible_fraction > 0.9 && in_image) {
+        ++near_frames;
+        near_reported += p.tracker_skeleton.has_value();
+      }
+      if (!p.tracker_skeleton) continue;
+      const auto& truth = *p.skeleton;
+      const auto& rep = *p.tracker_skeleton;
+      EXPECT_EQ(rep.person_id, p.id);
+      const bool flipped = (rep[KinectJoint::ShoulderLeft].position - truth[KinectJoint::ShoulderRight].position).norm() <
+                           (rep[KinectJoint::ShoulderLeft].position - truth[KinectJoint::ShoulderLeft].position).norm();
+      if (facingAway(truth)) {
+        ++away;
+        away_flipped += flipped;
+      } else {
+        ++facing;
+        facing_flipped += flipped;
+      }
+      EXPECT_GT((rep[KinectJoint::Head].position - truth[KinectJoint::Head].position).norm(), 0.0) << "noise";
+    }
+  }
+  EXPECT_GT(near_frames, 30);
+  EXPECT_GT(near_reported, 0.8 * near_frames);
+  EXPECT_EQ(far_reported, 0);
+  EXPECT_GT(away, 10);
+  EXPECT_GT(facing, 10);
+  EXPECT_GT(away_flipped, 0.9 * away);
+  EXPECT_LT(facing_flipped, 0.1 * facing + 1);
 }
 
 TEST(World, JointsLieInsideTheBody) {
