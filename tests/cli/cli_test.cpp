@@ -104,9 +104,9 @@ TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
 
 TEST(Cli, DemoWritesEveryOutput) {
   const std::string dir = test::tempDir() + "/demo";
-  const CliRun r = run("demo --frames 4 --output " + dir);
+  const CliRun r = run("demo --frames 4 --scenario actions --output " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "frame0000.png", "demo.mp4",
+  for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "annotated.png", "demo.mp4",
                         "topview.png"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   EXPECT_NE(r.out.find("not built yet"), std::string::npos);  // says what it does and does not do
@@ -117,7 +117,7 @@ TEST(Cli, DemoWritesEveryOutput) {
   EXPECT_EQ(j["frames_read"], 4);
   EXPECT_EQ(j["depth_resolution"], "640x480");
   EXPECT_EQ(j["ground_truth"]["frames"], 4);
-  EXPECT_GT(j["ground_truth"]["person_instances"].get<int>(), 4);
+  EXPECT_EQ(j["ground_truth"]["person_instances"].get<int>(), 4);  // one actor in each frame
   EXPECT_NEAR(j["time_span"]["mean_rate_hz"].get<double>(), 30.0, 1e-6);
 }
 
