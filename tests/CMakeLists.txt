@@ -34,14 +34,23 @@ if(TARGET test_cli)
 endif()
 
 # Cross-checks against PCL's own implementation (the baseline). PCL stays out of the library.
-find_package(PCL 1.13 QUIET COMPONENTS common io)
+find_package(PCL 1.13 QUIET COMPONENTS common io people)
 if(PCL_FOUND)
-  # Only PCL's own common + io libraries: ${PCL_LIBRARIES} drags in VTK's imported targets, whose
-  # VTK::mpi needs an MPI package at generate time and costs link time for nothing here.
-  rgbdp_room_tests(pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARY})
+  # Only PCL's own common + io + people libraries: ${PCL_LIBRARIES} drags in VTK's imported targets,
+  # whose VTK::mpi needs an MPI package at generate time and costs link time for nothing here.
+  # people (pcl::people::HOG, PersonClassifier) and OpenCV's objdetect serve the realism test.
+  rgbdp_room_tests(pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARY} ${PCL_PEOPLE_LIBRARY} opencv_objdetect)
   if(TARGET test_pcl)
     target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
     target_compile_definitions(test_pcl PRIVATE ${PCL_DEFINITIONS})
+    # pcl/people/person_classifier.h includes the visualizer's headers (VTK's); their static
+    # initialisers need vtkCommonCore, found directly instead of through VTK's imported targets.
+    find_path(RGBDP_VTK_INCLUDE_DIR vtkSmartPointer.h PATH_SUFFIXES vtk-9.1 vtk-9.2 vtk-9.3 vtk)
+    find_library(RGBDP_VTK_COMMON_CORE NAMES vtkCommonCore-9.1 vtkCommonCore-9.2 vtkCommonCore-9.3 vtkCommonCore)
+    if(RGBDP_VTK_INCLUDE_DIR AND RGBDP_VTK_COMMON_CORE)
+      target_include_directories(test_pcl SYSTEM PRIVATE ${RGBDP_VTK_INCLUDE_DIR})
+      target_link_libraries(test_pcl PRIVATE ${RGBDP_VTK_COMMON_CORE})
+    endif()
   endif()
 else()
   message(WARNING "PCL not found: the PCL cross-check tests are not built")

@@ -265,6 +265,14 @@ Clothing Clothing::sample(std::mt19937& rng) {
     std::uniform_int_distribution<int> d(0, n - 1);
     return list[d(rng)];
   };
+  // The second colour of a pattern lies halfway between the garment's colour and another palette
+  // colour: striped and checked clothes mostly combine related tones (two independent palette
+  // colours made every pattern a high-contrast one, like black-and-white stripes).
+  auto towards = [](cv::Vec3b base, cv::Vec3b other) {
+    cv::Vec3b out;
+    for (int i = 0; i < 3; ++i) out[i] = static_cast<unsigned char>((base[i] + other[i] + 1) / 2);
+    return out;
+  };
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Clothing c;
   c.upper.bgr = jitterColour(rng, pick(garments, 15), 18);
@@ -273,12 +281,12 @@ Clothing Clothing::sample(std::mt19937& rng) {
     std::uniform_int_distribution<int> tex(1, 3);
     c.upper.texture = tex(rng);
     c.upper.texture_scale = 0.02 + 0.06 * u(rng);
-    c.upper.bgr2 = jitterColour(rng, pick(garments, 15), 18);
+    c.upper.bgr2 = towards(c.upper.bgr, jitterColour(rng, pick(garments, 15), 18));
   }
   if (u(rng) < 0.1) {
     c.lower.texture = 2;
     c.lower.texture_scale = 0.03 + 0.03 * u(rng);
-    c.lower.bgr2 = jitterColour(rng, pick(trousers, 7), 12);
+    c.lower.bgr2 = towards(c.lower.bgr, jitterColour(rng, pick(trousers, 7), 12));
   }
   // Very dark fabrics reflect little near infrared.
   for (Material* m : {&c.upper, &c.lower}) {
@@ -426,6 +434,11 @@ Skeleton bodySkeleton(const BodyShape& s, const BodyPose& pose, JointSet set, in
 
 // ---- primitives ------------------------------------------------------------------------------
 
+namespace {
+constexpr double kGarmentDepth = 0.015;  // m added front and back of the trunk by the clothes
+constexpr double kGarmentSide = 0.010;   // m added at each side
+}  // namespace
+
 void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose& pose, int person_id,
                           std::vector<Primitive>& out) {
   const BodyFrames f = forwardKinematics(s, pose);
@@ -458,15 +471,18 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose&
     out.push_back(p);
   };
 
-  // Trunk.
+  // Trunk. The girths are the body's; the garments over it add their thickness and ease (a shirt
+  // or sweater and the loose fit of trousers, about 1.5 cm front and back, 1 cm at the sides), as
+  // the limb radii already do.
+  const Vector3d ease(2 * kGarmentDepth, 2 * kGarmentSide, 0);
   ellipsoid(BodyPart::Pelvis, c.lower, J::Pelvis, Vector3d(-0.005 * H, 0, -s.pelvis_drop),
-            Vector3d(0.5 * s.hip_depth, 0.5 * s.hip_width, 0.075 * H));
+            0.5 * (Vector3d(s.hip_depth, s.hip_width, 0.15 * H) + ease));
   ellipsoid(BodyPart::Torso, c.upper, J::Lumbar, Vector3d(0, 0, 0.075 * H),
-            Vector3d(0.5 * s.waist_depth, 0.5 * s.waist_width, 0.105 * H));
+            0.5 * (Vector3d(s.waist_depth, s.waist_width, 0.21 * H) + ease));
   const double chest_half_height = 0.5 * (s.upper_trunk + 0.03 * H);
   ellipsoid(BodyPart::Torso, c.upper, J::Thorax,
             Vector3d(0, 0, s.upper_trunk + 0.02 * H - chest_half_height),
-            Vector3d(0.5 * s.chest_depth, 0.5 * s.chest_width, chest_half_height));
+            Vector3d(0.5 * s.chest_depth + kGarmentDepth, 0.5 * s.chest_width + kGarmentSide, chest_half_height));
   {  // shoulder girdle: a capsule between the shoulder joints, a little below them
     const double drop = 0.012 * H;
     capsule(BodyPart::Torso, c.upper,
@@ -483,10 +499,12 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose&
     ellipsoid(BodyPart::Head, c.hair, J::Neck, Vector3d(-0.012 * H, 0, s.neck_head - 0.02 * H),
               Vector3d(head_radii.x() * 1.02, head_radii.y() * 1.12, head_radii.z() * 1.12));
   } else {
-    // Short hair (or a bald scalp: skin coloured): a cap shifted up and back.
+    // Short hair (or a bald scalp: skin coloured): a cap shifted up and back, about 1 cm thick on
+    // the top and over the temples (short hair stands 1-2 cm off the scalp; the vertex of the
+    // stature is measured through compressed hair, so the top stays within 1 cm of it).
     ellipsoid(BodyPart::Head, c.hair_style == 2 ? c.skin : c.hair, J::Neck,
-              Vector3d(-0.008 * H, 0, s.neck_head + 0.003 * H),
-              Vector3d(head_radii.x() * 1.03, head_radii.y() * 1.06, head_radii.z() * 1.0));
+              Vector3d(-0.008 * H, 0, s.neck_head + 0.005 * H),
+              Vector3d(head_radii.x() * 1.04, head_radii.y() * 1.10, head_radii.z() * 1.0));
   }
   // Arms.
   const Material& forearm_mat = c.long_sleeves ? c.upper : c.skin;
