@@ -20,7 +20,8 @@ option(RGBDP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RGBDP_BUILD_BENCH "Build the benchmarks" ON)
 option(RGBDP_BUILD_FUZZ "Build the libFuzzer targets with clang in a sub-build and run them briefly as tests" ON)
 # Set by the fuzz sub-build itself: only the parsing rooms (core, io, sim) and the fuzz targets.
-option(RGBDP_FUZZ_ONLY "Internal: build only core, io, sim and the fuzz targets (clang, libFuzzer)" OFF)
+option(RGBDP_FUZZ_ONLY "Internal: build only core, io, sim, detect and the fuzz targets (clang, libFuzzer)" OFF)
+
 
 if(RGBDP_FUZZ_ONLY)
   # Instrument the readers for libFuzzer and catch memory errors and UB while fuzzing.
@@ -56,6 +57,7 @@ target_link_libraries(rgbd_people_core PRIVATE yaml-cpp)
 rgbdp_room(io DEPS rgbd_people_core opencv_imgcodecs opencv_imgproc)
 target_link_libraries(rgbd_people_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 rgbdp_room(sim DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc yaml-cpp)
+rgbdp_room(detect DEPS rgbd_people_core opencv_core opencv_imgproc opencv_objdetect yaml-cpp)
 
 if(RGBDP_FUZZ_ONLY)
   add_subdirectory(fuzz)
@@ -65,7 +67,7 @@ endif()
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

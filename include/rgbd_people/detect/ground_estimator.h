@@ -1,0 +1,61 @@
+// Ground plane estimation and tracking (thesis 3.3.1): RANSAC + least squares on the voxelized cloud
+// at initialisation, then a refit from the previous estimate each frame; fixed / three-point /
+// locked overrides (GroundOptions, section `ground` of the parameter table).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rgbd_people/core/ground_plane.h"
+#include "rgbd_people/core/parameters.h"
+
+namespace rgbd_people::detect {
+
+/// What happened to the ground plane in one frame.
+enum class GroundStatus {
+  Given,        ///< mode fixed / points: the configured plane
+  Initialised,  ///< found from scratch (RANSAC + least squares) in this frame
+  Tracked,      ///< refitted from the previous frame's plane
+  Kept,         ///< mode locked, or tracking failed this frame and the previous plane is reused
+  NotFound      ///< no plane satisfies the constraints: the frame has no ground (never a guess)
+};
+const char* toString(GroundStatus s);
+
+struct GroundResult {
+  GroundStatus status = GroundStatus::NotFound;
+  std::optional<GroundPlane> plane;  ///< empty exactly when status == NotFound
+  int inliers = 0;                   ///< floor points supporting the plane in this frame
+  double rms = 0.0;                  ///< RMS point-plane distance of the inliers, m
+  std::string reason;                ///< why NotFound / why tracking fell back (one line), else empty
+};
+
+/// Least-squares plane through points (total least squares: the smallest eigenvector of the
+/// covariance); the normal is oriented towards `up`. Throws Error when fewer than 3 points or they
+/// are degenerate (collinear).
+GroundPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+                     const Eigen::Vector3d& up);
+
+/// Estimates and tracks the ground plane over a sequence of frames. Deterministic (seeded RANSAC).
+class GroundEstimator {
+ public:
+  /// Throws Error("ground: ...") for invalid options (GroundOptions::validate).
+  explicit GroundEstimator(const GroundOptions& options = {});
+
+  /// One frame: `points` is the voxelized cloud in the camera optical frame (finite points only).
+  GroundResult update(const std::vector<Eigen::Vector3f>& points);
+  /// Forgets the tracked plane (the next update initialises again).
+  void reset();
+  /// The current plane (empty before the first successful update or after reset).
+  const std::optional<GroundPlane>& plane() const { return plane_; }
+  const GroundOptions& options() const { return options_; }
+
+ private:
+  GroundOptions options_;
+  std::optional<GroundPlane> plane_;
+  std::optional<GroundPlane> given_;
+  std::uint64_t rng_state_ = 0x2545F4914F6CDD1Dull;
+};
+
+}  // namespace rgbd_people::detect
