@@ -284,6 +284,11 @@ struct DetectorOptions {
   std::string height_map = "x";
   /// Height-map bin size, m (PCL HeightMap2D: 0.06).
   double height_map_bin = 0.06;
+  /// Beyond the thesis: ground cells (voxel-sized columns) holding a point between max_height -
+  /// structure_band and max_height are walls, shelves or door frames, not people; their points are
+  /// removed before clustering, so that a person touching a wall is separated from it.
+  bool remove_tall_structures = true;
+  double structure_band = 0.1;  ///< m
   /// People classifier on the image: "opencv" (Dalal-Triggs built into OpenCV, needs no file), "pcl"
   /// (a linear SVM file in PCL's format, `svm_file`) or "none" (depth only).
   std::string classifier = "opencv";
@@ -314,6 +319,8 @@ struct DetectorOptions {
     v("subclustering", subclustering, "-", "head-based sub-clustering of merged groups", "thesis 3.3.2");
     v("height_map", height_map, "-", "sub-clustering height map: x (image x axis) or xz (ground plane)", "thesis 3.3.2 / Fig. 3.9 text");
     v("height_map_bin", height_map_bin, "m", "height-map bin size", "PCL HeightMap2D (0.06)");
+    v("remove_tall_structures", remove_tall_structures, "-", "remove ground cells reaching max_height (walls) before clustering", "project choice (beyond the thesis)");
+    v("structure_band", structure_band, "m", "a cell with a point within this band below max_height is a tall structure", "project choice");
     v("classifier", classifier, "-", "image classifier: opencv (built-in Dalal-Triggs) | pcl (svm_file) | none", "thesis 3.4");
     v("svm_file", svm_file, "-", "linear SVM in PCL's YAML format, classifier pcl", "PCL (trainedLinearSVMForPeopleDetectionWithHOG.yaml)");
     v("min_confidence_opencv", min_confidence_opencv, "score", "detection threshold on OpenCV's Dalal-Triggs score", "OpenCV HOGDescriptor default hit threshold (0)");
