@@ -42,6 +42,16 @@ class PersonClassifier {
 std::unique_ptr<PersonClassifier> makeOpenCvClassifier(const DetectorOptions& options = {});
 /// PCL's HOG variant with a linear SVM in PCL's format.
 std::unique_ptr<PersonClassifier> makePclClassifier(const LinearSvm& svm, const DetectorOptions& options = {});
+/// The windows and features behind the scores, for checks and inspection (additive to the lead's interface):
+/// the 64x128 BGR window the OpenCV classifier scores for `box` (PCL's box geometry and black padding,
+/// cv::resize: area when shrinking, bilinear when enlarging).
+cv::Mat openCvWindow(const cv::Mat& bgr, const cv::Rect2d& box);
+/// The window PCL's PersonClassifier::evaluate cuts for `box` in PCL's float layout (planes r, g, b,
+/// each column-major, values / 255; PCL's own resize). Empty when the box rounds to zero height.
+std::vector<float> pclWindow(const cv::Mat& bgr, const cv::Rect2d& box, int window_width = 64, int window_height = 128);
+/// PCL's HOG (pcl::people::HOG::compute) of a window in that layout: 36 * (w/8 - 2) * (h/8 - 2) floats.
+std::vector<float> pclHog(const std::vector<float>& window, int window_width = 64, int window_height = 128);
+
 /// The classifier DetectorOptions::classifier names ("opencv" or "pcl"; nullptr for "none").
 /// Throws Error naming svm_file when "pcl" has no readable file.
 std::unique_ptr<PersonClassifier> makeClassifier(const DetectorOptions& options);
