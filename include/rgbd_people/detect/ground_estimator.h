@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,11 +52,16 @@ class GroundEstimator {
   const std::optional<GroundPlane>& plane() const { return plane_; }
   const GroundOptions& options() const { return options_; }
 
+  /// Tracking: consecutive frames the previous plane is kept (status Kept) after the refit failed;
+  /// the next failing frame re-initialises from scratch (docs/detection-ground.md).
+  static constexpr int kMaxKeptFrames = 5;
+
  private:
   GroundOptions options_;
   std::optional<GroundPlane> plane_;
   std::optional<GroundPlane> given_;
   std::uint64_t rng_state_ = 0x2545F4914F6CDD1Dull;
+  int kept_frames_ = 0;  ///< consecutive tracking failures so far
 };
 
 }  // namespace rgbd_people::detect
