@@ -67,6 +67,34 @@ endif()
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 rgbdp_room(eval DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs)
 
+# ---- optional room: the PCL baseline (docs/baseline-pcl.md) ------------------------------------
+# PCL's own GroundBasedPeopleDetectionApp behind a PCL-free header (include/rgbd_people/baseline),
+# for the benchmark against our detector. Without PCL the room does not exist; code using it tests
+# TARGET rgbd_people_baseline (CMake) or RGBDP_HAVE_PCL_BASELINE (C++).
+find_package(PCL 1.13 QUIET COMPONENTS common io people filters segmentation sample_consensus search kdtree octree features)
+if(PCL_FOUND)
+  rgbdp_room(baseline DEPS rgbd_people_core opencv_core)
+  target_include_directories(rgbd_people_baseline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(rgbd_people_baseline PRIVATE ${PCL_DEFINITIONS} PUBLIC RGBDP_HAVE_PCL_BASELINE=1)
+  # PCL's component library files only, never ${PCL_LIBRARIES} (its VTK::mpi needs MPI at generate
+  # time), nor the PCL_<COMP>_LIBRARIES imported targets of people and features, which carry VTK's
+  # imported targets (the same VTK::mpi) along; the shared libraries bring their own dependencies.
+  target_link_libraries(rgbd_people_baseline PRIVATE
+    ${PCL_PEOPLE_LIBRARY} ${PCL_SEGMENTATION_LIBRARY} ${PCL_FEATURES_LIBRARY} ${PCL_FILTERS_LIBRARY}
+    ${PCL_SAMPLE_CONSENSUS_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_OCTREE_LIBRARY}
+    ${PCL_COMMON_LIBRARY})
+  # pcl/people/person_cluster.h includes the visualizer's (VTK) headers, whose static initialisers
+  # need vtkCommonCore: found directly, as for test_pcl, instead of through VTK's imported targets.
+  find_path(RGBDP_VTK_INCLUDE_DIR vtkSmartPointer.h PATH_SUFFIXES vtk-9.1 vtk-9.2 vtk-9.3 vtk)
+  find_library(RGBDP_VTK_COMMON_CORE NAMES vtkCommonCore-9.1 vtkCommonCore-9.2 vtkCommonCore-9.3 vtkCommonCore)
+  if(RGBDP_VTK_INCLUDE_DIR AND RGBDP_VTK_COMMON_CORE)
+    target_include_directories(rgbd_people_baseline SYSTEM PRIVATE ${RGBDP_VTK_INCLUDE_DIR})
+    target_link_libraries(rgbd_people_baseline PRIVATE ${RGBDP_VTK_COMMON_CORE})
+  endif()
+else()
+  message(STATUS "PCL not found: no PCL baseline (room baseline)")
+endif()
+
 add_library(rgbd_people INTERFACE)
 target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval)
 

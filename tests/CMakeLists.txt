@@ -44,6 +44,9 @@ if(PCL_FOUND)
   rgbdp_room_tests(pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARY} ${PCL_PEOPLE_LIBRARY} opencv_objdetect)
   if(TARGET test_pcl)
     target_include_directories(test_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    if(TARGET rgbd_people_baseline)
+      target_link_libraries(test_pcl PRIVATE rgbd_people_baseline)
+    endif()
     target_compile_definitions(test_pcl PRIVATE ${PCL_DEFINITIONS})
     # pcl/people/person_classifier.h includes the visualizer's headers (VTK's); their static
     # initialisers need vtkCommonCore, found directly instead of through VTK's imported targets.
