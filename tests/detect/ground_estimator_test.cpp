@@ -297,6 +297,21 @@ TEST(GroundEstimator, TiltedAndRolledCamera) {
   }
 }
 
+TEST(GroundEstimator, InitialisesOnASlope) {
+  // People on a ramp: the floor rises by 8 deg ahead of a level camera (and, second case, sideways).
+  for (const Eigen::Vector3d& n : {Eigen::Vector3d(-std::sin(8 * kDeg), 0, std::cos(8 * kDeg)),
+                                   Eigen::Vector3d(0, std::sin(6 * kDeg), std::cos(6 * kDeg))}) {
+    SceneBuilder s(51);
+    s.floor(0.0, 7.0, -2.5, 2.5, 1500, n);
+    s.person(2.0, 0.0, 1500);
+    s.person(3.0, 0.3, 1500);
+    const Pose T = cameraPose(1.3, 10.0);
+    const GroundResult r = GroundEstimator().update(s.view(T, 0.02));
+    EXPECT_EQ(r.status, GroundStatus::Initialised) << r.reason;
+    EXPECT_PLANE_NEAR(r, planeInCamera(T, n), 1.0, 0.01);
+  }
+}
+
 TEST(GroundEstimator, NoFloorIsNotFoundWithAReason) {
   // Facing a wall 1.5 m away.
   SceneBuilder wall(3);
@@ -540,9 +555,18 @@ TEST(GroundEstimatorReal, FivePeopleMatchesPclsPlane) {
   const PcdCloud pcd = readPcdFile(test::sharedData("pcl-five-people/five_people.pcd"));
   const Cloud cloud = voxelize(pcd.cloud.xyz, 0.06);
   const GroundPlane pcl(-0.0103586, 0.997011, 0.0765573, -1.26614);
-  const GroundResult r = GroundEstimator().update(cloud);
+  GroundEstimator g;
+  const auto t0 = std::chrono::steady_clock::now();
+  const GroundResult r = g.update(cloud);
+  const auto t1 = std::chrono::steady_clock::now();
+  const GroundResult t = g.update(cloud);
+  const auto t2 = std::chrono::steady_clock::now();
   EXPECT_EQ(r.status, GroundStatus::Initialised) << r.reason;
+  EXPECT_EQ(t.status, GroundStatus::Tracked) << t.reason;
   ASSERT_TRUE(r.plane);
+  std::printf("[ground] five_people: initialisation %.3f ms, tracking %.3f ms\n",
+              std::chrono::duration<double, std::milli>(t1 - t0).count(),
+              std::chrono::duration<double, std::milli>(t2 - t1).count());
   const double deg = angleDeg(*r.plane, pcl), dm = r.plane->offset() - pcl.offset();
   std::printf("[ground] five_people: %zu voxels, %d inliers, rms %.4f m; vs PCL plane %.3f deg, %.4f m\n",
               cloud.size(), r.inliers, r.rms, deg, dm);
