@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -32,6 +33,10 @@ double number(const YAML::Node& node, const std::string& source, const std::stri
   if (!node.IsScalar()) throw Error(source, what + " must be a number");
   std::string_view t = node.Scalar();
   if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  std::string lower(t);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == ".nan" || lower == ".inf" || lower == "-.inf")  // YAML's spellings
+    throw Error(source, what + " is not finite (" + printableExcerpt(node.Scalar()) + ")");
   double v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (ec != std::errc() || end != t.data() + t.size() || t.empty())

@@ -3,8 +3,10 @@
 // least 80 % of generated upright, fully visible people at 2-5 m at their default threshold and at most
 // 5 % of person-sized non-person objects of the built-in rooms cut out the same way.
 //
-// Both kinds of candidates are cut out the way the detector will cut them: the KTP box (head top to the
-// floor below it, width h/2, centred on the head: sim/truth.h) from the Kinect sensor model's colour
+// The classifiers are the library's (detect/person_classifier.h); PCL's own PersonClassifier scores
+// every window too, cross-checking the library's PCL-HOG scores. Both kinds of candidates are cut out
+// the way the detector will cut them: the KTP box (head top to the floor below it, width h/2, centred
+// on the head: sim/truth.h) from the Kinect sensor model's colour
 // image, padded with black where it leaves the image and resized to the 64x128 training window in which
 // the person fills 0.75 of the height (PersonClassifier::evaluate). RGBDP_REALISM_DUMP=<dir> writes the
 // windows as PNGs for inspection; RGBDP_REALISM_SEED=<n> draws another sample set.
@@ -28,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people/detect/person_classifier.h"
 #include "rgbd_people/sim/body.h"
 #include "rgbd_people/sim/motion.h"
 #include "rgbd_people/sim/scene.h"
@@ -69,65 +72,54 @@ double clearance(const Scene& scene, const Eigen::Vector2d& p) {
   return best;
 }
 
-// The candidate window as PersonClassifier::evaluate builds it, in OpenCV: a box of 1/0.75 the person's
-// pixel height and 64/128 of that wide, centred on (xc, yc), black outside the image, resized to 64x128.
-cv::Mat trainingWindow(const cv::Mat& bgr, double person_height, double xc, double yc) {
-  const int height = static_cast<int>(std::floor(person_height / 0.75 + 0.5));
-  const int width = static_cast<int>(std::floor(person_height * 64.0 / (0.75 * 128.0) + 0.5));
-  const int xmin = static_cast<int>(std::floor(xc - width / 2 + 0.5));  // integer halves as in PCL
-  const int ymin = static_cast<int>(std::floor(yc - height / 2 + 0.5));
-  cv::Mat box(height, width, CV_8UC3, cv::Scalar::all(0));
-  const cv::Rect inside = cv::Rect(xmin, ymin, width, height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (inside.area() > 0) bgr(inside).copyTo(box(inside - cv::Point(xmin, ymin)));
-  cv::Mat window;
-  cv::resize(box, window, cv::Size(64, 128), 0, 0, height > 128 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  return window;
-}
-
-// Both classifiers on one colour image and one KTP box: SVM scores, accepted when >= 0.
+// Both classifiers of the library (detect/person_classifier.h) on one colour image and one KTP box:
+// SVM scores. PCL's own PersonClassifier::evaluate scores every window too, as a cross-check of the
+// library's re-implementation of PCL's HOG (it must agree to 1e-4 relative).
 class Classifiers {
  public:
-  Classifiers() {
-    const std::vector<float> w = cv::HOGDescriptor::getDefaultPeopleDetector();
-    weights_.assign(w.begin(), w.end() - 1);
-    bias_ = w.back();
+  Classifiers() : opencv_(detect::makeOpenCvClassifier()) {
     if (test::haveSharedData(kSvm)) {
+      ours_ = detect::makePclClassifier(detect::loadLinearSvm(test::sharedData(kSvm)));
       pcl_ = std::make_unique<pcl::people::PersonClassifier<pcl::RGB>>();
       if (!pcl_->loadSVMFromFile(test::sharedData(kSvm))) pcl_.reset();
     }
   }
   bool havePcl() const { return pcl_ != nullptr; }
+  double openCvThreshold() const { return opencv_->threshold(); }
+  double pclThreshold() const { return ours_->threshold(); }
+  double maxPclDifference() const { return max_diff_; }
 
   double opencv(const cv::Mat& bgr, const cv::Rect2d& box, const std::string& dump_name = "") const {
-    const cv::Mat window = trainingWindow(bgr, box.height, box.x + 0.5 * box.width, box.y + 0.5 * box.height);
-    std::vector<float> d;
-    hog_.compute(window, d);
-    EXPECT_EQ(d.size(), weights_.size());
-    double s = bias_;
-    for (std::size_t i = 0; i < d.size() && i < weights_.size(); ++i) s += double(weights_[i]) * d[i];
+    const double s = opencv_->score(bgr, box);
     if (const char* dir = std::getenv("RGBDP_REALISM_DUMP"); dir && !dump_name.empty()) {
       char score[32];
       std::snprintf(score, sizeof score, "_%+.2f", s);
-      cv::imwrite(std::string(dir) + "/" + dump_name + score + ".png", window);
+      cv::imwrite(std::string(dir) + "/" + dump_name + score + ".png", detect::openCvWindow(bgr, box));
     }
     return s;
   }
 
-  // PCL's own PersonClassifier::evaluate (black padding, its resize, pcl::people::HOG, w.x - b).
-  double pcl(const pcl::PointCloud<pcl::RGB>::Ptr& image, const cv::Rect2d& box) const {
-    pcl::PointCloud<pcl::RGB>::Ptr im = image;
-    return pcl_->evaluate(static_cast<float>(box.height), static_cast<float>(box.x + 0.5 * box.width),
-                          static_cast<float>(box.y + 0.5 * box.height), im);
+  // The library's PCL-HOG score, checked against PCL's own PersonClassifier::evaluate (black padding,
+  // its resize, pcl::people::HOG, w.x - b) on the same image.
+  double pcl(const cv::Mat& bgr, const cv::Rect2d& box) const {
+    const double s = ours_->score(bgr, box);
+    pcl::PointCloud<pcl::RGB>::Ptr im = toPcl(bgr);
+    const double theirs = pcl_->evaluate(static_cast<float>(box.height), static_cast<float>(box.x + 0.5 * box.width),
+                                         static_cast<float>(box.y + 0.5 * box.height), im);
+    const double diff = std::abs(s - theirs);
+    max_diff_ = std::max(max_diff_, diff);
+    EXPECT_LE(diff, 1e-4 * std::max(1.0, std::abs(theirs))) << "ours " << s << ", PCL " << theirs;
+    return s;
   }
 
  private:
-  cv::HOGDescriptor hog_;  // the default: 64x128 window, 16x16 blocks, 8x8 cells, 9 bins
-  std::vector<float> weights_;
-  float bias_ = 0;
+  static pcl::PointCloud<pcl::RGB>::Ptr toPcl(const cv::Mat& bgr);
+  std::unique_ptr<detect::PersonClassifier> opencv_, ours_;
   std::unique_ptr<pcl::people::PersonClassifier<pcl::RGB>> pcl_;
+  mutable double max_diff_ = 0;
 };
 
-pcl::PointCloud<pcl::RGB>::Ptr toPcl(const cv::Mat& bgr) {
+pcl::PointCloud<pcl::RGB>::Ptr Classifiers::toPcl(const cv::Mat& bgr) {
   pcl::PointCloud<pcl::RGB>::Ptr c(new pcl::PointCloud<pcl::RGB>(bgr.cols, bgr.rows));
   for (int v = 0; v < bgr.rows; ++v)
     for (int u = 0; u < bgr.cols; ++u) {
@@ -271,7 +263,7 @@ std::vector<Result> positives(const Classifiers& cls, int count) {
     r.group = rel < M_PI / 4 ? "front" : (rel > 3 * M_PI / 4 ? "back" : "side");
     r.distance = dist;
     r.opencv = cls.opencv(f.frame.color, box, "pos" + std::to_string(out.size()) + "_" + r.group + "_" + pose);
-    if (cls.havePcl()) r.pcl = cls.pcl(toPcl(f.frame.color), box);
+    if (cls.havePcl()) r.pcl = cls.pcl(f.frame.color, box);
     out.push_back(r);
   }
   return out;
@@ -343,7 +335,7 @@ std::vector<Result> negatives(const Classifiers& cls, int views_per_target) {
       r.group = t.kind;
       r.distance = dist;
       r.opencv = cls.opencv(f.frame.color, box, "neg" + std::to_string(out.size()) + "_" + t.room + "_" + t.kind);
-      if (cls.havePcl()) r.pcl = cls.pcl(toPcl(f.frame.color), box);
+      if (cls.havePcl()) r.pcl = cls.pcl(f.frame.color, box);
       out.push_back(r);
       ++got;
     }
@@ -370,11 +362,15 @@ TEST(SimRealism, HogClassifiersAcceptPeopleAndRejectObjects) {
   report("people", pos, cls.havePcl());
   report("objects", neg, cls.havePcl());
   std::printf("time %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  // The thresholds used here are the library's defaults (DetectorOptions::min_confidence_*).
+  EXPECT_EQ(cls.openCvThreshold(), kOpenCvThreshold);
 
   // The classifier the detector uses by default: OpenCV's Dalal-Triggs people detector.
   EXPECT_GE(rate(pos, false), 0.80);
   EXPECT_LE(rate(neg, false), 0.05);
   if (!cls.havePcl()) GTEST_SKIP() << "../shared/data/" << kSvm << " is absent: PCL's SVM not checked";
+  EXPECT_EQ(cls.pclThreshold(), kPclThreshold);
+  std::printf("PCL-HOG scores vs pcl::people::PersonClassifier::evaluate: max difference %.3g\n", cls.maxPclDifference());
   // PCL's SVM at its detector's default confidence -1.5 (at 0 it keeps only about a quarter of the people).
   EXPECT_GE(rate(pos, true), 0.80);
   EXPECT_LE(rate(neg, true), 0.05);
