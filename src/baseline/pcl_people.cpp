@@ -79,6 +79,7 @@ struct PclPeopleDetector::Impl {
   std::vector<Detection> candidates;
   double compute_ms = 0.0;
   double convert_ms = 0.0;
+  PclPeopleStats stats;
 
   /// Fills `cloud`; returns the number of valid points.
   std::size_t toCloud(const Frame& frame);
@@ -169,6 +170,7 @@ DetectionFrame PclPeopleDetector::detect(const Frame& frame, const Eigen::Vector
   im.candidates.clear();
   im.clusters.clear();
   im.compute_ms = im.convert_ms = 0.0;
+  im.stats = PclPeopleStats();
 
   // ---- checks: PCL itself checks nothing of this and would read out of bounds or divide by 0.
   require(frame.hasColor(), source, "the PCL baseline needs a colour image (PCL's detector has no depth-only mode)");
@@ -194,6 +196,7 @@ DetectionFrame PclPeopleDetector::detect(const Frame& frame, const Eigen::Vector
   const Clock::time_point t0 = Clock::now();
   const std::size_t valid = im.toCloud(frame);
   im.convert_ms = msSince(t0);
+  im.stats.input_points = valid;
   // No valid point: nothing to detect, and PCL's plane model and k-d tree are not asked to cope.
   if (valid == 0) return out;
 
@@ -211,6 +214,9 @@ DetectionFrame PclPeopleDetector::detect(const Frame& frame, const Eigen::Vector
   const bool ok = im.app.compute(im.clusters);
   im.compute_ms = msSince(t1);
   if (!ok) throw Error(source, "PCL's GroundBasedPeopleDetectionApp::compute failed");
+  if (const auto filtered = im.app.getFilteredCloud()) im.stats.voxels = filtered->size();
+  if (const auto no_ground = im.app.getNoGroundCloud()) im.stats.non_ground_voxels = no_ground->size();
+  im.stats.candidates = im.clusters.size();
 
   // ---- PersonCluster -> Detection
   // world_xyz: the frame's world when it has a sensor pose, else the ground-plane frame; NaN when
@@ -253,6 +259,7 @@ DetectionFrame PclPeopleDetector::detect(const Frame& frame, const Eigen::Vector
 const std::vector<Detection>& PclPeopleDetector::lastCandidates() const { return impl_->candidates; }
 double PclPeopleDetector::lastMilliseconds() const { return impl_->compute_ms; }
 double PclPeopleDetector::lastConversionMilliseconds() const { return impl_->convert_ms; }
+const PclPeopleStats& PclPeopleDetector::lastStats() const { return impl_->stats; }
 const PclPeopleOptions& PclPeopleDetector::options() const { return impl_->options; }
 
 }  // namespace rgbd_people::baseline

@@ -27,6 +27,8 @@
 #include "rgbd_people/core/ground_plane.h"
 #include "rgbd_people/io/frame_source.h"
 #include "rgbd_people/io/pcd.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
 #include "support/test_support.h"
 
 #ifndef RGBDP_HAVE_PCL_BASELINE
@@ -243,6 +245,62 @@ TEST(PclBaseline, NoPersonOnNegatives) {
   EXPECT_GE(low_candidates, 3u);  // objects were seen and scored, not missed
 }
 
+// Simulated frames (what the benchmark also runs): the floor from the sensor pose (world z = 0), the
+// people of the scenario's ground truth. Checks the world mapping (sensor_pose) and prints what PCL
+// finds; PCL's recall on simulated people is not asserted (that is the realism test's business).
+TEST(PclBaseline, SimulatedFrames) {
+  RGBDP_REQUIRE_SHARED(kSvm);
+  Config config;
+  config.sensor.resolution_scale = 0.5;  // QVGA colour and depth
+  // The group walks in during the first ~140 frames; frames 0-19 show the room only (its coat stand
+  // and plants are PCL's only candidates there). 4 frames without people, 10 with 4-5.
+  sim::WorldSource world(sim::builtinScenario("ktp-group-still", 1), config, 1, 290);
+  PclPeopleDetector pcl(unitTestOptions());
+  Frame f;
+  int frames = 0;
+  std::size_t found = 0, truth_visible = 0, candidates = 0, empty_room_detections = 0;
+  std::vector<double> ms, voxels, non_ground;
+  for (int i = 0; world.next(f); ++i) {
+    const bool empty_room = i < 20 && i % 5 == 0;
+    if (!empty_room && (i < 140 || i % 15 != 5)) continue;
+    ++frames;
+    ASSERT_TRUE(f.sensor_pose.has_value());
+    const Pose& T = *f.sensor_pose;  // T_world_camera; floor z = 0 in the world
+    const Eigen::Vector3d n = T.rotation().transpose() * Eigen::Vector3d::UnitZ();
+    const DetectionFrame out = pcl.detect(f, Eigen::Vector4d(n.x(), n.y(), n.z(), T.translation().z()));
+    ms.push_back(pcl.lastMilliseconds());
+    voxels.push_back(static_cast<double>(pcl.lastStats().voxels));
+    non_ground.push_back(static_cast<double>(pcl.lastStats().non_ground_voxels));
+    EXPECT_GT(pcl.lastStats().voxels, 0u);
+    EXPECT_LE(pcl.lastStats().non_ground_voxels, pcl.lastStats().voxels);
+    EXPECT_EQ(pcl.lastStats().candidates, pcl.lastCandidates().size());
+    candidates += pcl.lastCandidates().size();
+    for (const Detection& c : pcl.lastCandidates()) {
+      EXPECT_NEAR(c.world_xyz.z(), 0.5 * c.height, 0.03);  // world frame from sensor_pose, flat floor
+      EXPECT_NEAR((T * c.camera_xyz - c.world_xyz).norm(), 0.0, 1e-9);
+    }
+    if (empty_room) {
+      EXPECT_TRUE(world.last().truth.persons.empty()) << i;
+      empty_room_detections += out.detections.size();
+    }
+    for (const PersonTruth& p : world.last().truth.persons) {
+      if (p.visible_fraction < 0.9) continue;
+      ++truth_visible;
+      for (const Detection& d : out.detections)
+        if ((d.world_xyz - p.centroid_world).head<2>().norm() < 0.3) {
+          ++found;
+          break;
+        }
+    }
+  }
+  EXPECT_EQ(frames, 14);
+  EXPECT_GT(candidates, 0u);
+  EXPECT_GT(truth_visible, 0u);
+  std::printf("[ PCL      ] ktp-group-still QVGA, %d frames: %zu of %zu fully visible people found, %zu detections in "
+              "4 empty-room frames, %zu candidates, compute median %.1f ms, voxels median %.0f (%.0f off the ground)\n",
+              frames, found, truth_visible, empty_room_detections, candidates, median(ms), median(voxels), median(non_ground));
+}
+
 TEST(PclBaseline, AllNanFrameGivesNothing) {
   RGBDP_REQUIRE_SHARED(kSvm);
   Frame f;
@@ -361,8 +419,10 @@ TEST(PclBaseline, TimePerFrame) {
     compute.push_back(pcl.lastMilliseconds());
     convert.push_back(pcl.lastConversionMilliseconds());
   }
-  std::printf("[ PCL      ] five_people 640x480, %d runs: compute() median %.1f ms (min %.1f), conversion median %.2f ms\n",
-              runs, median(compute), *std::min_element(compute.begin(), compute.end()), median(convert));
+  std::printf("[ PCL      ] five_people 640x480, %d runs: compute() median %.1f ms (min %.1f), conversion median %.2f ms, "
+              "%zu points, %zu voxels (%zu off the ground)\n",
+              runs, median(compute), *std::min_element(compute.begin(), compute.end()), median(convert),
+              pcl.lastStats().input_points, pcl.lastStats().voxels, pcl.lastStats().non_ground_voxels);
   RecordProperty("pcl_compute_ms_median", std::to_string(median(compute)));
   RecordProperty("pcl_conversion_ms_median", std::to_string(median(convert)));
 }

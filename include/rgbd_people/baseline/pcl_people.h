@@ -38,6 +38,14 @@ struct PclPeopleOptions {
 /// options name no SVM file: PCL's detector has no other classifier.
 PclPeopleOptions fromDetectorOptions(const DetectorOptions& options);
 
+/// Sizes inside PCL's pipeline on the last call (for comparing the work both detectors do).
+struct PclPeopleStats {
+  std::size_t input_points = 0;       ///< valid points of the converted cloud
+  std::size_t voxels = 0;             ///< points after PCL's voxel grid (getFilteredCloud)
+  std::size_t non_ground_voxels = 0;  ///< after PCL's ground removal (getNoGroundCloud)
+  std::size_t candidates = 0;         ///< PersonClusters scored by the HOG
+};
+
 /// Wraps one pcl::people::GroundBasedPeopleDetectionApp<pcl::PointXYZRGBA> (pimpl). Single thread:
 /// nothing in PCL's people pipeline (voxel grid, plane inliers, Euclidean clustering, head-based
 /// sub-clustering, HOG) runs in parallel. Not thread-safe; one per thread.
@@ -64,6 +72,8 @@ class PclPeopleDetector {
   double lastMilliseconds() const;
   /// Milliseconds of the last call spent building PCL's cloud from the Frame.
   double lastConversionMilliseconds() const;
+  /// Point counts of the last call.
+  const PclPeopleStats& lastStats() const;
   const PclPeopleOptions& options() const;
 
  private:
