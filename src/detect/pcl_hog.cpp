@@ -78,31 +78,48 @@ bool extractWindow(const cv::Mat& bgr, float height_person, float xc, float yc, 
   };
   const std::vector<Tap> rows = taps(height, bh), cols = taps(width, bw);
 
+  // Box pixel (col, row) is image pixel (col + xmin, row + ymin), black outside the image: each tap
+  // resolved once to an image column (byte offset) or row pointer, or to black.
+  static const std::uint8_t kBlack[3] = {0, 0, 0};
+  struct Src {
+    int lo = -1, hi = -1;  // image column * 3, -1 when outside
+  };
+  std::vector<Src> ucol(width);
+  for (int j = 0; j < width; ++j) {
+    const int ulo = cols[j].lo + xmin, uhi = cols[j].hi + xmin;
+    ucol[j].lo = (ulo >= 0 && ulo < bgr.cols) ? 3 * ulo : -1;
+    ucol[j].hi = (uhi >= 0 && uhi < bgr.cols) ? 3 * uhi : -1;
+  }
+  std::vector<const std::uint8_t*> vlo(height, nullptr), vhi(height, nullptr);
+  for (int i = 0; i < height; ++i) {
+    const int a = rows[i].lo + ymin, b = rows[i].hi + ymin;
+    if (a >= 0 && a < bgr.rows) vlo[i] = bgr.ptr<std::uint8_t>(a);
+    if (b >= 0 && b < bgr.rows) vhi[i] = bgr.ptr<std::uint8_t>(b);
+  }
+  const auto at = [](const std::uint8_t* row, int col3) { return row && col3 >= 0 ? row + col3 : kBlack; };
+
   const std::size_t plane = static_cast<std::size_t>(width) * height;
   out.assign(3 * plane, 0.0f);
-  const auto pixel = [&](int col, int row) -> const std::uint8_t* {
-    static const std::uint8_t black[3] = {0, 0, 0};
-    const int u = col + xmin, v = row + ymin;
-    if (u < 0 || v < 0 || u >= bgr.cols || v >= bgr.rows) return black;
-    return bgr.ptr<std::uint8_t>(v) + 3 * u;
-  };
+  float* r_plane = out.data();
+  float* g_plane = r_plane + plane;
+  float* b_plane = g_plane + plane;
   for (int j = 0; j < width; ++j) {
-    const Tap& cj = cols[j];
-    if (!cj.valid) continue;
-    const float w2 = cj.w;
+    if (!cols[j].valid) continue;
+    const float w2 = cols[j].w;
+    const Src u = ucol[j];
     for (int i = 0; i < height; ++i) {
-      const Tap& ri = rows[i];
-      if (!ri.valid) continue;
-      const float w1 = ri.w;
-      const std::uint8_t* g1 = pixel(cj.lo, ri.hi);
-      const std::uint8_t* g3 = pixel(cj.lo, ri.lo);
-      const std::uint8_t* g4 = pixel(cj.hi, ri.lo);
-      const std::size_t at = static_cast<std::size_t>(j) * height + i;
+      if (!rows[i].valid) continue;
+      const float w1 = rows[i].w;
+      const std::uint8_t* g1 = at(vhi[i], u.lo);  // (row c1, col f2)
+      const std::uint8_t* g3 = at(vlo[i], u.lo);  // (row f1, col f2)
+      const std::uint8_t* g4 = at(vlo[i], u.hi);  // (row f1, col c2)
+      const std::size_t k = static_cast<std::size_t>(j) * height + i;
+      float* planes[3] = {r_plane, g_plane, b_plane};
       for (int c = 0; c < 3; ++c) {
-        const int k = 2 - c;  // planes r, g, b from BGR
-        const float v1 = g1[k], v3 = g3[k], v4 = g4[k];
+        const int ch = 2 - c;  // planes r, g, b from BGR
+        const float v1 = g1[ch], v3 = g3[ch], v4 = g4[ch];
         const int v = static_cast<int>((1 - w1) * ((1 - w2) * v1 + w2 * v4) + w1 * ((1 - w2) * v3 + w2 * v4));
-        out[c * plane + at] = static_cast<float>(static_cast<std::uint8_t>(v)) / 255;
+        planes[c][k] = static_cast<float>(static_cast<std::uint8_t>(v)) / 255;
       }
     }
   }

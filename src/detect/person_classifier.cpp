@@ -87,11 +87,17 @@ void cutOpenCvWindow(const cv::Mat& bgr, const cv::Rect2d& box, cv::Mat& padded,
   }
   const int xmin = static_cast<int>(std::floor(xc - width / 2 + 0.5));  // integer halves as in PCL
   const int ymin = static_cast<int>(std::floor(yc - height / 2 + 0.5));
+  const cv::Rect whole(xmin, ymin, width, height);
+  const cv::Rect inside = whole & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  const int interpolation = height > 128 ? cv::INTER_AREA : cv::INTER_LINEAR;
+  if (inside == whole) {  // no padding: resize the image region itself (resize reads only inside it)
+    cv::resize(bgr(whole), window, cv::Size(64, 128), 0, 0, interpolation);
+    return;
+  }
   padded.create(height, width, CV_8UC3);
   padded.setTo(cv::Scalar::all(0));
-  const cv::Rect inside = cv::Rect(xmin, ymin, width, height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (inside.area() > 0) bgr(inside).copyTo(padded(inside - cv::Point(xmin, ymin)));
-  cv::resize(padded, window, cv::Size(64, 128), 0, 0, height > 128 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::resize(padded, window, cv::Size(64, 128), 0, 0, interpolation);
 }
 
 class OpenCvClassifier final : public PersonClassifier {

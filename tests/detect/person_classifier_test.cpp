@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 #include <random>
 #include <sstream>
@@ -250,6 +252,22 @@ TEST(PersonClassifier, OpenCvScoreIsWhatDetectReportsForTheWindow) {
   }
 }
 
+TEST(PersonClassifier, OpenCvWindowOfAnInsideBoxIsTheResizedRegion) {
+  const Shot s = personShot(2, 3.0);
+  for (const cv::Rect2d& box : {s.box, cv::Rect2d(300, 200, 40, 80)}) {  // shrunk (area) and enlarged (linear)
+    const int h = static_cast<int>(std::floor(box.height / 0.75 + 0.5));
+    const int w = static_cast<int>(std::floor(box.height * 64.0 / 96.0 + 0.5));
+    const int x = static_cast<int>(std::floor(box.x + 0.5 * box.width - w / 2 + 0.5));
+    const int y = static_cast<int>(std::floor(box.y + 0.5 * box.height - h / 2 + 0.5));
+    ASSERT_TRUE((cv::Rect(x, y, w, h) & cv::Rect(0, 0, 640, 480)) == cv::Rect(x, y, w, h));
+    const cv::Mat copy = s.bgr(cv::Rect(x, y, w, h)).clone();
+    cv::Mat expected;
+    cv::resize(copy, expected, cv::Size(64, 128), 0, 0, h > 128 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    const cv::Mat got = openCvWindow(s.bgr, box);
+    EXPECT_EQ(cv::norm(got, expected, cv::NORM_INF), 0.0) << box;
+  }
+}
+
 TEST(PersonClassifier, BoxesLeavingTheImageArePaddedWithBlack) {
   RGBDP_REQUIRE_SHARED(kSvm);
   const Shot s = personShot(1, 2.5);
@@ -292,7 +310,14 @@ TEST(PersonClassifier, InvalidImagesAreErrors) {
   EXPECT_THROW(pclHog(std::vector<float>(10), 64, 128), Error);
 }
 
-// Speed of one window (the detector scores every candidate): printed; a loose bound.
+// Speed of one window (the detector scores every candidate): printed; a loose bound. Thread CPU
+// time does not count other processes sharing the machine.
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 TEST(PersonClassifier, TimePerWindow) {
   RGBDP_REQUIRE_SHARED(kSvm);
   const Shot s = personShot(2, 3.0);
@@ -300,9 +325,12 @@ TEST(PersonClassifier, TimePerWindow) {
     const int n = 200;
     double sum = 0;
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuMs();
     for (int i = 0; i < n; ++i) sum += c->score(s.bgr, {s.box.x + (i % 7), s.box.y, s.box.width, s.box.height});
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
-    std::printf("%s: %.3f ms per %.0f px window (checksum %.3f)\n", c->name().c_str(), ms, s.box.height, sum);
+    const double cpu = (cpuMs() - c0) / n;
+    std::printf("%s: %.3f ms thread CPU (%.3f ms wall) per %.0f px window (checksum %.3f)\n", c->name().c_str(), cpu,
+                ms, s.box.height, sum);
     EXPECT_LT(ms, 20.0);  // loose: shared CI machines; the documented figure is measured on an idle one
   }
 }

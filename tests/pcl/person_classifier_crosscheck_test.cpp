@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 #include "rgbd_people/detect/person_classifier.h"
@@ -173,6 +174,27 @@ TEST(PclClassifierCrossCheck, ScoresWindowsAndFeaturesEqualPclsOnTheFivePeopleFr
   }
   std::printf("%zu windows: max score difference %.3g (relative %.3g), max feature difference %.3g, "
               "window values differing %d\n", boxes.size(), max_abs, max_rel, max_feature, max_pixel);
+
+  // Time per window (thread CPU time, so other processes on a shared machine do not count), the same
+  // box scored by PCL and by the library: printed for docs/detection-classifier.md.
+  const auto cpu_us = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e6 + t.tv_nsec * 1e-3;
+  };
+  const cv::Rect2d& b0 = boxes[3];
+  const int reps = 100;
+  double sink = 0;
+  double t0 = cpu_us();
+  for (int i = 0; i < reps; ++i)
+    sink += theirs.evaluate(static_cast<float>(b0.height), static_cast<float>(b0.x + 0.5 * b0.width + i % 3),
+                            static_cast<float>(b0.y + 0.5 * b0.height), image);
+  const double pcl_us = (cpu_us() - t0) / reps;
+  t0 = cpu_us();
+  for (int i = 0; i < reps; ++i) sink += ours->score(frame.color, {b0.x + i % 3, b0.y, b0.width, b0.height});
+  const double our_us = (cpu_us() - t0) / reps;
+  std::printf("time per %.0f px window: PCL's evaluate %.0f us, ours %.0f us (%.1fx) [%g]\n", b0.height, pcl_us,
+              our_us, pcl_us / our_us, sink);
 
   // The five people are people for PCL's SVM at its test's confidence -1.5 (their own boxes).
   for (std::size_t i = 0; i < heads().size(); ++i)
