@@ -98,6 +98,11 @@ bool extractWindow(const cv::Mat& bgr, float height_person, float xc, float yc, 
   }
   const auto at = [](const std::uint8_t* row, int col3) { return row && col3 >= 0 ? row + col3 : kBlack; };
 
+  static const std::vector<float> unit = [] {  // v / 255 as PCL computes it (float division)
+    std::vector<float> u(256);
+    for (int v = 0; v < 256; ++v) u[v] = static_cast<float>(v) / 255;
+    return u;
+  }();
   const std::size_t plane = static_cast<std::size_t>(width) * height;
   out.assign(3 * plane, 0.0f);
   float* r_plane = out.data();
@@ -119,7 +124,7 @@ bool extractWindow(const cv::Mat& bgr, float height_person, float xc, float yc, 
         const int ch = 2 - c;  // planes r, g, b from BGR
         const float v1 = g1[ch], v3 = g3[ch], v4 = g4[ch];
         const int v = static_cast<int>((1 - w1) * ((1 - w2) * v1 + w2 * v4) + w1 * ((1 - w2) * v3 + w2 * v4));
-        planes[c][k] = static_cast<float>(static_cast<std::uint8_t>(v)) / 255;
+        planes[c][k] = unit[static_cast<std::uint8_t>(v)];
       }
     }
   }
