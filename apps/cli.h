@@ -63,6 +63,7 @@ void addConfig(CLI::App& app, Global& global);
 void addConvert(CLI::App& app, Global& global);
 void addDemo(CLI::App& app, Global& global);
 void addSimulate(CLI::App& app, Global& global);
+void addDetect(CLI::App& app, Global& global);
 void addEval(CLI::App& app, Global& global);
 
 }  // namespace rgbd_people::cli

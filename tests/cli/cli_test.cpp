@@ -46,7 +46,7 @@ int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), 
 }  // namespace
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate"}) {
+  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "eval detect"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
@@ -204,4 +204,34 @@ TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
   const auto j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j["frames_read"], 6);
   EXPECT_EQ(j["depth_resolution"], "160x120");
+}
+
+TEST(Cli, DetectFindsTheFivePeopleAndWritesJsonLines) {
+  RGBDP_REQUIRE_SHARED("pcl-five-people/five_people.pcd");
+  const std::string dir = test::tempDir();
+  const CliRun r = run("-q detect " + test::sharedData("pcl-five-people/five_people.pcd") + " -o " + dir + "/d.jsonl --images " +
+                       dir + "/img");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir + "/d.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["frame"], 0);
+  ASSERT_EQ(j["detections"].size(), 5u);
+  for (const auto& d : j["detections"]) {
+    for (const char* k : {"confidence", "camera_xyz", "world_xyz", "box", "height", "occluded"}) EXPECT_TRUE(d.contains(k)) << k;
+    EXPECT_GT(d["height"].get<double>(), 1.3);
+  }
+  EXPECT_TRUE(fs::exists(dir + "/img/000000.png"));
+  // PCL's unit-test setting through the flags: given ground, PCL's SVM, threshold -1.5.
+  const CliRun p = run("-q --set detector.voxel_size=0.06 detect " + test::sharedData("pcl-five-people/five_people.pcd") +
+                       " --ground -0.0103586,0.997011,0.0765573,-1.26614 --svm " +
+                       test::sharedData("pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml") + " --min-confidence -1.5");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(nlohmann::json::parse(p.out)["detections"].size(), 5u);
+  // Bad input: a one-line error naming the problem.
+  const CliRun bad = run("detect " + test::sharedData("pcl-five-people/five_people.pcd") + " --ground 1,2,x,4");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("ground"), std::string::npos) << bad.err;
 }
