@@ -104,6 +104,9 @@ add_executable(rgbd-people ${app_srcs})
 target_link_libraries(rgbd-people PRIVATE rgbd_people CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}")
 rgbdp_warnings(rgbd-people)
+if(TARGET rgbd_people_baseline)  # PCL's people detector for `rgbd-people bench detect --baseline pcl`
+  target_link_libraries(rgbd-people PRIVATE rgbd_people_baseline)
+endif()
 
 if(RGBDP_BUILD_TESTS)
   enable_testing()

@@ -64,6 +64,7 @@ void addConvert(CLI::App& app, Global& global);
 void addDemo(CLI::App& app, Global& global);
 void addSimulate(CLI::App& app, Global& global);
 void addDetect(CLI::App& app, Global& global);
+void addBench(CLI::App& app, Global& global);
 void addEval(CLI::App& app, Global& global);
 
 }  // namespace rgbd_people::cli
