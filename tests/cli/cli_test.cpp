@@ -46,7 +46,7 @@ int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), 
 }  // namespace
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "eval detect"}) {
+  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "eval detect", "bench detect"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
@@ -234,4 +234,25 @@ TEST(Cli, DetectFindsTheFivePeopleAndWritesJsonLines) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("ground"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, BenchDetectAgainstPcl) {
+  RGBDP_REQUIRE_SHARED("pcl-five-people/five_people.pcd");
+  const std::string svm = test::sharedData("pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
+  const CliRun ours = run("bench detect --baseline none --frames 1 --repeat 1 --json " +
+                          test::sharedData("pcl-five-people/five_people.pcd"));
+  ASSERT_EQ(ours.status, 0) << ours.err;
+  EXPECT_GT(nlohmann::json::parse(ours.out)["ours_ms_median"].get<double>(), 0.0);
+  const CliRun r = run("bench detect --svm " + svm + " --frames 1 --repeat 1 --json --depth qvga " +
+                       test::sharedData("pcl-five-people/five_people.pcd"));
+  if (r.status != 0 && r.err.find("no PCL baseline") != std::string::npos) GTEST_SKIP() << "built without PCL";
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"ours_ms_median", "pcl_ms_median", "speedup", "peak_rss_mb", "profile_ms_median"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["ours_detections"], 5);
+  EXPECT_EQ(j["pcl_detections"], 5);
+  EXPECT_EQ(j["matched_detections"], 5);
+  const CliRun nosvm = run("bench detect --frames 1 " + test::sharedData("pcl-five-people/five_people.pcd"));
+  EXPECT_EQ(nosvm.status, 1);
+  EXPECT_NE(nosvm.err.find("--svm"), std::string::npos) << nosvm.err;
 }
