@@ -404,11 +404,11 @@ PersonScript person(int id, Vector2d start, double heading, double enter) {
 }
 
 // Where people of the "lab" scenarios come from and go to: out of the camera's view for every
-// robot motion (the robot starts at (-1, 0) looking along +x), or beyond the 8 m depth range.
+// robot motion (the robot starts at (0.5, 0) looking along +x), or beyond the 8 m depth range.
 const Vector2d kBackDoor(8.9, -1.5);     // outside the door in the far wall
 const Vector2d kLeftDoor(1.5, 3.9);      // outside the door in the left wall
 const Vector2d kRightWing(0.8, -3.0);    // next to the robot, right of its view
-const Vector2d kRobotStart(-1.0, 0.0);
+const Vector2d kRobotStart(0.5, 0.0);
 
 double pathLength(const Vector2d& from, const std::vector<Vector2d>& to) {
   double len = 0;
@@ -435,7 +435,7 @@ using Situation = std::function<double(std::vector<PersonScript>&, int first_id,
 double backAndForth(std::vector<PersonScript>& out, int id, double t0, std::mt19937&) {
   PersonScript p = person(id, kBackDoor, kPi, t0);
   const double v = 1.1;
-  const std::vector<Vector2d> there{{7.5, -0.6}, {2.5, -0.4}, {7.5, -0.2}};
+  const std::vector<Vector2d> there{{7.5, -0.6}, {3.2, -0.4}, {7.5, -0.2}};
   p.steps.push_back(walk(there, v));
   const double t = t0 + pathLength(kBackDoor, there) / v;
   const double end = leave(p, t, there.back(), {kBackDoor}, v);
@@ -445,7 +445,7 @@ double backAndForth(std::vector<PersonScript>& out, int id, double t0, std::mt19
 
 double randomWalk(std::vector<PersonScript>& out, int id, double t0, std::mt19937& rng, int count) {
   const Vector2d wings[3] = {kBackDoor, kLeftDoor, kRightWing};
-  std::uniform_real_distribution<double> ux(2.6, 7.2), uy(-1.6, 0.5), uv(0.8, 1.4), upause(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(3.2, 7.2), uy(-1.6, 0.5), uv(0.8, 1.4), upause(0.0, 1.0);
   const double active = 20.0;  // "about 20 seconds"
   // Each person: enter from a wing, wander through random waypoints, leave through the same wing.
   // Waypoints are redrawn when two people would come closer than 0.7 m at the same time.
@@ -509,10 +509,10 @@ double sideBySide(std::vector<PersonScript>& out, int id, double t0, std::mt1993
   for (int k = 0; k < 2; ++k) {
     const double y = -1.3 + 0.7 * k;
     PersonScript p = person(id + k, Vector2d(8.1, y), kPi, t0);
-    const std::vector<Vector2d> line{{2.8, y}};
+    const std::vector<Vector2d> line{{3.4, y}};
     p.steps.push_back(walk(line, v));
     const double t = t0 + pathLength(p.start, line) / v;
-    end = std::max(end, leave(p, t, line.back(), {Vector2d(1.8 + 0.6 * k, -2.4), kRightWing + Vector2d(0.6 * k, 0)}, v));
+    end = std::max(end, leave(p, t, line.back(), {Vector2d(2.4 + 0.6 * k, -2.4), kRightWing + Vector2d(0.6 * k, 0)}, v));
     out.push_back(p);
   }
   return end - t0;
@@ -596,7 +596,7 @@ Scenario reidSession(char session, std::uint64_t, int people) {
   s.outfit = session == 'c' ? 1 : 0;
   s.robot.start = lab ? kRobotStart : Vector2d(-0.5, 0.0);
   const Vector2d in = lab ? Vector2d(6.5, -1.0) : Vector2d(5.0, -1.6);
-  const Vector2d near = lab ? Vector2d(2.0, -0.3) : Vector2d(1.8, -0.9);
+  const Vector2d near = lab ? Vector2d(3.0, -0.3) : Vector2d(1.8, -0.9);
   const Vector2d out = lab ? Vector2d(6.5, -1.3) : Vector2d(4.4, -1.95);
   const double v = 1.1, turn_rate = 1.5, turn_time = 2 * kPi / turn_rate;
   const double each = ((near - in).norm() + (out - near).norm()) / v + turn_time + 2.0;
@@ -628,7 +628,7 @@ Scenario actionsScenario(std::uint64_t seed, int people) {
   double longest = 0;
   for (int k = 0; k < n; ++k) {
     const double y = (k - 0.5 * (n - 1)) * 1.1;
-    PersonScript p = person(k + 1, Vector2d(2.6, y), kPi, 0.0);
+    PersonScript p = person(k + 1, Vector2d(3.4, y), kPi, 0.0);
     std::vector<std::string> order = actionNames();
     std::shuffle(order.begin(), order.end(), rng);
     double t = 0;

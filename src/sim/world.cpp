@@ -42,7 +42,7 @@ double triangle(double u) {
 
 constexpr double kQuickTurnRate = 2.5;   // rad/s, turning on the spot before walking off
 constexpr double kTurnBeforeWalk = 0.5;  // rad: larger heading changes turn first
-constexpr double kRobotRange = 2.0;      // m, Translation/Arc drive back and forth over this distance
+constexpr double kRobotRange = 1.5;      // m, Translation/Arc drive back and forth over this distance
 
 void shiftUp(Primitive& p, double dz) {
   switch (p.kind) {
@@ -360,8 +360,14 @@ bool World::next(WorldFrame& out) {
     pt.height = shape.height;
     pt.box = ktpBoxWorld(pt.head_world, scene_.floorNormal(), scene_.floorHeight(pt.head_world.x(), pt.head_world.y()),
                          T_world_camera, in);
-    pt.visible_fraction = visible;
-    pt.occluded = pt.visible_fraction < kOccludedBelow;
+    // Visible pixels / unoccluded pixels counts inside the image only; the part of the body outside
+    // the image is estimated from the KTP box (clipped area / full area).
+    const cv::Rect2d full = ktpBoxWorld(pt.head_world, scene_.floorNormal(),
+                                        scene_.floorHeight(pt.head_world.x(), pt.head_world.y()), T_world_camera, in,
+                                        false);
+    const double in_image = full.area() > 0 ? std::clamp(pt.box.area() / full.area(), 0.0, 1.0) : 0.0;
+    pt.visible_fraction = visible * in_image;
+    pt.occluded = visible < kOccludedBelow;
     pt.skeleton = std::move(sk);
     pt.tracker_skeleton = std::move(reported);
     truth.persons.push_back(std::move(pt));

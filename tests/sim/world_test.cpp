@@ -306,11 +306,11 @@ TEST(World, RobotMotionsFollowTheKtpSpeeds) {
   EXPECT_NEAR(speed(rot, 1.0).first, 0.0, 1e-6);
   EXPECT_NEAR(speed(arc, 1.0).first, 0.15, 1e-3);
   EXPECT_NEAR(speed(arc, 1.0).second, 0.11, 1e-3);
-  // Back and forth inside the room: translation never leaves [start, start + 2 m].
+  // Back and forth inside the room: translation never leaves [start, start + 1.5 m].
   for (double t = 0; t < 60; t += 0.5) {
     const double x = tr.robotPose(t).translation().x();
-    EXPECT_GE(x, -1.0 - 1e-9);
-    EXPECT_LE(x, 1.0 + 1e-9);
+    EXPECT_GE(x, 0.5 - 1e-9);
+    EXPECT_LE(x, 2.0 + 1e-9);
     EXPECT_LE(std::abs(Eigen::AngleAxisd(rot.robotPose(t).linear()).angle()), 0.5 + 1e-9);
   }
 }

@@ -56,8 +56,8 @@ struct WorldFrame {
   Pose robot_pose = Pose::Identity();  ///< true T_world_base
 };
 
-/// What a person needs to be listed as occluded: visible fraction below this (documented in
-/// docs/simulator.md).
+/// A person is listed as occluded when less than this fraction of its in-image pixels is visible
+/// (documented in docs/simulator.md).
 constexpr double kOccludedBelow = 0.95;
 
 /// Runs a scenario. Deterministic: the same scenario, configuration and seed give the same frames.
