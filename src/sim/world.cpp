@@ -112,7 +112,9 @@ PersonAnimator::PersonAnimator(const PersonScript& script, const BodyShape& shap
         if (pts.size() < 2) break;
         const Vector2d d = pts[1] - pts[0];
         const double dir = std::atan2(d.y(), d.x());
-        if (std::abs(wrapAngle(dir - heading)) > kTurnBeforeWalk) turnTo(dir, 10.0);
+        // A person entering the scene walks straight in; later walks turn on the spot first.
+        if (steps_done == 1 && t == script.enter) heading = dir;
+        else if (std::abs(wrapAngle(dir - heading)) > kTurnBeforeWalk) turnTo(dir, 10.0);
         const bool run = st.kind == Kind::Run;
         const double speed = st.speed > 0 ? st.speed : (run ? 3.0 : 1.3);
         Segment s;
