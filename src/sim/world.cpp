@@ -14,7 +14,6 @@ namespace rgbd_people::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 using Kind = ScriptStep::Kind;
