@@ -381,12 +381,20 @@ std::vector<Cluster> PeopleDetector::Impl::subcluster(const Cluster& c) const {
   std::sort(maxima.begin(), maxima.end(), [](const Max& a, const Max& b) { return a.h > b.h; });
   std::vector<Eigen::Vector2d> heads;
   const double d2 = opt.heads_min_distance * opt.heads_min_distance;
+  // A maximum well below a nearby head is a shoulder or a raised arm of that person (the x-z map sees
+  // them apart from the head): within twice the intimate distance and 0.25 m lower, it is dropped.
+  std::vector<double> head_height;
   for (const Max& m : maxima) {
     const Eigen::Vector2d p(kept_ground[std::size_t(m.point)].x(), kept_ground[std::size_t(m.point)].y());
-    bool far = true;
-    for (const auto& h : heads)
-      if ((h - p).squaredNorm() < d2) far = false;
-    if (far) heads.push_back(p);
+    bool keep = true;
+    for (std::size_t k = 0; k < heads.size() && keep; ++k) {
+      const double dd = (heads[k] - p).squaredNorm();
+      if (dd < d2 || (dd < 4 * d2 && head_height[k] - m.h > 0.25)) keep = false;
+    }
+    if (keep) {
+      heads.push_back(p);
+      head_height.push_back(m.h);
+    }
   }
   // One sub-cluster per head: the points within the intimate distance of it (nearest head wins).
   std::vector<Cluster> out(heads.size());

@@ -44,10 +44,10 @@ using namespace rgbd_people::sim;
 namespace {
 
 const char* const kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
-// Default thresholds: the detector's for OpenCV's Dalal-Triggs score (-0.6, chosen on the KTP-like
+// Default thresholds: the detector's for OpenCV's Dalal-Triggs score (-1.0, chosen on the KTP-like
 // world for 0.01 false positives per frame; OpenCV's own detect() uses 0); PCL's people detector app
 // (pcl_ground_based_rgbd_people_detector --conf) and its unit test keep people with confidence > -1.5.
-constexpr double kOpenCvThreshold = -0.6;
+constexpr double kOpenCvThreshold = -1.0;
 constexpr double kPclThreshold = -1.5;
 
 // Inner floor rectangle of each built-in room (inside its walls), m: candidates are placed in it.
@@ -169,7 +169,7 @@ void report(const char* title, const std::vector<Result>& rs, bool pcl) {
       t->pcl0_ok += r.pcl >= 0;
     }
   }
-  std::printf("%s: %d candidates accepted by OpenCV Dalal-Triggs (score >= -0.6) %d (%.1f %%)", title, all.n,
+  std::printf("%s: %d candidates accepted by OpenCV Dalal-Triggs (score >= -1.0) %d (%.1f %%)", title, all.n,
               all.cv_ok, 100.0 * all.cv_ok / all.n);
   if (pcl)
     std::printf(", by PCL's SVM (> -1.5) %d (%.1f %%), PCL's SVM >= 0: %d (%.1f %%)", all.pcl_ok,

@@ -294,7 +294,7 @@ struct DetectorOptions {
   std::string classifier = "opencv";
   std::string svm_file;
   /// Confidence thresholds per classifier (thesis Table 3.8: -1.25 on PCL's SVM scale; PCL test -1.5).
-  double min_confidence_opencv = -0.6;
+  double min_confidence_opencv = -1.0;
   double min_confidence_pcl = -1.5;
   /// Depth-only candidates: confidence is shape-based in [0, 1]; threshold.
   double min_confidence_depth = 0.5;
@@ -323,7 +323,7 @@ struct DetectorOptions {
     v("structure_band", structure_band, "m", "a cell with a point within this band below max_height is a tall structure", "project choice");
     v("classifier", classifier, "-", "image classifier: opencv (built-in Dalal-Triggs) | pcl (svm_file) | none", "thesis 3.4");
     v("svm_file", svm_file, "-", "linear SVM in PCL's YAML format, classifier pcl", "PCL (trainedLinearSVMForPeopleDetectionWithHOG.yaml)");
-    v("min_confidence_opencv", min_confidence_opencv, "score", "detection threshold on OpenCV's Dalal-Triggs score", "project: FPPF 0.01 on ktp-still (docs/results.md); OpenCV detect() uses 0");
+    v("min_confidence_opencv", min_confidence_opencv, "score", "detection threshold on OpenCV's Dalal-Triggs score", "project: below 0.01 FPPF on ktp-still (docs/results.md); OpenCV detect() uses 0");
     v("min_confidence_pcl", min_confidence_pcl, "score", "detection threshold on PCL's SVM score", "PCL people test (-1.5); thesis Table 3.8 (-1.25)");
     v("min_confidence_depth", min_confidence_depth, "-", "threshold on the shape confidence in depth-only mode", "project choice");
     v("head_offset", head_offset, "m", "person position: head centroid pushed along the viewing ray", "thesis 3.4 (0.1)");
