@@ -330,6 +330,18 @@ TEST(PeopleDetector, RealNegativesAndFreiburgDepthOnly) {
       ++frames;
     }
     EXPECT_EQ(frames, 3);
+    // The camera looks 46 degrees down at the floor: with the tilt limit raised the ground is found,
+    // and still nobody is there.
+    GroundOptions steep;
+    steep.max_tilt_deg = 60;
+    PeopleDetector det2(DetectorOptions(), steep);
+    auto again = openFrameSource(test::sharedData("kinect-negatives"));
+    while (again->next(f)) {
+      const DetectionResult r = det2.detect(f);
+      ASSERT_TRUE(r.ground.plane.has_value()) << r.ground.reason;
+      EXPECT_NEAR(r.ground.plane->offset(), 0.71, 0.05);
+      EXPECT_TRUE(r.frame.detections.empty()) << f.source;
+    }
   }
   RGBDP_REQUIRE_SHARED("freiburg-rgbd-people/seq0_0000_0.pgm");
   SourceOptions so;
