@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
 #ifdef RGBDP_HAVE_PCL_BASELINE
@@ -67,7 +69,7 @@ void addBench(CLI::App& app, Global& global) {
       "detect", "time our people detector and PCL's GroundBasedPeopleDetectionApp on the same frames");
   struct Args {
     std::vector<std::string> inputs;
-    std::string baseline = "pcl", ground, svm, scenario, depth = "vga";
+    std::string baseline = "pcl", ground, svm, scenario, depth = "vga", write_detections;
     std::uint64_t seed = 1;
     std::size_t frames = 30;
     int repeat = 3;
@@ -87,6 +89,8 @@ void addBench(CLI::App& app, Global& global) {
   cmd->add_option("--depth", a->depth, "depth resolution for our detector: vga, qvga, qqvga (colour stays)")
       ->check(CLI::IsMember({"vga", "qvga", "qqvga"}));
   cmd->add_flag("--json", a->json, "print a JSON summary");
+  cmd->add_option("--write-detections", a->write_detections,
+                  "folder: every candidate of both detectors as ours.jsonl and pcl.jsonl (first input), for eval detect");
   cmd->add_flag("--profile", a->profile, "print our time per stage");
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
@@ -134,6 +138,13 @@ void addBench(CLI::App& app, Global& global) {
     std::vector<double> st_points, st_voxel, st_ground, st_cluster, st_sub, st_classify;
     std::size_t n_frames = 0, ours_dets = 0, pcl_dets = 0, matched = 0;
     nlohmann::json per_input = nlohmann::json::array();
+    DetectionsJsonlWriter ours_out, pcl_out;
+    if (!a->write_detections.empty()) {
+      std::filesystem::create_directories(a->write_detections);
+      ours_out.open(a->write_detections + "/ours.jsonl");
+      if (a->baseline == "pcl") pcl_out.open(a->write_detections + "/pcl.jsonl");
+    }
+    bool first_input = true;
     for (const Input& in : inputs) {
       // The same ground plane for both: given, or ours on the first frame.
       GroundOptions g = c.ground;
@@ -176,6 +187,12 @@ void addBench(CLI::App& app, Global& global) {
         st_sub.push_back(r.profile.subcluster_ms);
         st_classify.push_back(r.profile.classify_ms);
         ours_dets += r.frame.detections.size();
+        if (first_input && ours_out.isOpen()) {
+          DetectionFrame all = r.frame;
+          all.detections.clear();
+          for (const auto& cand : r.candidates) all.detections.push_back(cand.detection);
+          ours_out.write(all);
+        }
 #ifdef RGBDP_HAVE_PCL_BASELINE
         if (pcl) {
           DetectionFrame pd;
@@ -188,6 +205,13 @@ void addBench(CLI::App& app, Global& global) {
           conv_ms.push_back(median(cv_));
           in_pcl.push_back(pcl_ms.back());
           pcl_dets += pd.detections.size();
+          if (first_input && pcl_out.isOpen()) {
+            DetectionFrame all = pd;
+            all.frame = frame.index;
+            all.stamp = frame.stamp;
+            all.detections = pcl->lastCandidates();
+            pcl_out.write(all);
+          }
           std::vector<bool> used(pd.detections.size(), false);
           for (const Detection& d : r.frame.detections)
             for (std::size_t i = 0; i < pd.detections.size(); ++i) {
@@ -202,9 +226,12 @@ void addBench(CLI::App& app, Global& global) {
 #endif
         ++n_frames;
       }
+      first_input = false;
       per_input.push_back({{"input", in.name}, {"frames", in.frames.size()}, {"ours_ms_median", median(in_ours)},
                            {"pcl_ms_median", median(in_pcl)}});
     }
+    if (ours_out.isOpen()) ours_out.commit();
+    if (pcl_out.isOpen()) pcl_out.commit();
     const double ours_med = median(ours_ms), pcl_med = median(pcl_ms);
     const double speedup = ours_med > 0 && pcl_med > 0 ? pcl_med / ours_med : 0.0;
     if (a->json) {
