@@ -128,8 +128,9 @@ void addDemo(CLI::App& app, Global& global) {
               << "  annotated frame (most people): " << (out / "annotated.png").string() << "\n"
               << "  video: " << video.path() << "\n"
               << "  top view: " << (out / "topview.png").string() << "\n"
-              << "The people shown are the scene's ground truth: detection and tracking are not built yet, so this\n"
-              << "demo exercises the data path (render, record, read, write every output format).\n";
+              << "The people shown are the scene's ground truth: tracking is not built yet, so this demo exercises\n"
+              << "the data path (simulate, record, read, write every output format). People detection is built:\n"
+              << "  rgbd-people detect " << rec_dir << " -o detections.jsonl\n";
   });
 }
 
