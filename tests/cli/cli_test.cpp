@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -16,28 +17,8 @@ using namespace rgbd_people;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
-CliRun run(const std::string& args) {
-  const std::string dir = fs::temp_directory_path().string();
-  const std::string err_file = dir + "/rgbdp_cli_err_" + std::to_string(::getpid());
-  const std::string cmd = std::string(RGBDP_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-  fs::remove(err_file);
-  return r;
-}
+using test::CliRun;
+CliRun run(const std::string& args) { return test::runCli(args); }
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 

@@ -14,6 +14,7 @@
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
+#include "cli_run.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -21,27 +22,8 @@ using namespace rgbd_people;
 
 namespace {
 
-// The minimal part of cli_test.cpp's run(): stdout, stderr and the exit status of one invocation.
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CliRun run(const std::string& args) {
-  const std::string err_file = fs::temp_directory_path().string() + "/rgbdp_eval_cli_err_" + std::to_string(::getpid());
-  const std::string cmd = std::string(RGBDP_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-  fs::remove(err_file);
-  return r;
-}
+using test::CliRun;
+CliRun run(const std::string& args) { return test::runCli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 

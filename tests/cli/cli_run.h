@@ -1,0 +1,39 @@
+// Runs the rgbd-people tool for the CLI tests: stdout, stderr and the exit status of one invocation.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace rgbd_people::test {
+
+struct CliRun {
+  int status = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+/// `RGBDP_CLI args`, stderr captured through a temporary file.
+inline CliRun runCli(const std::string& args) {
+  const std::string err_file =
+      std::filesystem::temp_directory_path().string() + "/rgbdp_cli_err_" + std::to_string(::getpid());
+  const std::string cmd = std::string(RGBDP_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+}  // namespace rgbd_people::test
