@@ -18,6 +18,7 @@
 
 #include "rgbd_people/detect/person_classifier.h"
 #include "rgbd_people/io/pcd.h"
+#include "pcl_image.h"
 #include "support/test_support.h"
 
 using namespace rgbd_people;
@@ -51,19 +52,6 @@ cv::Rect2d headBox(const Eigen::Vector3d& head) {
   return {t.x - h / 4, t.y, h / 2, h};
 }
 
-pcl::PointCloud<pcl::RGB>::Ptr toPcl(const cv::Mat& bgr) {
-  pcl::PointCloud<pcl::RGB>::Ptr c(new pcl::PointCloud<pcl::RGB>(bgr.cols, bgr.rows));
-  for (int v = 0; v < bgr.rows; ++v)
-    for (int u = 0; u < bgr.cols; ++u) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
-      pcl::RGB& q = (*c)(u, v);
-      q.b = p[0];
-      q.g = p[1];
-      q.r = p[2];
-      q.a = 255;
-    }
-  return c;
-}
 
 // The windows: each person's box, scaled and shifted; background pieces; boxes leaving the image.
 std::vector<cv::Rect2d> windows() {
@@ -99,7 +87,7 @@ TEST(PclClassifierCrossCheck, ScoresWindowsAndFeaturesEqualPclsOnTheFivePeopleFr
   const Frame frame = pcdToFrame(readPcdFile(test::sharedData(kFrame)));
   ASSERT_EQ(frame.color.type(), CV_8UC3);
   ASSERT_EQ(frame.color.cols, 640);
-  pcl::PointCloud<pcl::RGB>::Ptr image = toPcl(frame.color);
+  pcl::PointCloud<pcl::RGB>::Ptr image = test::toPclImage(frame.color);
 
   pcl::people::PersonClassifier<pcl::RGB> theirs;
   ASSERT_TRUE(theirs.loadSVMFromFile(test::sharedData(kSvm)));

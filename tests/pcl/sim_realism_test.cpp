@@ -36,6 +36,7 @@
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"
 #include "rgbd_people/sim/truth.h"
+#include "pcl_image.h"
 #include "support/test_support.h"
 
 using namespace rgbd_people;
@@ -104,7 +105,7 @@ class Classifiers {
   // its resize, pcl::people::HOG, w.x - b) on the same image.
   double pcl(const cv::Mat& bgr, const cv::Rect2d& box) const {
     const double s = ours_->score(bgr, box);
-    pcl::PointCloud<pcl::RGB>::Ptr im = toPcl(bgr);
+    pcl::PointCloud<pcl::RGB>::Ptr im = test::toPclImage(bgr);
     const double theirs = pcl_->evaluate(static_cast<float>(box.height), static_cast<float>(box.x + 0.5 * box.width),
                                          static_cast<float>(box.y + 0.5 * box.height), im);
     const double diff = std::abs(s - theirs);
@@ -114,25 +115,11 @@ class Classifiers {
   }
 
  private:
-  static pcl::PointCloud<pcl::RGB>::Ptr toPcl(const cv::Mat& bgr);
   std::unique_ptr<detect::PersonClassifier> opencv_, ours_;
   std::unique_ptr<pcl::people::PersonClassifier<pcl::RGB>> pcl_;
   mutable double max_diff_ = 0;
 };
 
-pcl::PointCloud<pcl::RGB>::Ptr Classifiers::toPcl(const cv::Mat& bgr) {
-  pcl::PointCloud<pcl::RGB>::Ptr c(new pcl::PointCloud<pcl::RGB>(bgr.cols, bgr.rows));
-  for (int v = 0; v < bgr.rows; ++v)
-    for (int u = 0; u < bgr.cols; ++u) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
-      pcl::RGB& q = (*c)(u, v);
-      q.b = p[0];
-      q.g = p[1];
-      q.r = p[2];
-      q.a = 255;
-    }
-  return c;
-}
 
 // The robot stands on the floor (the corridor's floor is tilted: its height changes along the room).
 Pose robotCamera(const Scene& sc, const Eigen::Vector2d& at, double yaw, const SensorOptions& so) {
