@@ -19,6 +19,9 @@ struct Detection {
   bool has_image_confidence = true;     ///< false in depth-only mode: `confidence` is then shape-based
   bool occluded = false;                ///< the person is not fully visible (cut by the image or occluded)
   std::string sensor_id;                ///< which sensor saw it (multi-camera setups)
+  /// BGR colours of the person's points (the detector's voxelized cluster projected into the colour
+  /// image), the input of the tracker's colour appearance (thesis 3.5). Empty without a colour image.
+  std::vector<cv::Vec3b> colors;
 };
 
 /// All detections of one frame.

@@ -1,0 +1,66 @@
+// Detection and tracking of one RGB-D stream in one call per frame: the detector (thesis 3.3-3.4),
+// the world frame from odometry or sensor poses (thesis 3.9.2) and the tracker (3.5-3.7). What
+// `rgbd-people track` and the tracking benchmark run. docs/tracking.md.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "rgbd_people/core/frame.h"
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/core/track.h"
+#include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/track/tracker.h"
+
+namespace rgbd_people::track {
+
+/// Where the world frame of a frame came from.
+enum class WorldSource { Odometry, SensorPose, Ground };
+const char* toString(WorldSource source);
+
+/// T_world_camera of a frame under TrackerOptions::world_frame:
+/// - "odometry": Frame::odometry (T_odom_base) x the mount (mount_forward, mount_yaw_deg) x the
+///   ground plane's T_ground_camera (camera height and tilt measured from the floor every frame);
+/// - "sensor_pose": Frame::sensor_pose;
+/// - "ground": T_ground_camera alone (a static camera: the floor below it is the world);
+/// - "auto": odometry when the frame has it, else the sensor pose, else ground.
+/// `ground` is the detector's plane of this frame. Returns nullopt (with `problem` set) when the
+/// chosen source is missing (no odometry / pose / plane).
+std::optional<Pose> worldFromCamera(const Frame& frame, const std::optional<GroundPlane>& ground,
+                                    const TrackerOptions& options, WorldSource* used = nullptr,
+                                    std::string* problem = nullptr);
+
+/// One frame's result.
+struct PipelineResult {
+  detect::DetectionResult detection;
+  TrackFrame tracks;
+  bool world_known = false;  ///< false: no pose for this frame; the tracker only predicted
+  Pose world_from_camera = Pose::Identity();
+  WorldSource world_source = WorldSource::Ground;
+  double detect_ms = 0, track_ms = 0;
+};
+
+class TrackingPipeline {
+ public:
+  /// Uses config.detector, config.ground, config.tracker and config.color_classifier. Throws Error
+  /// for invalid options.
+  explicit TrackingPipeline(const Config& config);
+  ~TrackingPipeline();
+
+  /// Detects and tracks one frame. In the odometry world frame the odometry origin is anchored to
+  /// the first frame's sensor pose when it has one (so that tracks and a known world agree at the
+  /// start; later odometry drift stays in the result), else the odometry frame is the world.
+  /// A frame without a usable pose is logged and only advances the tracker's prediction.
+  PipelineResult process(const Frame& frame);
+
+  Tracker& tracker();
+  detect::PeopleDetector& detector();
+  void setLogger(std::function<void(const std::string&)> logger);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rgbd_people::track

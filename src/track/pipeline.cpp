@@ -1,0 +1,108 @@
+// Detection + world frame + tracking of one stream.
+#include "rgbd_people/track/pipeline.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::track {
+
+const char* toString(WorldSource source) {
+  switch (source) {
+    case WorldSource::Odometry: return "odometry";
+    case WorldSource::SensorPose: return "sensor_pose";
+    case WorldSource::Ground: return "ground";
+  }
+  return "?";
+}
+
+std::optional<Pose> worldFromCamera(const Frame& frame, const std::optional<GroundPlane>& ground,
+                                    const TrackerOptions& options, WorldSource* used, std::string* problem) {
+  std::string mode = options.world_frame;
+  if (mode == "auto") mode = frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
+  auto fail = [&](const std::string& why) -> std::optional<Pose> {
+    if (problem) *problem = why;
+    return std::nullopt;
+  };
+  if (mode == "sensor_pose") {
+    if (used) *used = WorldSource::SensorPose;
+    if (!frame.sensor_pose) return fail("the frame has no sensor pose (tracker.world_frame is sensor_pose)");
+    return *frame.sensor_pose;
+  }
+  if (!ground || !ground->valid()) return fail("no ground plane in this frame");
+  const Pose ground_from_camera = ground->groundFromCamera();
+  if (mode == "ground") {
+    if (used) *used = WorldSource::Ground;
+    return ground_from_camera;
+  }
+  if (mode != "odometry") return fail("unknown tracker.world_frame '" + options.world_frame + "'");
+  if (used) *used = WorldSource::Odometry;
+  if (!frame.odometry) return fail("the frame has no odometry (tracker.world_frame is odometry)");
+  Pose base_from_ground = Pose::Identity();
+  base_from_ground.translation() = Eigen::Vector3d(options.mount_forward, 0.0, 0.0);
+  base_from_ground.linear() = Eigen::AngleAxisd(options.mount_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return Pose(*frame.odometry * base_from_ground * ground_from_camera);
+}
+
+struct TrackingPipeline::Impl {
+  Config config;
+  detect::PeopleDetector detector;
+  Tracker tracker;
+  std::optional<Pose> anchor;  // T_world_odom for the odometry frame
+  bool anchored = false;
+  std::function<void(const std::string&)> log;
+  Impl(const Config& c)
+      : config(c), detector(c.detector, c.ground), tracker(c.tracker, c.color_classifier) {}
+};
+
+TrackingPipeline::TrackingPipeline(const Config& config) : impl_(std::make_unique<Impl>(config)) {}
+TrackingPipeline::~TrackingPipeline() = default;
+Tracker& TrackingPipeline::tracker() { return impl_->tracker; }
+detect::PeopleDetector& TrackingPipeline::detector() { return impl_->detector; }
+void TrackingPipeline::setLogger(std::function<void(const std::string&)> logger) {
+  impl_->log = logger;
+  impl_->tracker.setLogger(std::move(logger));
+}
+
+PipelineResult TrackingPipeline::process(const Frame& frame) {
+  Impl& im = *impl_;
+  using Clock = std::chrono::steady_clock;
+  PipelineResult r;
+  auto t0 = Clock::now();
+  r.detection = im.detector.detect(frame);
+  r.detect_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  t0 = Clock::now();
+  std::string problem;
+  std::optional<Pose> pose = worldFromCamera(frame, r.detection.ground.plane, im.config.tracker, &r.world_source, &problem);
+  if (pose && r.world_source == WorldSource::Odometry) {
+    if (!im.anchored) {
+      im.anchored = true;
+      if (frame.sensor_pose) im.anchor = Pose(*frame.sensor_pose * pose->inverse());
+    }
+    if (im.anchor) pose = Pose(*im.anchor * *pose);
+  }
+  if (!pose) {
+    if (im.log) im.log(frame.source + ": " + problem + "; tracks only predicted");
+    r.tracks = im.tracker.predicted(frame.stamp);
+    r.tracks.frame = frame.index;
+    r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return r;
+  }
+  r.world_known = true;
+  r.world_from_camera = *pose;
+  TrackerInput in;
+  in.detections = r.detection.frame;
+  in.detections.frame = frame.index;
+  in.detections.stamp = frame.stamp;
+  in.world_from_camera = *pose;
+  const DetectorOptions& d = im.detector.options();
+  in.min_confidence = d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv;
+  in.min_confidence_depth = d.min_confidence_depth;
+  in.view = frame.hasColor() ? frame.color_intrinsics : frame.depth_intrinsics;
+  r.tracks = im.tracker.update(in);
+  r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace rgbd_people::track
