@@ -14,3 +14,8 @@ endif()
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE rgbd_people_sim benchmark::benchmark)
 rgbdp_warnings(bench_render)
+
+# Online colour appearance classifier (issue 5: update <= 60 us, confidence <= 3 us, histogram <= 30 us).
+add_executable(bench_color bench_color.cpp)
+target_link_libraries(bench_color PRIVATE rgbd_people_track benchmark::benchmark)
+rgbdp_warnings(bench_color)
