@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+#include <map>
 
 namespace rgbd_people::track {
 namespace {
@@ -352,6 +355,57 @@ TEST(OnlineColorClassifier, SmallPoolsAndManyUpdatesStayBounded) {
   EXPECT_TRUE(std::isfinite(ca));
   EXPECT_GT(ca, 0.5);
   EXPECT_LT(cb, -0.5);
+}
+
+TEST(OnlineColorClassifier, SeparatesThePeopleOfASyntheticGroup) {
+  // The synthetic world's KTP "group, still robot" scene at half resolution: each person's colour
+  // samples are the colour pixels inside its true mask. One classifier per person, trained on the even
+  // frames with the other people as negatives, must rank its own person first on the odd frames.
+  Config config;
+  config.sensor.resolution_scale = 0.5;
+  // Frames 200-259: all five people of the group are in view (they enter during the first seconds).
+  sim::World world(sim::builtinScenario("ktp-group-still", 1), config, 1, 260);
+  const ColorClassifierOptions o = defaults();
+  std::map<int, OnlineColorClassifier> classifiers;
+  int checked = 0, ranked_first = 0;
+  sim::WorldFrame wf;
+  for (int index = 0; world.next(wf); ++index) {
+    if (index < 200) continue;
+    const cv::Mat& color = wf.sensor.frame.color;
+    const cv::Mat& person = wf.sensor.person;
+    ASSERT_EQ(color.size(), person.size());
+    std::map<int, std::vector<cv::Vec3b>> samples;
+    for (int v = 0; v < person.rows; ++v)
+      for (int u = 0; u < person.cols; ++u)
+        if (const int id = person.at<std::uint16_t>(v, u)) samples[id].push_back(color.at<cv::Vec3b>(v, u));
+    std::map<int, ColorHistogram> hists;
+    for (const auto& [id, s] : samples)
+      if (s.size() >= 150) hists.emplace(id, ColorHistogram::fromBgr(s, ColorSpace::HSV, o.bins, o.max_samples));
+    if (hists.size() < 2) continue;
+    if (index % 2 == 0) {
+      for (const auto& [id, h] : hists) {
+        std::vector<const ColorHistogram*> negs;
+        for (const auto& [other, g] : hists)
+          if (other != id) negs.push_back(&g);
+        classifiers.try_emplace(id, o, 100 + id).first->second.update(h, negs);
+      }
+    } else {
+      for (const auto& [id, c] : classifiers) {
+        if (!hists.count(id) || c.updates() < 3) continue;
+        const double own = c.confidence(hists.at(id));
+        bool first = true;
+        for (const auto& [other, g] : hists)
+          if (other != id && c.confidence(g) >= own) first = false;
+        ++checked;
+        ranked_first += first;
+      }
+    }
+  }
+  std::printf("synthetic group: %d of %d (classifier, frame) pairs rank their own person first, %zu people\n",
+              ranked_first, checked, classifiers.size());
+  ASSERT_GE(checked, 100);
+  EXPECT_EQ(classifiers.size(), 5u);
+  EXPECT_GE(ranked_first, checked * 9 / 10);
 }
 
 }  // namespace
