@@ -323,8 +323,9 @@ struct OnlineColorClassifier::Impl {
 
   // Scratch per update.
   std::vector<float> feat;    // [sample][m]
-  std::vector<float> miss;    // [m]: 0 correct, 1 wrong, 0.5 no information
-  std::vector<float> penalty; // [m]: +inf for weak classifiers already taken by an earlier selector
+  std::vector<float> miss;    // [sample][Mp]: 0 correct, 1 wrong, 0.5 no information
+  std::vector<float> penalty; // [sample][Mp]: +inf for weak classifiers taken by an earlier selector
+  std::vector<double> lambda, lambda0;  // [sample]: importance, initial importance
 
   Impl(const ColorClassifierOptions& o, std::uint64_t seed) : opt(o), rng(seed) {
     opt.validate();
@@ -347,8 +348,6 @@ struct OnlineColorClassifier::Impl {
     selected.assign(S, -1);
     alpha.assign(S, 0.0);
     error.assign(S, 0.5);
-    miss.assign(Mp, 0.0f);
-    penalty.assign(Mp, std::numeric_limits<float>::infinity());  // padding is never selected
 
   }
 
@@ -439,31 +438,47 @@ void OnlineColorClassifier::Impl::train(const std::vector<const ColorHistogram*>
   // 3. Online boosting, sample by sample: each selector updates the errors of all weak classifiers
   //    with the sample's importance, takes the best one not taken by an earlier selector, and passes
   //    the sample on with its importance raised (wrong) or lowered (correct).
+  miss.assign(ns * static_cast<std::size_t>(Mp), 0.0f);
+  penalty.assign(ns * static_cast<std::size_t>(Mp), std::numeric_limits<float>::infinity());  // padding
+  lambda.resize(ns);
+  lambda0.resize(ns);
   for (std::size_t s = 0; s < ns; ++s) {
     const float* f = feat.data() + s * M;
-    const int y = labels[s];
-    const float yf = static_cast<float>(y);
+    float* ms = miss.data() + s * Mp;
+    const float yf = static_cast<float>(labels[s]);
     for (int m = 0; m < M; ++m) {  // 0 correct, 1 wrong, 0.5 no information (h = 0)
       const float h = parity[m] * (f[m] > threshold[m] ? 1.0f : -1.0f);
-      miss[m] = 0.5f - 0.5f * h * yf;
+      ms[m] = 0.5f - 0.5f * h * yf;
     }
-    const double lambda0 = y > 0 ? static_cast<double>(std::max(negatives, 1)) : 1.0;
-    double lambda = lambda0;
-    std::fill(penalty.begin(), penalty.begin() + M, 0.0f);
-    for (int n = 0; n < S; ++n) {
+    std::fill(penalty.begin() + static_cast<std::ptrdiff_t>(s * Mp),
+              penalty.begin() + static_cast<std::ptrdiff_t>(s * Mp + M), 0.0f);
+    lambda0[s] = labels[s] > 0 ? static_cast<double>(std::max(negatives, 1)) : 1.0;
+    lambda[s] = lambda0[s];
+  }
+  // Step (s, n) needs (s, n-1) (the importance) and (s-1, n) (selector n's errors): the steps of one
+  // anti-diagonal s + n = t are independent, so they run back to back and the CPU overlaps them. Each
+  // selector still sees the samples in order, so the result is that of the plain double loop.
+  const int nsi = static_cast<int>(ns);
+  for (int t = 0; t < nsi + S - 1; ++t) {
+    for (int si = std::max(0, t - S + 1); si <= std::min(nsi - 1, t); ++si) {
+      const int n = t - si;
+      const std::size_t s = static_cast<std::size_t>(si);
       float* wr = wrong.data() + static_cast<std::size_t>(n) * Mp;
-      const float lam = static_cast<float>(lambda * gain);
+      float* pen = penalty.data() + s * Mp;
+      const float* ms = miss.data() + s * Mp;
+      const float lam = static_cast<float>(lambda[s] * gain);
       total[n] += lam;
-      const int best_m = accumulateArgmin(wr, miss.data(), penalty.data(), Mp, lam);
-      penalty[best_m] = std::numeric_limits<float>::infinity();
+      const int best_m = accumulateArgmin(wr, ms, pen, Mp, lam);
+      pen[best_m] = std::numeric_limits<float>::infinity();
       const double e = std::clamp(static_cast<double>(wr[best_m]) / total[n], 1e-3, 0.5 - 1e-6);
       selected[n] = best_m;
       error[n] = e;
-      if (miss[best_m] == 0.0f)  // h == y
-        lambda *= 1.0 / (2.0 * (1.0 - e));
+      double l = lambda[s];
+      if (ms[best_m] == 0.0f)  // h == y
+        l *= 1.0 / (2.0 * (1.0 - e));
       else
-        lambda *= 1.0 / (2.0 * e);
-      lambda = std::clamp(lambda, kLambdaMin * lambda0, kLambdaMax * lambda0);
+        l *= 1.0 / (2.0 * e);
+      lambda[s] = std::clamp(l, kLambdaMin * lambda0[s], kLambdaMax * lambda0[s]);
     }
   }
   for (int n = 0; n < S; ++n) alpha[n] = 0.5 * std::log((1.0 - error[n]) / error[n]);
