@@ -227,7 +227,10 @@ __attribute__((target("avx2"))) int accumulateArgminAvx2(float* wr, const float*
   c = _mm256_min_epi32(c, _mm256_shuffle_epi32(c, _MM_SHUFFLE(2, 3, 0, 1)));
   return _mm256_cvtsi256_si32(c);
 }
-const bool kHaveAvx2 = __builtin_cpu_supports("avx2");
+const bool kHaveAvx2 = [] {
+  __builtin_cpu_init();  // may run before libgcc's own CPU detection (static initialization order)
+  return __builtin_cpu_supports("avx2") != 0;
+}();
 #endif
 
 /// Adds lam * miss[m] to wr[m] for m < n (n a multiple of kLanes) and returns the first m of least
