@@ -66,5 +66,7 @@ void addSimulate(CLI::App& app, Global& global);
 void addDetect(CLI::App& app, Global& global);
 void addBench(CLI::App& app, Global& global);
 void addEval(CLI::App& app, Global& global);
+/// `eval mot` (apps/cmd_eval_mot.cpp), registered by addEval on its `eval` subcommand.
+void addEvalMot(CLI::App& eval, Global& global);
 
 }  // namespace rgbd_people::cli
