@@ -5,9 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <random>
 
+#include "rgbd_people/core/assignment.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/detection_eval.h"
 #include "rgbd_people/io/mot.h"
@@ -565,4 +569,82 @@ TEST(MotEval, PyMotmetricsTudCampusAndStadtmitte) {
     check(name, per.back(), expected);
   }
   check("OVERALL", overallMetrics(per), overall);
+}
+
+namespace {
+
+// py-motmetrics' id_global_assignment as written there: an (no + nh) square matrix of fp + fn costs
+// with dummy rows / columns, solved as one assignment; returns {idtp, idfp, idfn}.
+std::array<std::size_t, 3> pyIdentityCounts(const MotAccumulator& acc) {
+  std::vector<int> oids, hids;
+  std::vector<double> ocs, hcs;
+  for (const auto& [o, n] : acc.objectFrames()) {
+    oids.push_back(o);
+    ocs.push_back(double(n));
+  }
+  for (const auto& [h, n] : acc.hypothesisFrames()) {
+    hids.push_back(h);
+    hcs.push_back(double(n));
+  }
+  const Eigen::Index no = Eigen::Index(oids.size()), nh = Eigen::Index(hids.size()), n = no + nh;
+  Eigen::MatrixXd fp = Eigen::MatrixXd::Zero(n, n), fn = Eigen::MatrixXd::Zero(n, n);
+  fp.block(no, 0, nh, nh).setConstant(kNan);
+  fn.block(0, nh, no, no).setConstant(kNan);
+  for (Eigen::Index r = 0; r < no; ++r) {
+    fn.block(r, 0, 1, nh).setConstant(ocs[std::size_t(r)]);
+    fn(r, nh + r) = ocs[std::size_t(r)];
+  }
+  for (Eigen::Index c = 0; c < nh; ++c) {
+    fp.block(0, c, no, 1).setConstant(hcs[std::size_t(c)]);
+    fp(c + no, c) = hcs[std::size_t(c)];
+  }
+  for (const auto& [pair, count] : acc.pairFrames()) {
+    const Eigen::Index r = std::find(oids.begin(), oids.end(), pair.first) - oids.begin();
+    const Eigen::Index c = std::find(hids.begin(), hids.end(), pair.second) - hids.begin();
+    fp(r, c) -= double(count);
+    fn(r, c) -= double(count);
+  }
+  const Eigen::MatrixXd cost = fp + fn;
+  const std::vector<int> r2c = solveAssignment(cost);
+  double sfp = 0, sfn = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    EXPECT_GE(r2c[std::size_t(r)], 0);  // always a perfect matching
+    sfp += fp(r, r2c[std::size_t(r)]);
+    sfn += fn(r, r2c[std::size_t(r)]);
+  }
+  std::size_t objects = 0;
+  for (double c : ocs) objects += std::size_t(c);
+  return {objects - std::size_t(sfn), std::size_t(sfp), std::size_t(sfn)};
+}
+
+}  // namespace
+
+TEST(MotMetrics, IdentityCountsEqualPyMotmetricsSquareFormulationOnRandomSequences) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    MotAccumulator acc;
+    const int num_objs = 1 + trial % 7, num_hyps = 1 + (trial * 3) % 11, frames = 5 + trial % 20;
+    for (int f = 0; f < frames; ++f) {
+      std::vector<int> objs, hyps;
+      for (int o = 0; o < num_objs; ++o)
+        if (u(rng) < 0.7) objs.push_back(o);
+      for (int h = 0; h < num_hyps; ++h)
+        if (u(rng) < 0.5) hyps.push_back(100 + h);
+      Eigen::MatrixXd d(Eigen::Index(objs.size()), Eigen::Index(hyps.size()));
+      for (Eigen::Index i = 0; i < d.rows(); ++i)
+        for (Eigen::Index j = 0; j < d.cols(); ++j) d(i, j) = u(rng) < 0.4 ? u(rng) : kNan;
+      acc.update(objs, hyps, d, f);
+    }
+    const MotMetrics m = computeMetrics(acc);
+    const auto py = pyIdentityCounts(acc);
+    EXPECT_EQ(m.idtp, py[0]) << "trial " << trial;
+    EXPECT_EQ(m.idfp, py[1]) << "trial " << trial;
+    EXPECT_EQ(m.idfn, py[2]) << "trial " << trial;
+    // Event bookkeeping: every object / hypothesis instance is exactly one event.
+    EXPECT_EQ(m.objects, m.matches + m.idsw + m.fn);
+    EXPECT_EQ(m.predictions, m.matches + m.idsw + m.fp);
+    EXPECT_EQ(m.mt + m.pt + m.ml, m.unique_objects);
+    EXPECT_LE(m.idtp, m.detections + m.fn);
+  }
 }
