@@ -67,6 +67,8 @@ endif()
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 rgbdp_room(eval DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs)
 rgbdp_room(track DEPS rgbd_people_core rgbd_people_io rgbd_people_detect opencv_core opencv_imgproc)
+# Evaluation suites on the synthetic world (benchmarks that combine every room).
+rgbdp_room(suites DEPS rgbd_people_sim rgbd_people_detect rgbd_people_track rgbd_people_eval rgbd_people_viz opencv_imgproc opencv_imgcodecs Threads::Threads)
 
 # ---- optional room: the PCL baseline (docs/baseline-pcl.md) ------------------------------------
 # PCL's own GroundBasedPeopleDetectionApp behind a PCL-free header (include/rgbd_people/baseline),
@@ -97,7 +99,7 @@ else()
 endif()
 
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_suites)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

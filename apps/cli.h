@@ -10,6 +10,9 @@
 
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/io/frame_source.h"
+#include "rgbd_people/track/tracker.h"
+
+#include <opencv2/core/mat.hpp>
 
 namespace rgbd_people::cli {
 
@@ -57,6 +60,22 @@ class Progress {
   std::size_t last_percent_ = 101;
 };
 
+/// What `rgbd-people track` (and the demo) run: detection + tracking of one input with its outputs
+/// (apps/cmd_track.cpp). Empty paths are not written.
+struct TrackRunArgs {
+  std::string input, output, mot, video, topview, detections, annotated;
+  SourceOptions source_options;
+  std::size_t max_frames = static_cast<std::size_t>(-1);
+  bool print = false;  ///< no --output: print the JSON Lines on standard output
+};
+struct TrackRunSummary {
+  std::size_t frames = 0, detections = 0, tracks = 0, busiest = 0;
+  double median_detect_ms = 0, median_track_ms = 0;
+  track::TrackerStats stats;
+  cv::Mat annotated;  ///< the annotated frame with the most tracks (when args.annotated and video are set)
+};
+TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);
+
 // Subcommand registration (each in its own file).
 void addInfo(CLI::App& app, Global& global);
 void addConfig(CLI::App& app, Global& global);
@@ -66,7 +85,10 @@ void addSimulate(CLI::App& app, Global& global);
 void addDetect(CLI::App& app, Global& global);
 void addBench(CLI::App& app, Global& global);
 void addEval(CLI::App& app, Global& global);
+void addTrack(CLI::App& app, Global& global);
 /// `eval mot` (apps/cmd_eval_mot.cpp), registered by addEval on its `eval` subcommand.
 void addEvalMot(CLI::App& eval, Global& global);
+/// `eval tracking` (apps/cmd_eval_tracking.cpp), registered by addEval.
+void addEvalTracking(CLI::App& eval, Global& global);
 
 }  // namespace rgbd_people::cli

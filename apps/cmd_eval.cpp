@@ -42,6 +42,7 @@ void addEval(CLI::App& app, Global& global) {
   CLI::App* eval = app.add_subcommand("eval", "evaluate results against ground truth (docs/evaluation.md)");
   eval->require_subcommand(1);
   addEvalMot(*eval, global);
+  addEvalTracking(*eval, global);
   CLI::App* cmd = eval->add_subcommand(
       "detect", "DET curves (FPPF vs FRR, thesis Fig. 3.7) of detections against a recording's ground truth");
   struct Args {

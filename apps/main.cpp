@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cli::addDemo(app, global);
   cli::addSimulate(app, global);
   cli::addDetect(app, global);
+  cli::addTrack(app, global);
   cli::addBench(app, global);
   cli::addEval(app, global);
 

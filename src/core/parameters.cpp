@@ -185,11 +185,20 @@ std::string dumpConfigYaml(const Config& config) {
 }
 
 std::string parametersMarkdown() {
+  // A '|' inside a cell would split it: Markdown tables take it escaped.
+  auto cell = [](const std::string& text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  };
   std::ostringstream s;
   s << "| key | type | default | unit | meaning | source |\n|---|---|---|---|---|---|\n";
   for (const ParameterInfo& p : listParameters())
-    s << "| `" << p.key << "` | " << p.type << " | " << p.default_value << " | " << p.unit << " | " << p.description
-      << " | " << p.source << " |\n";
+    s << "| `" << p.key << "` | " << p.type << " | " << cell(p.default_value) << " | " << cell(p.unit) << " | "
+      << cell(p.description) << " | " << cell(p.source) << " |\n";
   return s.str();
 }
 

@@ -595,23 +595,22 @@ DetectionResult PeopleDetector::detect(const Frame& frame) {
       d.has_image_confidence = false;
     }
     cand.accepted = d.confidence >= threshold && d.box.area() > 0;
-    if (cand.accepted) {
-      // Colour samples of the person's voxels for the tracker's appearance model (thesis 3.5): the
-      // voxel centroids projected into the registered colour image.
-      if (frame.hasColor()) {
-        const Intrinsics& Kc = frame.color_intrinsics;
-        d.colors.reserve(s.members.size());
-        for (int i : s.members) {
-          const Eigen::Vector3f& p = im.kept[std::size_t(i)];
-          if (!(p.z() > 0.05f)) continue;
-          const Eigen::Vector2d uv = Kc.project(p.cast<double>());
-          const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
-          if (u < 0 || v < 0 || u >= frame.color.cols || v >= frame.color.rows) continue;
-          d.colors.push_back(frame.color.at<cv::Vec3b>(v, u));
-        }
+    // Colour samples of the person's voxels for the tracker's appearance model (thesis 3.5): the
+    // voxel centroids projected into the registered colour image (every candidate with a box, so
+    // that threshold studies can replay candidates).
+    if (frame.hasColor() && d.box.area() > 0) {
+      const Intrinsics& Kc = frame.color_intrinsics;
+      d.colors.reserve(s.members.size());
+      for (int i : s.members) {
+        const Eigen::Vector3f& p = im.kept[std::size_t(i)];
+        if (!(p.z() > 0.05f)) continue;
+        const Eigen::Vector2d uv = Kc.project(p.cast<double>());
+        const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+        if (u < 0 || v < 0 || u >= frame.color.cols || v >= frame.color.rows) continue;
+        d.colors.push_back(frame.color.at<cv::Vec3b>(v, u));
       }
-      result.frame.detections.push_back(d);
     }
+    if (cand.accepted) result.frame.detections.push_back(d);
     result.candidates.push_back(std::move(cand));
   }
   prof.classify_ms = msSince(t0);

@@ -101,6 +101,7 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   in.min_confidence_depth = d.min_confidence_depth;
   in.view = frame.hasColor() ? frame.color_intrinsics : frame.depth_intrinsics;
   r.tracks = im.tracker.update(in);
+  r.input = std::move(in);
   r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return r;
 }

@@ -363,10 +363,9 @@ TrackFrame Tracker::update(const TrackerInput& input) {
         const cv::Rect2d box = projectBox(camera_from_world, *input.view, t.ukf.position(), std::max(t.height, 1.0), &dist);
         const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
         in_view = box.area() > 0 && cx >= 0 && cx < input.view->width && cy >= 0 && cy < input.view->height;
-        if (box.area() > 0) {
-          t.box = box;
-          t.distance = dist;
-        }
+        // Out of this sensor's view: no box (nothing to draw or to evaluate in this image).
+        t.box = in_view ? box : cv::Rect2d();
+        t.distance = dist;
       }
       if (in_view) {
         t.visible = false;

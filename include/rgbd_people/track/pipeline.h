@@ -38,6 +38,9 @@ struct PipelineResult {
   bool world_known = false;  ///< false: no pose for this frame; the tracker only predicted
   Pose world_from_camera = Pose::Identity();
   WorldSource world_source = WorldSource::Ground;
+  /// What the tracker was given (empty when the frame had no pose): replaying these inputs into
+  /// another Tracker reproduces `tracks` without detecting again (parameter studies).
+  std::optional<TrackerInput> input;
   double detect_ms = 0, track_ms = 0;
 };
 

@@ -35,8 +35,10 @@ struct TrackerInput {
   /// The detector's acceptance thresholds, the base of the confidence zones (image and depth-only).
   double min_confidence = -1.0;
   double min_confidence_depth = 0.5;
-  /// The sensor's image (colour intrinsics): tracks whose predicted box falls outside it are "out of
-  /// view" for this sensor (not marked occluded by it). Unset: every track counts as in view.
+  /// The sensor's image (colour intrinsics): a track not associated in this input gets the box of its
+  /// predicted position projected into this image; when the box centre falls outside the image the
+  /// track is "out of view" for this sensor: its box is empty and it is not marked occluded by this
+  /// sensor. Unset: every track counts as in view and keeps its last box.
   std::optional<Intrinsics> view;
 };
 

@@ -1,0 +1,135 @@
+// rgbd-people track <input>: people detection and tracking in one run (thesis 3.3-3.7).
+#include <spdlog/spdlog.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <set>
+
+#include "cli.h"
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/io/jsonl.h"
+#include "rgbd_people/io/mot.h"
+#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/viz/draw.h"
+#include "rgbd_people/viz/topview.h"
+#include "rgbd_people/viz/video.h"
+
+namespace fs = std::filesystem;
+
+namespace rgbd_people::cli {
+
+TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool quiet) {
+  track::TrackingPipeline pipeline(config);
+  pipeline.setLogger([](const std::string& m) { spdlog::warn("{}", m); });
+  auto source = openFrameSource(a.input, a.source_options);
+  TracksJsonlWriter jsonl;
+  if (!a.output.empty()) jsonl.open(a.output);
+  DetectionsJsonlWriter detections;
+  if (!a.detections.empty()) detections.open(a.detections);
+  MotWriter mot;
+  if (!a.mot.empty()) mot.open(a.mot);
+  std::unique_ptr<VideoWriter> video;
+  if (!a.video.empty()) video = std::make_unique<VideoWriter>(a.video, config.output);
+  MotTrackFilter filter;  // what the MOT file reports: validated tracks, occluded ones included
+  filter.include_new = false;
+
+  TrackRunSummary s;
+  std::vector<TrackFrame> all;
+  std::vector<Eigen::Vector2d> robot;
+  std::vector<double> detect_ms, track_ms;
+  std::set<int> ids;
+  Progress progress("tracking", std::min(source->frameCount().value_or(0), a.max_frames), !quiet && !a.output.empty());
+  Frame f;
+  while (s.frames < a.max_frames && source->next(f)) {
+    track::PipelineResult r = pipeline.process(f);
+    detect_ms.push_back(r.detect_ms);
+    track_ms.push_back(r.track_ms);
+    s.detections += r.detection.frame.detections.size();
+    if (r.world_known) robot.push_back(r.world_from_camera.translation().head<2>());
+    for (const Track& t : r.tracks.tracks)
+      if (t.state == TrackState::Validated) ids.insert(t.id);
+    if (jsonl.isOpen()) jsonl.write(r.tracks);
+    else if (a.output.empty() && a.print) std::cout << toJsonLine(r.tracks) << "\n";
+    if (detections.isOpen()) {
+      DetectionFrame d = r.detection.frame;
+      d.frame = f.index;
+      d.stamp = f.stamp;
+      d.sensor_id = f.frame_id;
+      detections.write(d);
+    }
+    if (mot.isOpen()) mot.write(r.tracks, filter);
+    if (video || !a.annotated.empty()) {
+      cv::Mat canvas = f.hasColor() ? f.color.clone() : cv::Mat();
+      if (canvas.empty()) {
+        cv::Mat d8;
+        f.depth.convertTo(d8, CV_8U, 255.0 / 8.0);
+        cv::cvtColor(d8, canvas, cv::COLOR_GRAY2BGR);
+      }
+      drawTracks(canvas, r.tracks);
+      if (video) video->write(canvas, f.stamp);
+      if (!a.annotated.empty() && (s.annotated.empty() || r.tracks.tracks.size() > s.busiest)) {
+        s.annotated = canvas;
+        s.busiest = r.tracks.tracks.size();
+      }
+    }
+    all.push_back(std::move(r.tracks));
+    progress.update(++s.frames);
+  }
+  if (s.frames == 0) throw Error(a.input, "holds no frames");
+  if (jsonl.isOpen()) jsonl.commit();
+  if (detections.isOpen()) detections.commit();
+  if (mot.isOpen()) mot.commit();
+  if (video) video->commit();
+  if (!a.topview.empty()) plotTopView(a.topview, all, robot, config.output);
+  if (!a.annotated.empty() && !s.annotated.empty()) writeAnnotatedPng(a.annotated, s.annotated);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  s.median_detect_ms = median(detect_ms);
+  s.median_track_ms = median(track_ms);
+  s.tracks = ids.size();
+  s.stats = pipeline.tracker().stats();
+  return s;
+}
+
+void addTrack(CLI::App& app, Global& global) {
+  CLI::App* cmd = app.add_subcommand("track", "detect and track people in every frame of an input (docs/tracking.md)");
+  struct Args {
+    TrackRunArgs run;
+    SourceFlags flags;
+    std::string appearance;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("input", a->run.input, "recording, PCD file/folder, image-pair folder or disparity PGM")->required();
+  cmd->add_option("-o,--output", a->run.output, "tracks per frame as JSON Lines (default: standard output)");
+  cmd->add_option("--mot", a->run.mot, "validated tracks as MOTChallenge CSV (frame,id,box,conf,x,y,z)");
+  cmd->add_option("--video", a->run.video, "annotated video (MP4, or Motion-JPEG for .avi) with ids and distances");
+  cmd->add_option("--topview", a->run.topview, "top view of all trajectories and the robot path (PNG)");
+  cmd->add_option("--detections", a->run.detections, "the detections too, as JSON Lines");
+  cmd->add_option("--appearance", a->appearance, "tracker appearance term: online | fixed | bhattacharyya | none");
+  cmd->add_option("--max-frames", a->run.max_frames, "process at most this many frames");
+  a->flags.add(*cmd);
+  cmd->callback([&global, a] {
+    resolveConfig(global);
+    Config c = global.config;
+    if (!a->appearance.empty()) c.tracker.appearance = a->appearance;
+    a->run.source_options = a->flags.options(global);
+    a->run.print = true;
+    const TrackRunSummary s = runTracking(a->run, c, global.quiet);
+    spdlog::info("{} frames, {} detections, {} validated tracks; median {:.1f} ms detection + {:.2f} ms tracking per frame"
+                 " ({:.1f} fps){}{}",
+                 s.frames, s.detections, s.tracks, s.median_detect_ms, s.median_track_ms,
+                 1000.0 / std::max(1e-3, s.median_detect_ms + s.median_track_ms),
+                 s.stats.late_frames ? ", " + std::to_string(s.stats.late_frames) + " late frames dropped" : std::string(),
+                 s.stats.invalid_detections ? ", " + std::to_string(s.stats.invalid_detections) + " invalid detections dropped"
+                                            : std::string());
+  });
+}
+
+}  // namespace rgbd_people::cli

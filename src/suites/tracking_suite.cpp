@@ -1,0 +1,653 @@
+// The tracking benchmark on the synthetic world (docs/tracking-benchmark.md).
+#include "rgbd_people/suites/tracking_suite.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/track/tracker.h"
+#include "plot.h"
+
+namespace fs = std::filesystem;
+
+namespace rgbd_people::suites {
+
+namespace {
+
+void require(bool ok, const std::string& problem) {
+  if (!ok) throw Error("tracking suite", problem);
+}
+
+// Runs f(i) for i in [0, n) on `jobs` threads; the first exception is rethrown.
+void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& f) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex m;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next++;
+      if (i >= n) return;
+      try {
+        f(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int t = std::max(1, std::min<int>(jobs, int(n)));
+  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
+  worker();
+  for (auto& th : threads) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// A video detected once: every candidate (with its colours) per frame, so that tracker variants and
+// detection thresholds can be replayed without rendering and detecting again.
+struct DetectedVideo {
+  SuiteVideo video;
+  std::vector<std::optional<track::TrackerInput>> inputs;  // per frame; detections = every candidate
+  std::vector<FrameTruth> truth;
+  std::vector<double> detect_ms;
+};
+
+DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64_t seed, std::size_t frames) {
+  DetectedVideo out;
+  out.video = v;
+  sim::World world(sim::scenario(v.scenario, seed), config, seed, frames);
+  track::TrackingPipeline pipeline(config);
+  sim::WorldFrame wf;
+  const int max_samples = config.color_classifier.max_samples;
+  while (world.next(wf)) {
+    track::PipelineResult r = pipeline.process(wf.sensor.frame);
+    out.detect_ms.push_back(r.detect_ms);
+    if (r.input) {
+      track::TrackerInput in = std::move(*r.input);
+      in.detections.detections.clear();
+      for (detect::Candidate& c : r.detection.candidates) {
+        if (!(c.detection.box.area() > 0)) continue;
+        std::vector<cv::Vec3b>& col = c.detection.colors;
+        if (max_samples > 0 && col.size() > std::size_t(max_samples)) {  // the histogram's own striding
+          std::vector<cv::Vec3b> kept;
+          kept.reserve(std::size_t(max_samples));
+          for (int k = 0; k < max_samples; ++k) kept.push_back(col[std::size_t(k) * col.size() / std::size_t(max_samples)]);
+          col = std::move(kept);
+        }
+        in.detections.detections.push_back(std::move(c.detection));
+      }
+      out.inputs.push_back(std::move(in));
+    } else {
+      out.inputs.push_back(std::nullopt);
+    }
+    wf.truth.index = wf.sensor.frame.index;
+    for (PersonTruth& p : wf.truth.persons) {  // the suite needs no skeletons
+      p.skeleton.reset();
+      p.tracker_skeleton.reset();
+      // Beyond the sensor's depth range nobody can be detected: such people are "don't care"
+      // (the evaluation treats visible_fraction < min_visible so).
+      if (p.centroid_camera.z() > config.sensor.max_range) p.visible_fraction = 0.0;
+    }
+    out.truth.push_back(std::move(wf.truth));
+  }
+  return out;
+}
+
+double thresholdOf(const DetectorOptions& d) {
+  return d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv;
+}
+
+// Replays a detected video through a fresh tracker with `config`'s tracker options, keeping the
+// candidates above `config`'s detection thresholds.
+std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std::vector<double>* track_ms = nullptr) {
+  track::Tracker tracker(config.tracker, config.color_classifier);
+  const double thr = thresholdOf(config.detector), thr_depth = config.detector.min_confidence_depth;
+  std::vector<TrackFrame> out;
+  out.reserve(v.inputs.size());
+  for (std::size_t k = 0; k < v.inputs.size(); ++k) {
+    const std::int64_t index = v.truth[k].index;
+    if (!v.inputs[k]) {
+      TrackFrame f = tracker.predicted(v.truth[k].stamp);
+      f.frame = index;
+      out.push_back(std::move(f));
+      continue;
+    }
+    track::TrackerInput in = *v.inputs[k];
+    in.min_confidence = thr;
+    in.min_confidence_depth = thr_depth;
+    auto& d = in.detections.detections;
+    d.erase(std::remove_if(d.begin(), d.end(),
+                           [&](const Detection& x) { return x.confidence < (x.has_image_confidence ? thr : thr_depth); }),
+            d.end());
+    const auto t0 = std::chrono::steady_clock::now();
+    TrackFrame f = tracker.update(in);
+    if (track_ms) track_ms->push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    f.frame = index;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+SequenceScore score(const DetectedVideo& v, const std::vector<TrackFrame>& tracks, double min_visible,
+                    eval::MotAccumulator* acc3_out = nullptr) {
+  SequenceScore s;
+  s.video = v.video;
+  s.frames = v.truth.size();
+  const std::vector<eval::MotFrame> frames = eval::motFramesFromTracks(tracks, v.truth, min_visible);
+  eval::MotOptions o2;
+  o2.mode = eval::MotMode::Box2D;
+  eval::MotOptions o3;
+  o3.mode = eval::MotMode::Position3D;
+  const eval::MotAccumulator a2 = eval::accumulate(frames, o2, v.video.scenario);
+  eval::MotAccumulator a3 = eval::accumulate(frames, o3, v.video.scenario);
+  s.d2 = eval::computeMetrics(a2);
+  s.d3 = eval::computeMetrics(a3);
+  if (acc3_out) *acc3_out = std::move(a3);
+  return s;
+}
+
+struct Variant {
+  std::string group, name, key;
+  double value = 0;
+  std::function<void(Config&)> apply;
+  bool detector = false;  // changes the detection itself: detect again
+};
+
+std::vector<Variant> variants(const Config& full, const std::string& ablations) {
+  std::vector<Variant> v;
+  v.push_back({"full", "full method", "", 0, [](Config&) {}, false});
+  if (ablations == "none") return v;
+  auto add = [&](const std::string& group, const std::string& name, std::function<void(Config&)> f, bool det = false) {
+    v.push_back({group, name, "", 0, std::move(f), det});
+  };
+  auto sweep = [&](const std::string& group, const std::string& key, const std::vector<double>& values,
+                   std::function<void(Config&, double)> f, double current, bool det = false) {
+    for (double x : values) {
+      if (std::abs(x - current) < 1e-12) continue;  // the full method is that point
+      std::ostringstream n;
+      n << key << "=" << x;
+      v.push_back({group, n.str(), key, x, [f, x](Config& c) { f(c, x); }, det});
+    }
+  };
+  add("appearance", "no appearance term", [](Config& c) { c.tracker.appearance = "none"; });
+  add("appearance", "fixed classifier", [](Config& c) { c.tracker.appearance = "fixed"; });
+  add("appearance", "Bhattacharyya histogram distance", [](Config& c) { c.tracker.appearance = "bhattacharyya"; });
+  add("motion", "no velocity in the measurement", [](Config& c) { c.tracker.use_velocity = false; });
+  for (const char* cs : {"rgb", "hsv", "lab", "luv"})
+    if (full.color_classifier.color_space != cs)
+      add("color space", cs, [cs](Config& c) { c.color_classifier.color_space = cs; });
+  sweep("sweep", "tracker.appearance_weight", {0, 3, 10, 30, 100, 300},
+        [](Config& c, double x) { c.tracker.appearance_weight = x; }, full.tracker.appearance_weight);
+  sweep("sweep", "tracker.motion_weight", {0.1, 0.25, 0.5, 1, 2, 5}, [](Config& c, double x) { c.tracker.motion_weight = x; },
+        full.tracker.motion_weight);
+  sweep("sweep", "tracker.detector_weight", {0, 0.5, 1, 2, 5}, [](Config& c, double x) { c.tracker.detector_weight = x; },
+        full.tracker.detector_weight);
+  const double thr = thresholdOf(full.detector);
+  sweep("sweep", "detection threshold", {thr - 0.5, thr - 0.25, thr, thr + 0.25, thr + 0.5, thr + 1.0},
+        [](Config& c, double x) {
+          if (c.detector.classifier == "pcl") c.detector.min_confidence_pcl = x;
+          else c.detector.min_confidence_opencv = x;
+        },
+        thr);
+  sweep("sweep", "tracker.green_offset", {0.25, 0.5, 0.75, 1.0, 1.5}, [](Config& c, double x) { c.tracker.green_offset = x; },
+        full.tracker.green_offset);
+  sweep("sweep", "color_classifier.selectors", {10, 25, 50, 100, 150},
+        [](Config& c, double x) { c.color_classifier.selectors = int(x); }, full.color_classifier.selectors);
+  if (ablations == "all") {
+    add("detector", "no sub-clustering", [](Config& c) { c.detector.subclustering = false; }, true);
+    sweep("detector", "detector.voxel_size", {0.03, 0.06, 0.1, 0.15}, [](Config& c, double x) { c.detector.voxel_size = x; },
+          full.detector.voxel_size, true);
+    sweep("detector", "detector.heads_min_distance", {0.2, 0.3, 0.4, 0.5},
+          [](Config& c, double x) { c.detector.heads_min_distance = x; }, full.detector.heads_min_distance, true);
+  }
+  return v;
+}
+
+// ---- the stress test -----------------------------------------------------------------------
+
+cv::Rect2d boxOf(const Pose& camera_from_world, const Intrinsics& K, const Track& t) {
+  const double h = t.height > 0.5 ? t.height : 1.7;
+  const Eigen::Vector3d top = camera_from_world * Eigen::Vector3d(t.world_xyz.x(), t.world_xyz.y(), h);
+  const Eigen::Vector3d bottom = camera_from_world * Eigen::Vector3d(t.world_xyz.x(), t.world_xyz.y(), 0.0);
+  if (top.z() < 0.1 || bottom.z() < 0.1) return {};
+  const Eigen::Vector2d a = K.project(top), b = K.project(bottom);
+  const double bh = b.y() - a.y();
+  if (!(bh > 0)) return {};
+  const cv::Rect2d box(a.x() - 0.25 * bh, a.y(), 0.5 * bh, bh);
+  const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
+  if (cx < 0 || cy < 0 || cx >= K.width || cy >= K.height) return {};
+  return box;
+}
+
+StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frames, double min_visible, int jobs) {
+  StressResult r;
+  r.scenario = "ktp-random-walk-still";
+  // Three static, calibrated cameras around the lab looking at its middle (thesis 3.9.4: three
+  // Kinects, static transforms), 30 Hz each; a random 32 % of their frames is processed.
+  struct Cam {
+    Eigen::Vector2d at;
+    double heading;
+  };
+  const std::vector<Cam> cams = {{{0.5, 0.0}, 0.0}, {{8.0, -0.6}, M_PI}, {{3.4, 3.1}, -M_PI / 2}};
+  Config cfg = base;
+  cfg.tracker.world_frame = "sensor_pose";
+  // Render the three streams (in parallel) and detect on the processed frames only.
+  struct Processed {
+    double stamp;
+    int cam;
+    std::int64_t index;
+    track::TrackerInput input;
+    FrameTruth truth;
+    Pose world_from_camera;
+    Intrinsics K;
+  };
+  std::vector<std::vector<Processed>> per_cam(cams.size());
+  std::vector<std::size_t> offered(cams.size(), 0);
+  parallelFor(cams.size(), jobs, [&](std::size_t c) {
+    sim::Scenario sc = sim::scenario(r.scenario, seed);
+    sc.robot.motion = sim::RobotScript::Motion::Still;
+    sc.robot.start = cams[c].at;
+    sc.robot.start_heading = cams[c].heading;
+    Config cc = cfg;
+    sim::World world(sc, cc, seed + 1000 * (c + 1), frames);
+    detect::PeopleDetector detector(cc.detector, cc.ground);
+    std::mt19937_64 rng(seed * 7919 + c);
+    std::bernoulli_distribution keep(0.32);
+    sim::WorldFrame wf;
+    while (world.next(wf)) {
+      ++offered[c];
+      const bool take = keep(rng);
+      if (!take) continue;
+      const Frame& f = wf.sensor.frame;
+      const detect::DetectionResult d = detector.detect(f);
+      if (!f.sensor_pose) continue;
+      Processed p;
+      p.stamp = f.stamp;
+      p.cam = int(c);
+      p.index = f.index;
+      p.input.detections = d.frame;
+      p.input.detections.stamp = f.stamp;
+      p.input.detections.frame = f.index;
+      p.input.detections.sensor_id = "camera" + std::to_string(c + 1);
+      p.input.world_from_camera = *f.sensor_pose;
+      p.input.min_confidence = thresholdOf(cc.detector);
+      p.input.min_confidence_depth = cc.detector.min_confidence_depth;
+      p.input.view = f.color_intrinsics;
+      p.truth = wf.truth;
+      p.world_from_camera = *f.sensor_pose;
+      p.K = f.color_intrinsics;
+      per_cam[c].push_back(std::move(p));
+    }
+  });
+  std::vector<Processed> all;
+  for (auto& v : per_cam)
+    for (auto& p : v) all.push_back(std::move(p));
+  std::stable_sort(all.begin(), all.end(), [](const Processed& a, const Processed& b) { return a.stamp < b.stamp; });
+  for (std::size_t n : offered) r.frames_offered += n;
+  r.frames_processed = all.size();
+  track::Tracker tracker(cfg.tracker, cfg.color_classifier);
+  track::FrameFuser fuser(cfg.tracker.max_delay);
+  std::vector<eval::MotFrame> frames_eval;
+  std::int64_t seq = 0;
+  auto evaluate = [&](const Processed& p, const TrackFrame& tf) {
+    eval::MotFrame mf;
+    mf.frame = seq++;
+    for (const PersonTruth& t : p.truth.persons) {
+      eval::MotObject o;
+      o.id = t.id;
+      o.box = t.box;
+      o.dont_care = t.visible_fraction < min_visible;
+      mf.truth.push_back(o);
+    }
+    const Pose cw = p.world_from_camera.inverse();
+    for (const Track& t : tf.tracks) {
+      if (t.state != TrackState::Validated && t.state != TrackState::Occluded) continue;
+      eval::MotObject o;
+      o.id = t.id;
+      o.box = boxOf(cw, p.K, t);
+      if (o.box.area() > 0) mf.hypotheses.push_back(o);
+    }
+    frames_eval.push_back(std::move(mf));
+  };
+  // The fuser releases frames in stamp order; each processed frame is evaluated right after the
+  // tracker has taken it.
+  std::map<std::pair<int, std::int64_t>, const Processed*> by_key;
+  for (const Processed& p : all) by_key[{p.cam, p.index}] = &p;
+  auto consume = [&](std::vector<track::TrackerInput> ready) {
+    for (track::TrackerInput& in : ready) {
+      const int cam = std::stoi(in.detections.sensor_id.substr(6)) - 1;
+      const Processed* p = by_key.at({cam, in.detections.frame});
+      evaluate(*p, tracker.update(in));
+    }
+  };
+  for (const Processed& p : all) consume(fuser.push(p.input));
+  consume(fuser.flush());
+  eval::MotOptions o2;
+  r.d2 = eval::computeMetrics(eval::accumulate(frames_eval, o2, "stress test"));
+  return r;
+}
+
+}  // namespace
+
+void TrackingSuiteOptions::validate() const {
+  require(suite == "ktp-like", "unknown suite '" + suite + "' (known: ktp-like)");
+  require(ablations == "none" || ablations == "tracker" || ablations == "all",
+          "ablations must be none, tracker or all (got '" + ablations + "')");
+  require(jobs >= 1 && jobs <= 64, "jobs must be in [1, 64]");
+  require(std::isfinite(min_visible) && min_visible >= 0 && min_visible <= 1, "min_visible must be in [0, 1]");
+}
+
+std::vector<SuiteVideo> suiteVideos(const std::string& suite) {
+  require(suite == "ktp-like", "unknown suite '" + suite + "' (known: ktp-like)");
+  std::vector<SuiteVideo> v;
+  for (const char* motion : {"still", "translation", "rotation", "arc"})
+    for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
+      v.push_back({std::string("ktp-") + sit + "-" + motion, sit, motion});
+  return v;
+}
+
+TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOptions& options) {
+  options.validate();
+  const auto t_start = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& m) {
+    if (options.log) options.log(m);
+  };
+  TrackingSuiteResult result;
+  result.suite = options.suite;
+  result.seed = options.seed;
+  const std::vector<SuiteVideo> videos = suiteVideos(options.suite);
+  const std::vector<Variant> vars = variants(config, options.ablations);
+
+  // Stage 1: simulate and detect every video with the full method's detector.
+  auto detectAll = [&](const Config& c, const std::string& what) {
+    std::vector<DetectedVideo> detected(videos.size());
+    std::atomic<std::size_t> done{0};
+    std::mutex m;
+    parallelFor(videos.size(), options.jobs, [&](std::size_t i) {
+      detected[i] = detectVideo(videos[i], c, options.seed, options.frames);
+      std::lock_guard<std::mutex> lock(m);
+      log(what + ": " + videos[i].scenario + " (" + std::to_string(detected[i].truth.size()) + " frames, " +
+          std::to_string(++done) + "/" + std::to_string(videos.size()) + ")");
+    });
+    return detected;
+  };
+  const std::vector<DetectedVideo> base = detectAll(config, "detected");
+  std::vector<double> detect_ms;
+  for (const DetectedVideo& d : base) {
+    detect_ms.insert(detect_ms.end(), d.detect_ms.begin(), d.detect_ms.end());
+    result.frames += d.truth.size();
+  }
+  result.detect_ms = median(detect_ms);
+
+  // Stage 2: every variant.
+  for (const Variant& var : vars) {
+    Config c = config;
+    var.apply(c);
+    std::vector<DetectedVideo> redetected;
+    if (var.detector) redetected = detectAll(c, var.name);
+    const std::vector<DetectedVideo>& src = var.detector ? redetected : base;
+    VariantScore vs;
+    vs.group = var.group;
+    vs.name = var.name;
+    vs.key = var.key;
+    vs.value = var.value;
+    vs.videos.resize(src.size());
+    std::vector<eval::MotAccumulator> acc3(src.size());
+    std::vector<std::vector<double>> tms(src.size());
+    const bool is_full = &var == &vars.front();
+    parallelFor(src.size(), options.jobs, [&](std::size_t i) {
+      const std::vector<TrackFrame> tracks = replay(src[i], c, is_full ? &tms[i] : nullptr);
+      vs.videos[i] = score(src[i], tracks, options.min_visible, is_full ? &acc3[i] : nullptr);
+    });
+    std::vector<eval::MotMetrics> m2, m3;
+    for (const SequenceScore& s : vs.videos) {
+      m2.push_back(s.d2);
+      m3.push_back(s.d3);
+    }
+    vs.d2 = eval::overallMetrics(m2);
+    vs.d3 = eval::overallMetrics(m3);
+    if (is_full) {
+      std::vector<double> all_ms;
+      for (auto& t : tms) all_ms.insert(all_ms.end(), t.begin(), t.end());
+      result.track_ms = median(all_ms);
+      // MOTP by distance from the sensor (thesis Fig. 3.17).
+      const std::vector<double> edges = {0, 1, 2, 3, 4, 5, 6, 8, 100};
+      result.ranges.clear();
+      for (std::size_t b = 0; b + 1 < edges.size(); ++b) result.ranges.push_back({edges[b], edges[b + 1], 0, 0, 0});
+      auto bin = [&](double d) {
+        for (std::size_t b = 0; b < result.ranges.size(); ++b)
+          if (d >= result.ranges[b].from && d < result.ranges[b].to) return b;
+        return result.ranges.size() - 1;
+      };
+      std::vector<double> sum(result.ranges.size(), 0.0);
+      for (std::size_t i = 0; i < src.size(); ++i) {
+        std::map<std::pair<std::int64_t, int>, double> range;
+        for (const FrameTruth& t : src[i].truth)
+          for (const PersonTruth& p : t.persons) {
+            range[{t.index, p.id}] = p.centroid_camera.norm();
+            if (p.visible_fraction >= options.min_visible) ++result.ranges[bin(p.centroid_camera.norm())].instances;
+          }
+        for (const eval::MotEvent& e : acc3[i].events()) {
+          if (e.type != eval::MotEventType::Match && e.type != eval::MotEventType::Switch) continue;
+          const auto it = range.find({e.frame, e.object});
+          if (it == range.end()) continue;
+          const std::size_t b = bin(it->second);
+          ++result.ranges[b].matched;
+          sum[b] += e.distance;
+        }
+      }
+      for (std::size_t b = 0; b < result.ranges.size(); ++b)
+        result.ranges[b].motp = result.ranges[b].matched ? sum[b] / double(result.ranges[b].matched) : 0.0;
+    }
+    log("variant " + var.name + ": 2D MOTA " + std::to_string(vs.d2.mota) + ", 3D MOTA " + std::to_string(vs.d3.mota) +
+        ", ID switches " + std::to_string(vs.d2.idsw));
+    result.variants.push_back(std::move(vs));
+  }
+
+  if (options.stress) {
+    log("stress test: three cameras, 32 % of their frames processed");
+    result.stress = runStress(config, options.seed, options.frames, options.min_visible, options.jobs);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return result;
+}
+
+// ---- report --------------------------------------------------------------------------------
+
+namespace {
+
+std::string pct(double x) {
+  if (!std::isfinite(x)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f%%", 100.0 * x);
+  return b;
+}
+std::string metres(double x) {
+  if (!std::isfinite(x)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f m", x);
+  return b;
+}
+double ratio(std::size_t a, std::size_t b) { return b ? double(a) / double(b) : std::nan(""); }
+
+std::string row2d(const std::string& name, const eval::MotMetrics& m, bool split_idsw = false) {
+  std::ostringstream s;
+  s << "| " << name << " | " << pct(m.motp_iou) << " | " << pct(m.mota) << " | " << pct(ratio(m.fp, m.objects)) << " | "
+    << pct(ratio(m.fn, m.objects)) << " | " << m.idsw;
+  if (split_idsw) s << " (" << m.idsw_reentry << ")";
+  s << " | " << pct(m.idf1) << " |\n";
+  return s.str();
+}
+std::string row3d(const std::string& name, const eval::MotMetrics& m, bool split_idsw = false) {
+  std::ostringstream s;
+  s << "| " << name << " | " << metres(m.motp) << " | " << pct(m.mota) << " | " << pct(ratio(m.fp, m.objects)) << " | "
+    << pct(ratio(m.fn, m.objects)) << " | " << m.idsw;
+  if (split_idsw) s << " (" << m.idsw_reentry << ")";
+  s << " | " << pct(m.idf1) << " |\n";
+  return s.str();
+}
+const char* kHead2d = "| | MOTP | MOTA | FP | FN | ID sw. | IDF1 |\n|---|---|---|---|---|---|---|\n";
+const char* kHead3d = "| | MOTP | MOTA | FP | FN | ID sw. | IDF1 |\n|---|---|---|---|---|---|---|\n";
+
+eval::MotMetrics subset(const VariantScore& v, const std::function<bool(const SuiteVideo&)>& keep, bool three_d) {
+  std::vector<eval::MotMetrics> m;
+  for (const SequenceScore& s : v.videos)
+    if (keep(s.video)) m.push_back(three_d ? s.d3 : s.d2);
+  return eval::overallMetrics(m);
+}
+
+}  // namespace
+
+std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
+  std::ostringstream s;
+  const VariantScore& full = r.full();
+  s << "# Tracking benchmark: suite " << r.suite << ", seed " << r.seed << "\n\n"
+    << r.frames << " frames in " << full.videos.size() << " videos (5 KTP situations x 4 robot motions, 30 Hz, VGA). "
+    << "2D: a match needs IoU >= 0.5, MOTP is the mean IoU (thesis 3.9.1); 3D: a match needs a ground-plane distance "
+    << "<= 0.3 m, MOTP in metres. FP and FN are percentages of the ground-truth instances. ID switches in parentheses are "
+    << "re-entries (the person had left the ground truth for >= 1 s), as thesis Table 3.5 counts them. "
+    << "Median per frame: detection " << r.detect_ms << " ms, tracking " << r.track_ms << " ms. Run time " << int(r.seconds)
+    << " s.\n\n";
+  s << "## Overall (thesis Table 3.3)\n\n2D:\n\n" << kHead2d << row2d("full method", full.d2);
+  for (const VariantScore& v : r.variants)
+    if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row2d(v.name, v.d2);
+  s << "\n3D:\n\n" << kHead3d << row3d("full method", full.d3);
+  for (const VariantScore& v : r.variants)
+    if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row3d(v.name, v.d3);
+  s << "\n## By video (thesis Table 3.4)\n\n" << kHead2d;
+  for (const char* m : {"still", "translation", "rotation", "arc"})
+    s << row2d(m, subset(full, [m](const SuiteVideo& v) { return v.motion == m; }, false));
+  s << "\n## By situation, 2D (thesis Table 3.5)\n\n" << kHead2d;
+  for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
+    s << row2d(sit, subset(full, [sit](const SuiteVideo& v) { return v.situation == sit; }, false), true);
+  s << "\n## By situation, 3D (thesis Table 3.6)\n\n" << kHead3d;
+  for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
+    s << row3d(sit, subset(full, [sit](const SuiteVideo& v) { return v.situation == sit; }, true), true);
+  bool any_cs = false;
+  for (const VariantScore& v : r.variants) any_cs |= v.group == "color space";
+  if (any_cs) {
+    s << "\n## Colour spaces (thesis Table 3.7)\n\n" << kHead2d << row2d("full method (default space)", full.d2);
+    for (const VariantScore& v : r.variants)
+      if (v.group == "color space") s << row2d(v.name, v.d2);
+  }
+  std::set<std::string> keys;
+  for (const VariantScore& v : r.variants)
+    if (!v.key.empty()) keys.insert(v.key);
+  if (!keys.empty()) {
+    s << "\n## Parameter sweeps (thesis Fig. 3.18, 3.19)\n\nThe full method's own value is marked *.\n";
+    for (const std::string& k : keys) {
+      s << "\n### " << k << "\n\n| value | 2D MOTP | 2D MOTA | ID sw. | 3D MOTP | 3D MOTA |\n|---|---|---|---|---|---|\n";
+      std::vector<std::pair<double, const VariantScore*>> pts;
+      for (const VariantScore& v : r.variants)
+        if (v.key == k) pts.push_back({v.value, &v});
+      pts.push_back({std::nan(""), &full});
+      std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) {
+        return std::isnan(a.first) ? false : std::isnan(b.first) ? true : a.first < b.first;
+      });
+      for (auto& [x, v] : pts) {
+        std::ostringstream val;
+        if (std::isnan(x)) val << "full method *";
+        else val << x;
+        s << "| " << val.str() << " | " << pct(v->d2.motp_iou) << " | " << pct(v->d2.mota) << " | " << v->d2.idsw << " | "
+          << metres(v->d3.motp) << " | " << pct(v->d3.mota) << " |\n";
+      }
+    }
+  }
+  if (!r.ranges.empty()) {
+    s << "\n## 3D MOTP by distance from the sensor (thesis Fig. 3.17)\n\n| range | share of instances | matched | MOTP |\n|---|---|---|---|\n";
+    std::size_t total = 0;
+    for (const RangeBin& b : r.ranges) total += b.instances;
+    for (const RangeBin& b : r.ranges) {
+      if (b.instances == 0) continue;
+      std::ostringstream range;
+      if (b.to > 50) range << ">= " << b.from << " m";
+      else range << b.from << "-" << b.to << " m";
+      s << "| " << range.str() << " | " << pct(ratio(b.instances, total)) << " | " << pct(ratio(b.matched, b.instances))
+        << " | " << metres(b.matched ? b.motp : std::nan("")) << " |\n";
+    }
+  }
+  if (r.stress) {
+    const StressResult& st = *r.stress;
+    s << "\n## Stress test (thesis 3.9.4)\n\n" << st.sensors << " static cameras at 30 Hz on scenario " << st.scenario
+      << "; a random " << pct(st.keep_fraction) << " of their frames is processed (" << st.frames_processed << " of "
+      << st.frames_offered << "), fused by one tracker in time-stamp order. 2D on the processed images:\n\n"
+      << kHead2d << row2d("stress test", st.d2)
+      << "\nThe thesis reports MOTA 69.3 % with 24 ID switches on the RGB-D People dataset in this setting.\n";
+  }
+  s << "\n## Per video\n\n| video | 2D MOTP | 2D MOTA | FP | FN | ID sw. | 3D MOTP | 3D MOTA |\n|---|---|---|---|---|---|---|---|\n";
+  for (const SequenceScore& v : full.videos)
+    s << "| " << v.video.scenario << " | " << pct(v.d2.motp_iou) << " | " << pct(v.d2.mota) << " | " << v.d2.fp << " | "
+      << v.d2.fn << " | " << v.d2.idsw << " | " << metres(v.d3.motp) << " | " << pct(v.d3.mota) << " |\n";
+  return s.str();
+}
+
+void writeTrackingReport(const std::string& dir, const TrackingSuiteResult& r) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(dir, "cannot create the report folder: " + ec.message());
+  writeTextFile((fs::path(dir) / "report.md").string(), trackingReportMarkdown(r));
+  // Per-video CSV of the full method.
+  std::ostringstream csv;
+  csv << "video,situation,motion,frames,mota_2d,motp_iou_2d,fp_2d,fn_2d,idsw_2d,idf1_2d,mota_3d,motp_3d,idsw_3d\n";
+  for (const SequenceScore& v : r.full().videos)
+    csv << v.video.scenario << "," << v.video.situation << "," << v.video.motion << "," << v.frames << "," << v.d2.mota << ","
+        << v.d2.motp_iou << "," << v.d2.fp << "," << v.d2.fn << "," << v.d2.idsw << "," << v.d2.idf1 << "," << v.d3.mota << ","
+        << v.d3.motp << "," << v.d3.idsw << "\n";
+  writeTextFile((fs::path(dir) / "videos.csv").string(), csv.str());
+  // Sweep plots (Fig. 3.18): MOTA and MOTP in %, ID switches on a second axis.
+  std::set<std::string> keys;
+  for (const VariantScore& v : r.variants)
+    if (!v.key.empty()) keys.insert(v.key);
+  for (const std::string& k : keys) {
+    std::vector<double> x, mota, motp, idsw;
+    std::vector<std::pair<double, const VariantScore*>> pts;
+    for (const VariantScore& v : r.variants)
+      if (v.key == k) pts.push_back({v.value, &v});
+    std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    for (auto& [value, v] : pts) {
+      x.push_back(value);
+      mota.push_back(100 * v->d2.mota);
+      motp.push_back(100 * v->d2.motp_iou);
+      idsw.push_back(double(v->d2.idsw));
+    }
+    std::string file = k;
+    std::replace(file.begin(), file.end(), '.', '_');
+    std::replace(file.begin(), file.end(), ' ', '_');
+    plotLines((fs::path(dir) / ("sweep_" + file + ".png")).string(), k, "value",
+              {{"MOTA %", x, mota, false}, {"MOTP %", x, motp, false}, {"ID switches", x, idsw, true}});
+  }
+  if (!r.ranges.empty()) {
+    std::vector<double> x, motp, share;
+    std::size_t total = 0;
+    for (const RangeBin& b : r.ranges) total += b.instances;
+    for (const RangeBin& b : r.ranges) {
+      if (!b.instances) continue;
+      x.push_back(b.to > 50 ? b.from + 0.5 : 0.5 * (b.from + b.to));
+      motp.push_back(b.matched ? 100 * b.motp : 0.0);
+      share.push_back(100.0 * double(b.instances) / double(total));
+    }
+    plotLines((fs::path(dir) / "motp_by_distance.png").string(), "3D MOTP by distance from the sensor", "distance [m]",
+              {{"MOTP [cm]", x, motp, false}, {"instances %", x, share, false}});
+  }
+}
+
+}  // namespace rgbd_people::suites
