@@ -90,5 +90,7 @@ void addTrack(CLI::App& app, Global& global);
 void addEvalMot(CLI::App& eval, Global& global);
 /// `eval tracking` (apps/cmd_eval_tracking.cpp), registered by addEval.
 void addEvalTracking(CLI::App& eval, Global& global);
+/// `bench track` (apps/cmd_bench_track.cpp), registered by addBench on its `bench` subcommand.
+void addBenchTrack(CLI::App& bench, Global& global);
 
 }  // namespace rgbd_people::cli

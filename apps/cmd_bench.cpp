@@ -65,6 +65,7 @@ Frame withDepthScale(const Frame& f, double scale) {
 void addBench(CLI::App& app, Global& global) {
   CLI::App* bench = app.add_subcommand("bench", "speed benchmarks against the released implementations");
   bench->require_subcommand(1);
+  addBenchTrack(*bench, global);
   CLI::App* cmd = bench->add_subcommand(
       "detect", "time our people detector and PCL's GroundBasedPeopleDetectionApp on the same frames");
   struct Args {

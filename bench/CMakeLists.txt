@@ -19,3 +19,8 @@ rgbdp_warnings(bench_render)
 add_executable(bench_color bench_color.cpp)
 target_link_libraries(bench_color PRIVATE rgbd_people_track benchmark::benchmark)
 rgbdp_warnings(bench_color)
+
+# The tracker's own cost per frame (issue 5: <= 1 ms with 10 people, online appearance).
+add_executable(bench_track bench_track.cpp)
+target_link_libraries(bench_track PRIVATE rgbd_people_track benchmark::benchmark)
+rgbdp_warnings(bench_track)
