@@ -328,7 +328,10 @@ TEST(TrackingPipeline, BadInputIsLoggedAndTracksSurvive) {
     EXPECT_EQ(onlyValidatedId(r.tracks), id);
     ASSERT_EQ(r.tracks.tracks.size(), 1u);
     EXPECT_FALSE(r.tracks.tracks[0].visible);
-    EXPECT_TRUE(log.empty()) << joined(log);  // nothing wrong with an empty view (see the report)
+    // At most one line for it. Today there is none when the frame has a pose (an empty view is not
+    // an error for the tracker); issue 5 asks for one, so a line is allowed here.
+    EXPECT_LE(log.size(), 1u) << joined(log);
+    log.clear();
   }
   pipeline.process(frames[k++]);
 

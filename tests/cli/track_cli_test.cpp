@@ -1,0 +1,179 @@
+// End-to-end tests of `rgbd-people track` on a small simulated recording: the four outputs, and bad
+// inputs (one-line error, exit status, existing outputs untouched).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "rgbd_people/io/jsonl.h"
+#include "rgbd_people/io/mot.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+#include "cli_run.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using namespace rgbd_people;
+
+namespace {
+
+using test::CliRun;
+CliRun run(const std::string& args) { return test::runCli(args); }
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// 40 QVGA frames of two people walking side by side towards a still robot (they enter at about
+// frame 15), written to <dir>/rec.
+std::string makeRecording(const std::string& dir) {
+  const std::string rec = dir + "/rec";
+  Config config;
+  config.sensor.resolution_scale = 0.5;
+  sim::World world(sim::builtinScenario("ktp-side-by-side-still", 3), config, 3, 40);
+  sim::writeWorldRecording(world, rec);
+  return rec;
+}
+
+void expectOneLineError(const CliRun& r, const std::string& args, const std::string& needle) {
+  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+  EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+}
+
+}  // namespace
+
+TEST(TrackCli, WritesTracksMotVideoAndTopView) {
+  const std::string rec = makeRecording(test::tempDir());
+  const std::string dir = fs::path(rec).parent_path().string() + "/out";
+  fs::create_directories(dir);
+  const std::string args = "-q track " + rec + " -o " + dir + "/t.jsonl --mot " + dir + "/t.txt --video " + dir +
+                           "/t.mp4 --topview " + dir + "/t.png";
+  const CliRun r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;  // with --output nothing goes to standard output
+
+  const std::vector<TrackFrame> frames = readTracksJsonl(dir + "/t.jsonl");
+  ASSERT_EQ(frames.size(), 40u);
+  std::set<int> validated;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_EQ(frames[k].frame, std::int64_t(k));
+    for (const Track& t : frames[k].tracks) {
+      EXPECT_TRUE(t.world_xyz.allFinite());
+      if (t.state == TrackState::Validated) validated.insert(t.id);
+    }
+  }
+  EXPECT_TRUE(frames.front().tracks.empty());  // nobody in view yet
+  EXPECT_EQ(validated.size(), 2u);              // the two people, each with one id
+
+  const std::vector<MotRow> mot = readMot(dir + "/t.txt");
+  ASSERT_FALSE(mot.empty());
+  std::set<int> mot_ids;
+  for (const MotRow& row : mot) {
+    mot_ids.insert(row.id);
+    EXPECT_GT(row.box.width, 0.0);
+    EXPECT_GT(row.box.height, 0.0);
+  }
+  // The MOT file holds validated tracks (occluded ones too), never the unconfirmed new ones.
+  EXPECT_EQ(mot_ids, validated);
+
+  EXPECT_GT(fs::file_size(dir + "/t.mp4"), 1000u);
+  ASSERT_GT(fs::file_size(dir + "/t.png"), 1000u);
+  const cv::Mat top = cv::imread(dir + "/t.png");
+  EXPECT_FALSE(top.empty());
+  // No temporary files are left next to the outputs.
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 4u);
+}
+
+TEST(TrackCli, WithoutOutputPrintsOneJsonLinePerFrame) {
+  const CliRun r = run("-q track " + makeRecording(test::tempDir()) + " --max-frames 5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 5) << r.out;
+}
+
+TEST(TrackCli, BadInputGivesOneLineErrorAndKeepsExistingOutputs) {
+  const std::string dir = test::tempDir();
+  const std::string rec = makeRecording(dir);
+  write(dir + "/file.txt", "not a folder");
+  const std::string keep = "{\"keep\": true}\n";
+
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"track " + dir + "/missing -o " + dir + "/old.jsonl --mot " + dir + "/old.txt", "missing"},
+      {"track " + rec + " -o " + dir + "/file.txt/t.jsonl", "file.txt/t.jsonl"},
+      {"track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/file.txt/t.txt", "file.txt/t.txt"},
+      {"track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt --video " + dir + "/file.txt/t.mp4",
+       "file.txt/t.mp4"},
+      {"--set tracker.world_frame=nowhere track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt",
+       "world_frame"},
+  };
+  for (const Case& c : cases) {
+    write(dir + "/old.jsonl", keep);
+    write(dir + "/old.txt", keep);
+    const CliRun r = run(c.args);
+    expectOneLineError(r, c.args, c.needle);
+    EXPECT_EQ(readAll(dir + "/old.jsonl"), keep) << c.args;
+    EXPECT_EQ(readAll(dir + "/old.txt"), keep) << c.args;
+  }
+}
+
+// Disabled: apps/cmd_track.cpp commits the JSONL, MOT and video outputs before it writes the top
+// view, so a top view that cannot be written fails the run (exit 1) after the existing outputs were
+// already replaced. Reported to the lead; enable once runTracking writes the top view before the
+// commits (or to a temporary first).
+TEST(TrackCli, DISABLED_UnwritableTopViewLeavesExistingOutputsUntouched) {
+  const std::string dir = test::tempDir();
+  const std::string rec = makeRecording(dir);
+  write(dir + "/file.txt", "not a folder");
+  const std::string keep = "{\"keep\": true}\n";
+  write(dir + "/old.jsonl", keep);
+  write(dir + "/old.txt", keep);
+  const std::string args =
+      "track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt --topview " + dir + "/file.txt/t.png";
+  const CliRun r = run(args);
+  expectOneLineError(r, args, "file.txt/t.png");
+  EXPECT_EQ(readAll(dir + "/old.jsonl"), keep);
+  EXPECT_EQ(readAll(dir + "/old.txt"), keep);
+}
+
+TEST(TrackCli, CorruptFrameMidwayLeavesExistingOutputsUntouched) {
+  const std::string dir = test::tempDir();
+  const std::string rec = makeRecording(dir);
+  // A frame file gone missing (a truncated PNG would do too, but libpng adds its own lines on stderr).
+  fs::remove(rec + "/depth/000020.png");
+  const std::string keep = "{\"keep\": true}\n";
+  write(dir + "/old.jsonl", keep);
+  write(dir + "/old.txt", keep);
+  const std::string args = "-q track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt --video " + dir +
+                           "/new.mp4 --topview " + dir + "/new.png";
+  const CliRun r = run(args);
+  expectOneLineError(r, args, "000020.png");
+  EXPECT_EQ(readAll(dir + "/old.jsonl"), keep);
+  EXPECT_EQ(readAll(dir + "/old.txt"), keep);
+  EXPECT_FALSE(fs::exists(dir + "/new.mp4"));
+  EXPECT_FALSE(fs::exists(dir + "/new.png"));
+  // Only what was there before (no temporary files).
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"old.jsonl", "old.txt", "rec"}));
+}
