@@ -1,52 +1,27 @@
 // rgbd-people demo: the main job on its built-in default.
 //
-// Until people detection and tracking exist (their issues), the demo runs the data path end to end
-// on a scenario of the synthetic world: it writes the frames as a recording with exact ground truth,
-// reads the recording back and checks it against the world, then writes the ground-truth people as
-// the tracker's outputs would be written (JSON Lines, MOTChallenge CSV, annotated PNG, MP4, top
-// view), and says so.
+// Simulates a KTP-like scene of the synthetic world as a recording with exact ground truth, runs
+// people detection and tracking on it (what `rgbd-people track` does), writes every output (tracks
+// as JSON Lines and MOTChallenge CSV, an annotated video and frame, the top view of the
+// trajectories with the robot path), scores the tracks against the ground truth (CLEAR MOT, 2D and
+// 3D) and says where everything is.
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "cli.h"
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/eval/detection_eval.h"
+#include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/jsonl.h"
-#include "rgbd_people/io/mot.h"
-#include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/world.h"
-#include "rgbd_people/viz/draw.h"
-#include "rgbd_people/viz/topview.h"
-#include "rgbd_people/viz/video.h"
 
 namespace fs = std::filesystem;
 
 namespace rgbd_people::cli {
-
-namespace {
-
-TrackFrame truthAsTracks(const FrameTruth& truth, std::int64_t frame, double stamp) {
-  TrackFrame tf;
-  tf.frame = frame;
-  tf.stamp = stamp;
-  for (const PersonTruth& p : truth.persons) {
-    Track t;
-    t.id = p.id;
-    t.state = TrackState::Validated;
-    t.world_xyz = p.centroid_world;
-    t.box = p.box;
-    t.height = p.height;
-    t.confidence = 1.0;
-    t.visible = !p.occluded;
-    t.distance = p.centroid_camera.norm();
-    tf.tracks.push_back(t);
-  }
-  return tf;
-}
-
-}  // namespace
 
 void addDemo(CLI::App& app, Global& global) {
   CLI::App* cmd = app.add_subcommand("demo", "run the main job on a built-in scenario and say where its outputs are");
@@ -75,62 +50,49 @@ void addDemo(CLI::App& app, Global& global) {
       Progress progress("simulating", world.frameCount(), !global.quiet);
       sim::writeWorldRecording(world, rec_dir, [&](std::size_t done, std::size_t) { progress.update(done); });
     }
-    sim::WorldSource regenerated(scenario, global.config, a->seed, a->frames);  // the same frames again
 
-    // 2. Read it back through the generic reader and check it against what was rendered.
-    auto source = openFrameSource(rec_dir);
-    auto* rec = dynamic_cast<RecordingSource*>(source.get());
-    if (!rec || rec->frameCount() != a->frames) throw Error(rec_dir, "demo recording did not read back whole");
-    double max_depth_error = 0;
-    std::vector<TrackFrame> tracks;
-    const std::string jsonl_path = (out / "tracks.jsonl").string(), mot_path = (out / "tracks_mot.txt").string();
-    TracksJsonlWriter jsonl(jsonl_path);
-    VideoWriter video((out / "demo.mp4").string(), global.config.output);
-    Frame f;
-    cv::Mat first_annotated;
-    std::size_t busiest = 0;
-    Progress progress("writing outputs", a->frames, !global.quiet);
-    while (source->next(f)) {
-      progress.update(static_cast<std::size_t>(f.index) + 1);
-      Frame generated;
-      if (!regenerated.next(generated)) throw Error(rec_dir, "holds more frames than the world generated");
-      for (int v = 0; v < f.depth.rows; v += 7)
-        for (int u = 0; u < f.depth.cols; u += 7) {
-          const float a_ = f.depth.at<float>(v, u), b = generated.depth.at<float>(v, u);
-          if (std::isnan(a_) != std::isnan(b)) throw Error(f.source, "depth validity changed in the round trip");
-          if (!std::isnan(b)) max_depth_error = std::max(max_depth_error, static_cast<double>(std::abs(a_ - b)));
-        }
-      const FrameTruth* truth = rec->truth(static_cast<std::size_t>(f.index));
-      if (!truth) throw Error(rec_dir, "ground truth missing for frame " + std::to_string(f.index));
-      TrackFrame tf = truthAsTracks(*truth, f.index, f.stamp);
-      jsonl.write(tf);
-      cv::Mat canvas = f.color.clone();
-      drawTracks(canvas, tf);
-      video.write(canvas, f.stamp);
-      if (first_annotated.empty() || tf.tracks.size() > busiest) {  // the frame with the most people
-        first_annotated = canvas;
-        busiest = tf.tracks.size();
-      }
-      tracks.push_back(std::move(tf));
-    }
-    jsonl.commit();
-    video.commit();
-    writeMot(mot_path, tracks);
-    writeAnnotatedPng((out / "annotated.png").string(), first_annotated);
-    plotTopView((out / "topview.png").string(), tracks, {scenario.robot.start}, global.config.output);
+    // 2. Detect and track on the recording, as `rgbd-people track` does.
+    TrackRunArgs run;
+    run.input = rec_dir;
+    run.output = (out / "tracks.jsonl").string();
+    run.mot = (out / "tracks_mot.txt").string();
+    run.video = (out / "demo.mp4").string();
+    run.topview = (out / "topview.png").string();
+    run.detections = (out / "detections.jsonl").string();
+    run.annotated = (out / "annotated.png").string();
+    const TrackRunSummary s = runTracking(run, global.config, global.quiet);
 
-    std::cout << "rgbd-people demo: simulated " << a->frames << " frames (" << rec->info().depth_intrinsics.width << "x" << rec->info().depth_intrinsics.height
-              << ", 30 Hz) of scenario " << scenario.name << " (" << scenario.description << ")\n"
+    // 3. Score the tracks against the recording's ground truth (thesis 3.9.1).
+    const std::vector<FrameTruth> truth = eval::readRecordingTruth(rec_dir);
+    const std::vector<TrackFrame> tracks = readTracksJsonl(run.output);
+    const std::vector<eval::MotFrame> frames = eval::motFramesFromTracks(tracks, truth, 0.5);
+    eval::MotOptions o2, o3;
+    o3.mode = eval::MotMode::Position3D;
+    const eval::MotMetrics m2 = eval::computeMetrics(eval::accumulate(frames, o2, rec_dir));
+    const eval::MotMetrics m3 = eval::computeMetrics(eval::accumulate(frames, o3, rec_dir));
+    auto pct = [](double x) {
+      char b[16];
+      std::snprintf(b, sizeof b, "%.1f %%", 100.0 * x);
+      return std::isfinite(x) ? std::string(b) : std::string("-");
+    };
+    char motp3[32];
+    std::snprintf(motp3, sizeof motp3, "%.3f m", m3.motp);
+
+    std::cout << "rgbd-people demo: simulated " << a->frames << " frames (640x480, 30 Hz) of scenario " << scenario.name
+              << " (" << scenario.description << ")\n"
               << "  recording (depth, colour, ground truth): " << rec_dir << "\n"
-              << "  read back: " << rec->frameCount().value() << " frames, max depth round-trip error "
-              << max_depth_error * 1000 << " mm\n"
-              << "  ground-truth people as tracks: " << jsonl_path << ", " << mot_path << "\n"
-              << "  annotated frame (most people): " << (out / "annotated.png").string() << "\n"
-              << "  video: " << video.path() << "\n"
-              << "  top view: " << (out / "topview.png").string() << "\n"
-              << "The people shown are the scene's ground truth: tracking is not built yet, so this demo exercises\n"
-              << "the data path (simulate, record, read, write every output format). People detection is built:\n"
-              << "  rgbd-people detect " << rec_dir << " -o detections.jsonl\n";
+              << "  detected and tracked: " << s.detections << " detections, " << s.tracks << " validated tracks; median "
+              << s.median_detect_ms << " ms detection + " << s.median_track_ms << " ms tracking per frame\n"
+              << "  against the ground truth: 2D MOTA " << pct(m2.mota) << ", MOTP " << pct(m2.motp_iou) << ", "
+              << m2.idsw << " ID switches; 3D MOTA " << pct(m3.mota) << ", MOTP " << (std::isfinite(m3.motp) ? motp3 : "-")
+              << "\n"
+              << "  tracks: " << run.output << " (JSON Lines), " << run.mot << " (MOTChallenge)\n"
+              << "  detections: " << run.detections << "\n"
+              << "  annotated frame (most tracks): " << run.annotated << "\n"
+              << "  video: " << run.video << "\n"
+              << "  top view of the trajectories and the robot path: " << run.topview << "\n"
+              << "Next: rgbd-people track " << rec_dir << " --video out.mp4 (your own recordings too), "
+              << "rgbd-people eval mot --gt GT --pred " << run.mot << ", rgbd-people eval tracking --suite ktp-like\n";
   });
 }
 

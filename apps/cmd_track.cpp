@@ -81,12 +81,13 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
     progress.update(++s.frames);
   }
   if (s.frames == 0) throw Error(a.input, "holds no frames");
+  // The images first: if one cannot be written, the streamed outputs are not committed either.
+  if (!a.topview.empty()) plotTopView(a.topview, all, robot, config.output);
+  if (!a.annotated.empty() && !s.annotated.empty()) writeAnnotatedPng(a.annotated, s.annotated);
   if (jsonl.isOpen()) jsonl.commit();
   if (detections.isOpen()) detections.commit();
   if (mot.isOpen()) mot.commit();
   if (video) video->commit();
-  if (!a.topview.empty()) plotTopView(a.topview, all, robot, config.output);
-  if (!a.annotated.empty() && !s.annotated.empty()) writeAnnotatedPng(a.annotated, s.annotated);
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];

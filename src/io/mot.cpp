@@ -108,6 +108,7 @@ MotRow parseRow(const std::string& line, const std::string& source) {
 }  // namespace
 
 bool MotTrackFilter::accepts(const Track& track) const {
+  if (!include_empty_boxes && !(track.box.width > 0 && track.box.height > 0)) return false;
   switch (track.state) {
     case TrackState::New:
       if (!include_new) return false;

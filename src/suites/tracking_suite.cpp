@@ -210,13 +210,15 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations) 
         thr);
   sweep("sweep", "tracker.green_offset", {0.25, 0.5, 0.75, 1.0, 1.5}, [](Config& c, double x) { c.tracker.green_offset = x; },
         full.tracker.green_offset);
+  sweep("sweep", "tracker.occluded_box_time", {0, 0.15, 0.3, 0.6, 1.0, 3.0},
+        [](Config& c, double x) { c.tracker.occluded_box_time = x; }, full.tracker.occluded_box_time);
   sweep("sweep", "color_classifier.selectors", {10, 25, 50, 100, 150},
         [](Config& c, double x) { c.color_classifier.selectors = int(x); }, full.color_classifier.selectors);
   if (ablations == "all") {
     add("detector", "no sub-clustering", [](Config& c) { c.detector.subclustering = false; }, true);
-    sweep("detector", "detector.voxel_size", {0.03, 0.06, 0.1, 0.15}, [](Config& c, double x) { c.detector.voxel_size = x; },
+    sweep("detector", "detector.voxel_size", {0.06, 0.1, 0.15}, [](Config& c, double x) { c.detector.voxel_size = x; },
           full.detector.voxel_size, true);
-    sweep("detector", "detector.heads_min_distance", {0.2, 0.3, 0.4, 0.5},
+    sweep("detector", "detector.heads_min_distance", {0.2, 0.3, 0.5},
           [](Config& c, double x) { c.detector.heads_min_distance = x; }, full.detector.heads_min_distance, true);
   }
   return v;

@@ -51,9 +51,10 @@ struct TrackingPipeline::Impl {
   Tracker tracker;
   std::optional<Pose> anchor;  // T_world_odom for the odometry frame
   bool anchored = false;
+  TrackerOptions resolved;     // world_frame "auto" resolved at the first frame, then kept
   std::function<void(const std::string&)> log;
   Impl(const Config& c)
-      : config(c), detector(c.detector, c.ground), tracker(c.tracker, c.color_classifier) {}
+      : config(c), detector(c.detector, c.ground), tracker(c.tracker, c.color_classifier), resolved(c.tracker) {}
 };
 
 TrackingPipeline::TrackingPipeline(const Config& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -73,8 +74,13 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   r.detection = im.detector.detect(frame);
   r.detect_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   t0 = Clock::now();
+  if (frame.validDepthCount() == 0 && im.log) im.log(frame.source + ": no valid depth in this frame (empty frame)");
+  // "auto" picks the world frame once, from the first frame, so that a stream whose odometry comes
+  // and goes does not switch frames mid-run.
+  if (im.resolved.world_frame == "auto")
+    im.resolved.world_frame = frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
   std::string problem;
-  std::optional<Pose> pose = worldFromCamera(frame, r.detection.ground.plane, im.config.tracker, &r.world_source, &problem);
+  std::optional<Pose> pose = worldFromCamera(frame, r.detection.ground.plane, im.resolved, &r.world_source, &problem);
   if (pose && r.world_source == WorldSource::Odometry) {
     if (!im.anchored) {
       im.anchored = true;
@@ -84,8 +90,12 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   }
   if (!pose) {
     if (im.log) im.log(frame.source + ": " + problem + "; tracks only predicted");
-    r.tracks = im.tracker.predicted(frame.stamp);
-    r.tracks.frame = frame.index;
+    // No detections can be placed: the tracker sees an empty frame (tracks age and time out).
+    TrackerInput empty;
+    empty.detections.frame = frame.index;
+    empty.detections.stamp = frame.stamp;
+    empty.detections.sensor_id = frame.frame_id;
+    r.tracks = im.tracker.update(empty);
     r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return r;
   }

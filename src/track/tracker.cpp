@@ -41,6 +41,7 @@ void TrackerOptions::validate() const {
   requireTracker(validation_associations >= 1, "validation_associations", "must be >= 1");
   requireTracker(finite(new_timeout) && new_timeout > 0, "new_timeout", "must be > 0");
   requireTracker(finite(occluded_timeout) && occluded_timeout > 0, "occluded_timeout", "must be > 0");
+  requireTracker(finite(occluded_box_time) && occluded_box_time >= 0, "occluded_box_time", "must be >= 0");
   requireTracker(finite(min_new_track_distance) && min_new_track_distance >= 0, "min_new_track_distance", "must be >= 0");
   requireTracker(world_frame == "auto" || world_frame == "odometry" || world_frame == "sensor_pose" || world_frame == "ground",
                  "world_frame", "must be auto, odometry, sensor_pose or ground (got '" + world_frame + "')");
@@ -358,19 +359,19 @@ TrackFrame Tracker::update(const TrackerInput& input) {
       ++im.stats.associations;
     } else {
       bool in_view = true;
+      t.visible = false;  // not associated in this frame
+      if (!input.view && stamp - t.last_assoc > opt.occluded_box_time) t.box = cv::Rect2d();
       if (input.view) {
         double dist = t.distance;
         const cv::Rect2d box = projectBox(camera_from_world, *input.view, t.ukf.position(), std::max(t.height, 1.0), &dist);
         const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
         in_view = box.area() > 0 && cx >= 0 && cx < input.view->width && cy >= 0 && cy < input.view->height;
-        // Out of this sensor's view: no box (nothing to draw or to evaluate in this image).
-        t.box = in_view ? box : cv::Rect2d();
+        // Out of this sensor's view, or occluded for longer than occluded_box_time: no box (nothing to
+        // draw or to evaluate in this image).
+        t.box = in_view && stamp - t.last_assoc <= opt.occluded_box_time ? box : cv::Rect2d();
         t.distance = dist;
       }
-      if (in_view) {
-        t.visible = false;
-        if (t.state == TrackState::Validated) t.state = TrackState::Occluded;
-      }
+      if (in_view && t.state == TrackState::Validated) t.state = TrackState::Occluded;
       const double since = stamp - t.last_assoc;
       if (t.state == TrackState::New && since > opt.new_timeout) t.state = TrackState::Deleted;
       if ((t.state == TrackState::Validated || t.state == TrackState::Occluded) && since > opt.occluded_timeout)

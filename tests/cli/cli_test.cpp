@@ -27,7 +27,8 @@ int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), 
 }  // namespace
 
 TEST(Cli, HelpForEverySubcommand) {
-  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "eval detect", "bench detect"}) {
+  for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "track", "eval detect",
+                          "eval mot", "eval tracking", "bench detect"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
@@ -87,10 +88,12 @@ TEST(Cli, DemoWritesEveryOutput) {
   const std::string dir = test::tempDir() + "/demo";
   const CliRun r = run("demo --frames 4 --scenario actions --output " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "annotated.png", "demo.mp4",
-                        "topview.png"})
+  for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "detections.jsonl", "annotated.png",
+                        "demo.mp4", "topview.png"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
-  EXPECT_NE(r.out.find("not built yet"), std::string::npos);  // says what it does and does not do
+  // It tracks and scores the tracks against the ground truth, and says so.
+  EXPECT_NE(r.out.find("detected and tracked"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2D MOTA"), std::string::npos) << r.out;
   const CliRun info = run("info --json " + dir + "/recording");
   ASSERT_EQ(info.status, 0) << info.err;
   const auto j = nlohmann::json::parse(info.out);

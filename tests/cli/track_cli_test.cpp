@@ -141,7 +141,7 @@ TEST(TrackCli, BadInputGivesOneLineErrorAndKeepsExistingOutputs) {
 // view, so a top view that cannot be written fails the run (exit 1) after the existing outputs were
 // already replaced. Reported to the lead; enable once runTracking writes the top view before the
 // commits (or to a temporary first).
-TEST(TrackCli, DISABLED_UnwritableTopViewLeavesExistingOutputsUntouched) {
+TEST(TrackCli, UnwritableTopViewLeavesExistingOutputsUntouched) {
   const std::string dir = test::tempDir();
   const std::string rec = makeRecording(dir);
   write(dir + "/file.txt", "not a folder");

@@ -155,7 +155,25 @@ TEST(Mot, WriterRejectsBadBoxesAndLeavesNoFile) {
   TrackFrame negative;
   negative.frame = -1;
   negative.tracks.push_back(Track());
+  negative.tracks.back().box = cv::Rect2d(1, 2, 30, 60);
+  ASSERT_EQ(toMotRows(negative).size(), 1u);
   EXPECT_THROW(toMotLine(toMotRows(negative)[0]), Error);
+}
+
+TEST(Mot, TracksWithoutABoxAreNotWrittenUnlessAsked) {
+  // Out-of-view and long-occluded tracks have an empty box: no MOT row (it would be a false positive).
+  TrackFrame f;
+  f.frame = 3;
+  f.tracks.resize(2);
+  f.tracks[0].id = 1;
+  f.tracks[0].box = cv::Rect2d(1, 2, 30, 60);
+  f.tracks[1].id = 2;
+  const std::vector<MotRow> rows = toMotRows(f);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].id, 1);
+  MotTrackFilter all;
+  all.include_empty_boxes = true;
+  EXPECT_EQ(toMotRows(f, all).size(), 2u);
 }
 
 TEST(Mot, WriterWithoutCommitLeavesExistingFileUntouched) {

@@ -296,12 +296,13 @@ TEST(TrackingPipeline, EmptyFirstFrameHasNoGroundAndIsLogged) {
   EXPECT_FALSE(r.world_known);
   EXPECT_TRUE(r.tracks.tracks.empty());
   EXPECT_TRUE(r.detection.frame.detections.empty());
-  ASSERT_EQ(log.size(), 1u) << joined(log);
-  EXPECT_EQ(log[0], "bag/frame_000000: no ground plane in this frame; tracks only predicted");
+  ASSERT_EQ(log.size(), 2u) << joined(log);
+  EXPECT_EQ(log[0], "bag/frame_000000: no valid depth in this frame (empty frame)");
+  EXPECT_EQ(log[1], "bag/frame_000000: no ground plane in this frame; tracks only predicted");
   // The stream goes on normally afterwards.
   for (std::size_t k = 1; k < frames.size(); ++k) pipeline.process(frames[k]);
   EXPECT_EQ(pipeline.tracker().stats().tracks_created, 1u);
-  EXPECT_EQ(log.size(), 1u) << joined(log);
+  EXPECT_EQ(log.size(), 2u) << joined(log);
 }
 
 TEST(TrackingPipeline, BadInputIsLoggedAndTracksSurvive) {

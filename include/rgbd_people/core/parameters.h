@@ -405,6 +405,10 @@ struct TrackerOptions {
   double new_timeout = 1.0;
   /// A validated track not associated for this long is deleted, s (occluded / out of view until then).
   double occluded_timeout = 3.0;
+  /// An occluded track (validated, not associated now) keeps a box predicted from its motion for this
+  /// long after its last association, s; later it has no box (not drawn, not written to MOT files,
+  /// not evaluated) until it is associated again or deleted (project choice, tuned on ktp-like).
+  double occluded_box_time = 0.3;
   /// Tracks are kept this close together at most: an unassociated green detection nearer than this to
   /// an existing track does not start a new one, m (the intimate distance, thesis 3.3.2).
   double min_new_track_distance = 0.3;
@@ -417,7 +421,7 @@ struct TrackerOptions {
   double mount_yaw_deg = 0.0;
   /// Several sensors: frames are processed in time-stamp order once they are this old, s; later ones are dropped.
   double max_delay = 0.1;
-  /// A gap between frames longer than this restarts prediction from the last state, s (sensor stopped).
+  /// A gap between frames longer than this is logged as a stopped sensor, s (tracks are predicted across it).
   double max_gap = 2.0;
   /// Seed of the colour classifiers' random weak classifiers.
   int seed = 1;
@@ -443,6 +447,7 @@ struct TrackerOptions {
     v("validation_associations", validation_associations, "-", "associations that validate a new track", "OpenPTrack (detections_to_validate 3)");
     v("new_timeout", new_timeout, "s", "a new track unassociated this long is deleted", "OpenPTrack (sec_before_fake); value project choice");
     v("occluded_timeout", occluded_timeout, "s", "a validated track unassociated this long is deleted", "project choice (tuned on ktp-like)");
+    v("occluded_box_time", occluded_box_time, "s", "an occluded track keeps a predicted box this long after its last association", "project choice (tuned on ktp-like)");
     v("min_new_track_distance", min_new_track_distance, "m", "no new track this close to an existing one", "thesis 3.3.2 (intimate distance)");
     v("world_frame", world_frame, "-", "auto | odometry | sensor_pose | ground", "thesis 3.9.2 (odometry)");
     v("mount_forward", mount_forward, "m", "camera offset along the robot's forward axis (world_frame odometry)", "project choice");

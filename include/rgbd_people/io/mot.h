@@ -50,6 +50,7 @@ struct MotTrackFilter {
   bool include_occluded = true;   ///< tracks in state Occluded
   bool include_deleted = false;   ///< tracks in state Deleted
   bool include_invisible = true;  ///< tracks not associated with a detection in this frame
+  bool include_empty_boxes = false;  ///< tracks without a box in this image (out of view / long occluded)
   bool accepts(const Track& track) const;
 };
 

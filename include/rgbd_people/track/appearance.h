@@ -37,8 +37,8 @@ class AppearanceTerm {
 /// The colour appearance of thesis 3.5 in one of three modes (TrackerOptions::appearance):
 /// "online" (an OnlineColorClassifier per track, updated every association; cost = -confidence),
 /// "fixed" (the same, trained only from the first detection, thesis 3.9.3), "bhattacharyya" (the
-/// Bhattacharyya distance between the detection's histogram and the track's running-mean histogram,
-/// mapped to [-1, 1] as 2 d - 1, thesis 3.9.3). Throws Error for another mode or invalid options.
+/// Bhattacharyya distance between the detection's histogram and the histogram of the track's last
+/// associated detection, mapped to [-1, 1] as 2 d - 1, thesis 3.9.3). Throws Error for another mode or invalid options.
 std::unique_ptr<AppearanceTerm> makeColorAppearance(const std::string& mode, const ColorClassifierOptions& options,
                                                     std::uint64_t seed);
 

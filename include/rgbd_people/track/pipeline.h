@@ -54,7 +54,9 @@ class TrackingPipeline {
   /// Detects and tracks one frame. In the odometry world frame the odometry origin is anchored to
   /// the first frame's sensor pose when it has one (so that tracks and a known world agree at the
   /// start; later odometry drift stays in the result), else the odometry frame is the world.
-  /// A frame without a usable pose is logged and only advances the tracker's prediction.
+  /// A frame without a usable pose is logged and given to the tracker as an empty frame (tracks are
+  /// predicted, age and time out). tracker.world_frame "auto" is resolved at the first frame and kept.
+  /// A frame without any valid depth is logged.
   PipelineResult process(const Frame& frame);
 
   Tracker& tracker();
