@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/detection_eval.h"
+#include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/jsonl.h"
 
 namespace fs = std::filesystem;
@@ -46,16 +47,18 @@ void addEval(CLI::App& app, Global& global) {
   CLI::App* cmd = eval->add_subcommand(
       "detect", "DET curves (FPPF vs FRR, thesis Fig. 3.7) of detections against a recording's ground truth");
   struct Args {
-    std::vector<std::string> detections, labels;
+    std::vector<std::string> detections, tracks, labels;
     std::string truth, match = "both", frame = "world", output;
     double min_visible = 0.5, min_iou = 0.5, max_distance = 0.3;
     double threshold = -std::numeric_limits<double>::infinity();
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--detections", a->detections, "detections .jsonl (rgbd-people detect); repeat for several curves")
-      ->required();
-  cmd->add_option("--label", a->labels, "legend label of each --detections file (default: the file name)");
+  cmd->add_option("--detections", a->detections, "detections .jsonl (rgbd-people detect); repeat for several curves");
+  cmd->add_option("--tracks", a->tracks,
+                  "tracks .jsonl (rgbd-people track): the tracker's DET curve (validated tracks with a box, by confidence)");
+  cmd->add_option("--label", a->labels,
+                  "legend label of each --detections, then each --tracks file (default: the file name)");
   cmd->add_option("--truth", a->truth, "recording folder with ground truth (rgbd-people simulate)")->required();
   cmd->add_option("--min-visible", a->min_visible, "people at least this visible must be detected; others are don't care")
       ->capture_default_str();
@@ -70,8 +73,10 @@ void addEval(CLI::App& app, Global& global) {
   cmd->add_flag("--json", a->json, "print a JSON summary on stdout");
   cmd->callback([&global, a] {
     resolveConfig(global);
-    if (!a->labels.empty() && a->labels.size() != a->detections.size())
-      throw Error("--label", "give one --label per --detections file (" + std::to_string(a->detections.size()) +
+    if (a->detections.empty() && a->tracks.empty()) throw Error("eval detect", "give --detections and/or --tracks files");
+    const std::size_t inputs = a->detections.size() + a->tracks.size();
+    if (!a->labels.empty() && a->labels.size() != inputs)
+      throw Error("--label", "give one --label per --detections / --tracks file (" + std::to_string(inputs) +
                                  " files, " + std::to_string(a->labels.size()) + " labels)");
     if (!std::isfinite(a->min_visible) || a->min_visible < 0 || a->min_visible > 1)
       throw Error("--min-visible", "must be a number in [0, 1]");
@@ -96,12 +101,14 @@ void addEval(CLI::App& app, Global& global) {
     const std::vector<FrameTruth> truth = eval::readRecordingTruth(a->truth);
     std::vector<Run> runs;
     std::set<std::string> used;
-    for (std::size_t i = 0; i < a->detections.size(); ++i) {
+    for (std::size_t i = 0; i < inputs; ++i) {
       Run r;
-      r.path = a->detections[i];
+      const bool is_tracks = i >= a->detections.size();
+      r.path = is_tracks ? a->tracks[i - a->detections.size()] : a->detections[i];
       r.label = a->labels.empty() ? fs::path(r.path).stem().string() : a->labels[i];
       if (!used.insert(r.label).second) r.label += "_" + std::to_string(i + 1);
-      const std::vector<DetectionFrame> dets = readDetectionsJsonl(r.path);
+      const std::vector<DetectionFrame> dets =
+          is_tracks ? eval::tracksAsDetections(readTracksJsonl(r.path)) : readDetectionsJsonl(r.path);
       if (dets.empty()) throw Error(r.path, "holds no frames");
       r.frames = dets.size();
       for (eval::MatchMethod m : methods) {

@@ -102,6 +102,15 @@ TEST(TrackCli, WritesTracksMotVideoAndTopView) {
     ++entries;
   }
   EXPECT_EQ(entries, 4u);
+
+  // The tracker's DET curve (thesis Fig. 3.7) and the MOT metrics against the recording's truth.
+  const CliRun det = run("-q eval detect --tracks " + dir + "/t.jsonl --truth " + rec + " --json");
+  ASSERT_EQ(det.status, 0) << det.err;
+  EXPECT_NE(det.out.find("\"label\": \"t\""), std::string::npos) << det.out;
+  EXPECT_NE(det.out.find("\"2d\""), std::string::npos) << det.out;
+  const CliRun none = run("-q eval detect --truth " + rec);
+  EXPECT_NE(none.status, 0);
+  EXPECT_NE(none.err.find("--detections and/or --tracks"), std::string::npos) << none.err;
 }
 
 TEST(TrackCli, WithoutOutputPrintsOneJsonLinePerFrame) {
