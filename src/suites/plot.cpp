@@ -17,7 +17,7 @@ namespace rgbd_people::suites {
 namespace {
 std::string tick(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, std::abs(v) >= 100 || v == std::round(v) ? "%.0f" : "%.2g", v);
+  std::snprintf(b, sizeof b, std::abs(v) >= 100 || v == std::round(v) ? "%.0f" : "%.3g", v);
   return b;
 }
 }  // namespace

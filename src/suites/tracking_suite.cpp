@@ -170,6 +170,7 @@ struct Variant {
   double value = 0;
   std::function<void(Config&)> apply;
   bool detector = false;  // changes the detection itself: detect again
+  bool same_as_full = false;  // a sweep point at the full method's own value: its scores are copied
 };
 
 std::vector<Variant> variants(const Config& full, const std::string& ablations) {
@@ -181,11 +182,15 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations) 
   };
   auto sweep = [&](const std::string& group, const std::string& key, const std::vector<double>& values,
                    std::function<void(Config&, double)> f, double current, bool det = false) {
-    for (double x : values) {
-      if (std::abs(x - current) < 1e-12) continue;  // the full method is that point
+    bool seen = false;
+    std::vector<double> xs = values;
+    for (double x : values) seen |= std::abs(x - current) < 1e-12;
+    if (!seen) xs.push_back(current);
+    std::sort(xs.begin(), xs.end());
+    for (double x : xs) {
       std::ostringstream n;
       n << key << "=" << x;
-      v.push_back({group, n.str(), key, x, [f, x](Config& c) { f(c, x); }, det});
+      v.push_back({group, n.str(), key, x, [f, x](Config& c) { f(c, x); }, det, std::abs(x - current) < 1e-12});
     }
   };
   add("appearance", "no appearance term", [](Config& c) { c.tracker.appearance = "none"; });
@@ -402,6 +407,15 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
 
   // Stage 2: every variant.
   for (const Variant& var : vars) {
+    if (var.same_as_full && !result.variants.empty()) {  // the full method at its own value
+      VariantScore vs = result.variants.front();
+      vs.group = var.group;
+      vs.name = var.name + " (default)";
+      vs.key = var.key;
+      vs.value = var.value;
+      result.variants.push_back(std::move(vs));
+      continue;
+    }
     Config c = config;
     var.apply(c);
     std::vector<DetectedVideo> redetected;
@@ -561,14 +575,10 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
       std::vector<std::pair<double, const VariantScore*>> pts;
       for (const VariantScore& v : r.variants)
         if (v.key == k) pts.push_back({v.value, &v});
-      pts.push_back({std::nan(""), &full});
-      std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) {
-        return std::isnan(a.first) ? false : std::isnan(b.first) ? true : a.first < b.first;
-      });
+      std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) { return a.first < b.first; });
       for (auto& [x, v] : pts) {
         std::ostringstream val;
-        if (std::isnan(x)) val << "full method *";
-        else val << x;
+        val << x << (v->name.find("(default)") != std::string::npos ? " *" : "");
         s << "| " << val.str() << " | " << pct(v->d2.motp_iou) << " | " << pct(v->d2.mota) << " | " << v->d2.idsw << " | "
           << metres(v->d3.motp) << " | " << pct(v->d3.mota) << " |\n";
       }
