@@ -125,10 +125,11 @@ std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std
   out.reserve(v.inputs.size());
   for (std::size_t k = 0; k < v.inputs.size(); ++k) {
     const std::int64_t index = v.truth[k].index;
-    if (!v.inputs[k]) {
-      TrackFrame f = tracker.predicted(v.truth[k].stamp);
-      f.frame = index;
-      out.push_back(std::move(f));
+    if (!v.inputs[k]) {  // no pose for this frame: an empty frame, as TrackingPipeline gives it
+      track::TrackerInput empty;
+      empty.detections.frame = index;
+      empty.detections.stamp = v.truth[k].stamp;
+      out.push_back(tracker.update(empty));
       continue;
     }
     track::TrackerInput in = *v.inputs[k];
