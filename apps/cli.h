@@ -76,6 +76,12 @@ struct TrackRunSummary {
 };
 TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);
 
+/// Median of the values (mean of the two middle ones for an even count; 0 when empty).
+double median(std::vector<double> values);
+/// Depth (and points) at a lower resolution, colour unchanged (what `bench detect --depth` and
+/// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).
+Frame withDepthScale(const Frame& frame, double scale);
+
 // Subcommand registration (each in its own file).
 void addInfo(CLI::App& app, Global& global);
 void addConfig(CLI::App& app, Global& global);

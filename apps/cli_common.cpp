@@ -6,6 +6,10 @@
 #include <sstream>
 
 #include "cli.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include "rgbd_people/core/error.h"
 
 namespace rgbd_people::cli {
@@ -79,6 +83,31 @@ void Progress::update(std::size_t done) {
   std::fprintf(stderr, "\r%s [%s%s] %3zu%% (%zu/%zu)", label_.c_str(), std::string(filled, '#').c_str(),
                std::string(width - filled, ' ').c_str(), percent, done, total_);
   std::fflush(stderr);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Frame withDepthScale(const Frame& f, double scale) {
+  if (scale == 1.0) return f;
+  Frame out = f;
+  cv::Mat z;
+  if (f.hasDepth()) {
+    z = f.depth;
+  } else {  // organized points only: take z
+    std::vector<cv::Mat> ch;
+    cv::split(f.points, ch);
+    z = ch[2];
+  }
+  cv::resize(z, out.depth, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  out.points.release();
+  const Intrinsics& base = f.depth_intrinsics.valid() ? f.depth_intrinsics : f.color_intrinsics;
+  out.depth_intrinsics = base.scaled(scale);
+  return out;
 }
 
 }  // namespace rgbd_people::cli

@@ -25,39 +25,12 @@ namespace rgbd_people::cli {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double peakRssMb() {
   std::ifstream in("/proc/self/status");
   std::string line;
   while (std::getline(in, line))
     if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return 0.0;
-}
-
-/// Depth (and points) at a lower resolution, colour unchanged (IAS-Lab style QQVGA depth).
-Frame withDepthScale(const Frame& f, double scale) {
-  if (scale == 1.0) return f;
-  Frame out = f;
-  const cv::Mat depth = f.hasDepth() ? f.depth : cv::Mat();
-  cv::Mat z;
-  if (depth.empty()) {  // organized points only: take z
-    std::vector<cv::Mat> ch;
-    cv::split(f.points, ch);
-    z = ch[2];
-  } else {
-    z = depth;
-  }
-  cv::resize(z, out.depth, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  out.points.release();
-  const Intrinsics& base = f.depth_intrinsics.valid() ? f.depth_intrinsics : f.color_intrinsics;
-  out.depth_intrinsics = base.scaled(scale);
-  return out;
 }
 
 }  // namespace

@@ -28,34 +28,7 @@ namespace rgbd_people::cli {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double fpsOf(double ms) { return ms > 0 ? 1000.0 / ms : 0.0; }
-
-/// Depth (and points) at a lower resolution, colour unchanged: what `bench detect --depth` does
-/// (the IAS-Lab QQVGA depth with VGA colour for the HOG).
-Frame withDepthScale(const Frame& f, double scale) {
-  if (scale == 1.0) return f;
-  Frame out = f;
-  cv::Mat z;
-  if (f.hasDepth()) {
-    z = f.depth;
-  } else {  // organized points only: take z
-    std::vector<cv::Mat> ch;
-    cv::split(f.points, ch);
-    z = ch[2];
-  }
-  cv::resize(z, out.depth, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  out.points.release();
-  const Intrinsics& base = f.depth_intrinsics.valid() ? f.depth_intrinsics : f.color_intrinsics;
-  out.depth_intrinsics = base.scaled(scale);
-  return out;
-}
 
 /// "model name" of /proc/cpuinfo, the cores and the load, for the table's caption.
 std::string machine() {

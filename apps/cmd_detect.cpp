@@ -105,11 +105,10 @@ void addDetect(CLI::App& app, Global& global) {
     }
     if (frames == 0) throw Error(a->input, "holds no frames");
     if (writer.isOpen()) writer.commit();
-    std::sort(ms.begin(), ms.end());
     std::string statuses;
     for (const auto& [s, n] : ground_status) statuses += (statuses.empty() ? "" : ", ") + s + " " + std::to_string(n);
     spdlog::info("{} frames, {} people detected, median {:.1f} ms per frame; ground: {}{}", frames, detections,
-                 ms[ms.size() / 2], statuses,
+                 median(ms), statuses,
                  depth_only ? ", depth only in " + std::to_string(depth_only) + " frames" : std::string());
   });
 }

@@ -88,10 +88,6 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (detections.isOpen()) detections.commit();
   if (mot.isOpen()) mot.commit();
   if (video) video->commit();
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
   s.median_detect_ms = median(detect_ms);
   s.median_track_ms = median(track_ms);
   s.tracks = ids.size();
