@@ -85,10 +85,11 @@ struct TrackData {
   double distance = 0;
 };
 
-// Box of a person standing at world (x, y) with the given height, seen by a camera: head top to floor,
-// width half the height (the detector's theoretical box). Empty when behind the camera.
-cv::Rect2d projectBox(const Pose& camera_from_world, const Intrinsics& K, const Eigen::Vector2d& xy, double height,
-                      double* distance) {
+
+}  // namespace
+
+cv::Rect2d personBox(const Pose& camera_from_world, const Intrinsics& K, const Eigen::Vector2d& xy, double height,
+                     double* distance) {
   const Eigen::Vector3d top = camera_from_world * Eigen::Vector3d(xy.x(), xy.y(), height);
   const Eigen::Vector3d bottom = camera_from_world * Eigen::Vector3d(xy.x(), xy.y(), 0.0);
   if (distance) *distance = (camera_from_world * Eigen::Vector3d(xy.x(), xy.y(), 0.8 * height)).norm();
@@ -99,7 +100,10 @@ cv::Rect2d projectBox(const Pose& camera_from_world, const Intrinsics& K, const 
   return cv::Rect2d(t.x() - 0.25 * h, t.y(), 0.5 * h, h);
 }
 
-}  // namespace
+bool boxCentreInImage(const cv::Rect2d& box, const Intrinsics& K) {
+  const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
+  return box.area() > 0 && cx >= 0 && cx < K.width && cy >= 0 && cy < K.height;
+}
 
 struct Tracker::Impl {
   TrackerOptions opt;
@@ -293,23 +297,29 @@ TrackFrame Tracker::update(const TrackerInput& input) {
   }
   const std::size_t nt = im.tracks.size();
   Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(Eigen::Index(nt), Eigen::Index(nd), std::numeric_limits<double>::infinity());
-  std::vector<UkfPrediction> base(nt), base_pos(nt);
+  // One unscented transform per track (h is the identity on the first dim() state components, so
+  // the position-only prediction is the top-left block of the full one); a pair's prediction adds
+  // its measurement noise. The same prediction serves the gate, the cost and the update.
+  std::vector<UkfPrediction> base(nt);
   for (std::size_t i = 0; i < nt; ++i) {
     UkfMeasurement m0;
     m0.R.setZero();
     m0.with_velocity = true;
     base[i] = im.tracks[i].ukf.predictMeasurement(m0);
-    m0.with_velocity = false;
-    base_pos[i] = im.tracks[i].ukf.predictMeasurement(m0);
   }
+  auto predictionFor = [&base](std::size_t i, const UkfMeasurement& m) {
+    UkfPrediction p = base[i];
+    p.dim = m.dim();
+    p.S.topLeftCorner(m.dim(), m.dim()) += m.R.topLeftCorner(m.dim(), m.dim());
+    return p;
+  };
   std::vector<UkfMeasurement> meas(nt * nd);
   for (std::size_t i = 0; i < nt; ++i) {
     const TrackData& t = im.tracks[i];
     for (std::size_t j = 0; j < nd; ++j) {
       if (t.consecutive_red >= opt.max_consecutive_red && zones[j] == Zone::Red) continue;
       UkfMeasurement m = im.measurement(t, world[j].head<2>(), sigma[j], stamp);
-      UkfPrediction p = m.with_velocity ? base[i] : base_pos[i];
-      p.S.topLeftCorner(m.dim(), m.dim()) += m.R.topLeftCorner(m.dim(), m.dim());
+      const UkfPrediction p = predictionFor(i, m);
       const double dm = ConstantVelocityUkf::mahalanobis(m, p);
       if (!(dm <= (m.with_velocity ? im.gate4 : im.gate2))) continue;
       double c = opt.motion_weight * dm - opt.detector_weight * dets[j].confidence;
@@ -342,7 +352,7 @@ TrackFrame Tracker::update(const TrackerInput& input) {
     if (j >= 0) {
       const Detection& d = dets[std::size_t(j)];
       const UkfMeasurement& m = meas[i * nd + std::size_t(j)];
-      t.ukf.update(m);
+      t.ukf.update(m, predictionFor(i, m));
       t.last_assoc = stamp;
       t.last_assoc_pos = t.ukf.position();
       ++t.associations;
@@ -363,9 +373,8 @@ TrackFrame Tracker::update(const TrackerInput& input) {
       if (!input.view && stamp - t.last_assoc > opt.occluded_box_time) t.box = cv::Rect2d();
       if (input.view) {
         double dist = t.distance;
-        const cv::Rect2d box = projectBox(camera_from_world, *input.view, t.ukf.position(), std::max(t.height, 1.0), &dist);
-        const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
-        in_view = box.area() > 0 && cx >= 0 && cx < input.view->width && cy >= 0 && cy < input.view->height;
+        const cv::Rect2d box = personBox(camera_from_world, *input.view, t.ukf.position(), std::max(t.height, 1.0), &dist);
+        in_view = boxCentreInImage(box, *input.view);
         // Out of this sensor's view, or occluded for longer than occluded_box_time: no box (nothing to
         // draw or to evaluate in this image).
         t.box = in_view && stamp - t.last_assoc <= opt.occluded_box_time ? box : cv::Rect2d();

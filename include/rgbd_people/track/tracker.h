@@ -25,6 +25,15 @@ namespace rgbd_people::track {
 enum class Zone { Red, Yellow, Green };
 const char* toString(Zone zone);
 
+/// The box of a person standing at world (x, y) with the given height, drawn as the detector draws
+/// its theoretical box (head top to floor, width half the height), projected with
+/// camera_from_world and K. Empty when the person is behind the camera. `distance`, when given,
+/// receives the range of the point at 0.8 of the height.
+cv::Rect2d personBox(const Pose& camera_from_world, const Intrinsics& K, const Eigen::Vector2d& xy, double height,
+                     double* distance = nullptr);
+/// True when the box has a positive area and its centre lies inside K's image.
+bool boxCentreInImage(const cv::Rect2d& box, const Intrinsics& K);
+
 /// One sensor's detections at one instant, ready for the tracker.
 struct TrackerInput {
   DetectionFrame detections;  ///< stamp (s), frame index, sensor id; detections with camera_xyz

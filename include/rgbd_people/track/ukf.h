@@ -19,7 +19,9 @@ struct UkfMeasurement {
   int dim() const { return with_velocity ? 4 : 2; }
 };
 
-/// The measurement as predicted from the state, with its innovation covariance S.
+/// The measurement as predicted from the state, with its innovation covariance S. With dim 2 only
+/// the position blocks are read (z_hat.head<2>, the top-left 2x2 of S, the left two columns of
+/// Pxz), so a 4-dimensional prediction with dim set to 2 serves a position-only measurement.
 struct UkfPrediction {
   Eigen::Vector4d z_hat{0, 0, 0, 0};
   Eigen::Matrix4d S = Eigen::Matrix4d::Identity();
