@@ -17,10 +17,17 @@ const char* toString(WorldSource source) {
   return "?";
 }
 
+namespace {
+// What tracker.world_frame "auto" means for a frame.
+std::string resolvedWorldFrame(const std::string& world_frame, const Frame& frame) {
+  if (world_frame != "auto") return world_frame;
+  return frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
+}
+}  // namespace
+
 std::optional<Pose> worldFromCamera(const Frame& frame, const std::optional<GroundPlane>& ground,
                                     const TrackerOptions& options, WorldSource* used, std::string* problem) {
-  std::string mode = options.world_frame;
-  if (mode == "auto") mode = frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
+  const std::string mode = resolvedWorldFrame(options.world_frame, frame);
   auto fail = [&](const std::string& why) -> std::optional<Pose> {
     if (problem) *problem = why;
     return std::nullopt;
@@ -77,8 +84,7 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   if (frame.validDepthCount() == 0 && im.log) im.log(frame.source + ": no valid depth in this frame (empty frame)");
   // "auto" picks the world frame once, from the first frame, so that a stream whose odometry comes
   // and goes does not switch frames mid-run.
-  if (im.resolved.world_frame == "auto")
-    im.resolved.world_frame = frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
+  im.resolved.world_frame = resolvedWorldFrame(im.resolved.world_frame, frame);
   std::string problem;
   std::optional<Pose> pose = worldFromCamera(frame, r.detection.ground.plane, im.resolved, &r.world_source, &problem);
   if (pose && r.world_source == WorldSource::Odometry) {
