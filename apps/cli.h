@@ -82,6 +82,10 @@ double median(std::vector<double> values);
 /// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).
 Frame withDepthScale(const Frame& frame, double scale);
 
+/// What annotated outputs are drawn on: a copy of the colour image, else the depth as grey
+/// (0-8 m), BGR.
+cv::Mat annotationCanvas(const Frame& frame);
+
 // Subcommand registration (each in its own file).
 void addInfo(CLI::App& app, Global& global);
 void addConfig(CLI::App& app, Global& global);

@@ -110,4 +110,12 @@ Frame withDepthScale(const Frame& f, double scale) {
   return out;
 }
 
+cv::Mat annotationCanvas(const Frame& f) {
+  if (f.hasColor()) return f.color.clone();
+  cv::Mat d8, canvas;
+  f.depth.convertTo(d8, CV_8U, 255.0 / 8.0);
+  cv::cvtColor(d8, canvas, cv::COLOR_GRAY2BGR);
+  return canvas;
+}
+
 }  // namespace rgbd_people::cli

@@ -90,12 +90,7 @@ void addDetect(CLI::App& app, Global& global) {
       if (writer.isOpen()) writer.write(out);
       else std::cout << toJsonLine(out) << "\n";
       if (!a->images.empty()) {
-        cv::Mat canvas = f.hasColor() ? f.color.clone() : cv::Mat();
-        if (canvas.empty()) {
-          cv::Mat d8;
-          f.depth.convertTo(d8, CV_8U, 255.0 / 8.0);
-          cv::cvtColor(d8, canvas, cv::COLOR_GRAY2BGR);
-        }
+        cv::Mat canvas = annotationCanvas(f);
         drawDetections(canvas, r.frame);
         char name[32];
         std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(f.index));

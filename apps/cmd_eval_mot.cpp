@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "mot_json.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/mot.h"
@@ -87,35 +88,6 @@ struct Sequence {
   eval::MotMetrics metrics;
 };
 
-json toJson(const eval::MotMetrics& m, bool box2d) {
-  json j;
-  j["mota"] = number(m.mota);
-  j["motp"] = number(m.motp);
-  if (box2d) j["motp_iou"] = number(m.motp_iou);
-  j["fp"] = m.fp;
-  j["fn"] = m.fn;
-  j["idsw"] = m.idsw;
-  j["idsw_swap"] = m.idsw_swap;
-  j["idsw_reentry"] = m.idsw_reentry;
-  j["mt"] = m.mt;
-  j["pt"] = m.pt;
-  j["ml"] = m.ml;
-  j["frag"] = m.frag;
-  j["idf1"] = number(m.idf1);
-  j["idp"] = number(m.idp);
-  j["idr"] = number(m.idr);
-  j["recall"] = number(m.recall);
-  j["precision"] = number(m.precision);
-  j["frames"] = m.frames;
-  j["objects"] = m.objects;
-  j["predictions"] = m.predictions;
-  j["matches"] = m.matches;
-  j["unique_objects"] = m.unique_objects;
-  j["idtp"] = m.idtp;
-  j["idfp"] = m.idfp;
-  j["idfn"] = m.idfn;
-  return j;
-}
 
 std::string percent(double v) {
   if (!std::isfinite(v)) return "-";
@@ -221,13 +193,13 @@ void addEvalMot(CLI::App& eval, Global& global) {
       out["reentry_frames"] = options.reentry_frames;
       json per = json::object();
       for (const Sequence& s : seqs) {
-        json j = toJson(s.metrics, box2d);
+        json j = motMetricsJson(s.metrics, box2d);
         j["gt"] = s.gt;
         j["pred"] = s.pred;
         per[s.name] = j;
       }
       out["sequences"] = per;
-      out["overall"] = toJson(overall, box2d);
+      out["overall"] = motMetricsJson(overall, box2d);
       std::cout << out.dump(2) << "\n";
       return;
     }
@@ -252,6 +224,36 @@ void addEvalMot(CLI::App& eval, Global& global) {
     for (const Sequence& s : seqs) row(s.name, s.metrics);
     row("OVERALL", overall);
   });
+}
+
+json motMetricsJson(const eval::MotMetrics& m, bool box2d) {
+  json j;
+  j["mota"] = number(m.mota);
+  j["motp"] = number(m.motp);
+  if (box2d) j["motp_iou"] = number(m.motp_iou);
+  j["fp"] = m.fp;
+  j["fn"] = m.fn;
+  j["idsw"] = m.idsw;
+  j["idsw_swap"] = m.idsw_swap;
+  j["idsw_reentry"] = m.idsw_reentry;
+  j["mt"] = m.mt;
+  j["pt"] = m.pt;
+  j["ml"] = m.ml;
+  j["frag"] = m.frag;
+  j["idf1"] = number(m.idf1);
+  j["idp"] = number(m.idp);
+  j["idr"] = number(m.idr);
+  j["recall"] = number(m.recall);
+  j["precision"] = number(m.precision);
+  j["frames"] = m.frames;
+  j["objects"] = m.objects;
+  j["predictions"] = m.predictions;
+  j["matches"] = m.matches;
+  j["unique_objects"] = m.unique_objects;
+  j["idtp"] = m.idtp;
+  j["idfp"] = m.idfp;
+  j["idfn"] = m.idfn;
+  return j;
 }
 
 }  // namespace rgbd_people::cli

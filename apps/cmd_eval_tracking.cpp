@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "mot_json.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/suites/tracking_suite.h"
 
@@ -14,13 +15,12 @@ namespace rgbd_people::cli {
 
 namespace {
 using json = nlohmann::ordered_json;
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+// eval mot's object; 2D "motp" is the thesis's mean IoU here, the distance form is "motp_distance".
 json metricsJson(const eval::MotMetrics& m) {
-  return json{{"mota", num(m.mota)}, {"motp", num(m.iou_distances ? m.motp_iou : m.motp)},
-              {"motp_distance", num(m.motp)}, {"fp", m.fp}, {"fn", m.fn}, {"idsw", m.idsw},
-              {"idsw_swap", m.idsw_swap}, {"idsw_reentry", m.idsw_reentry}, {"mt", m.mt}, {"pt", m.pt}, {"ml", m.ml},
-              {"frag", m.frag}, {"idf1", num(m.idf1)}, {"idp", num(m.idp)}, {"idr", num(m.idr)},
-              {"recall", num(m.recall)}, {"precision", num(m.precision)}, {"objects", m.objects}};
+  json j = motMetricsJson(m, m.iou_distances);
+  j["motp_distance"] = j["motp"];
+  if (m.iou_distances) j["motp"] = j["motp_iou"];
+  return j;
 }
 }  // namespace
 

@@ -64,12 +64,7 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
     }
     if (mot.isOpen()) mot.write(r.tracks, filter);
     if (video || !a.annotated.empty()) {
-      cv::Mat canvas = f.hasColor() ? f.color.clone() : cv::Mat();
-      if (canvas.empty()) {
-        cv::Mat d8;
-        f.depth.convertTo(d8, CV_8U, 255.0 / 8.0);
-        cv::cvtColor(d8, canvas, cv::COLOR_GRAY2BGR);
-      }
+      cv::Mat canvas = annotationCanvas(f);
       drawTracks(canvas, r.tracks);
       if (video) video->write(canvas, f.stamp);
       if (!a.annotated.empty() && (s.annotated.empty() || r.tracks.tracks.size() > s.busiest)) {
