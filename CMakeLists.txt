@@ -86,14 +86,7 @@ if(PCL_FOUND)
     ${PCL_PEOPLE_LIBRARY} ${PCL_SEGMENTATION_LIBRARY} ${PCL_FEATURES_LIBRARY} ${PCL_FILTERS_LIBRARY}
     ${PCL_SAMPLE_CONSENSUS_LIBRARY} ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_OCTREE_LIBRARY}
     ${PCL_COMMON_LIBRARY})
-  # pcl/people/person_cluster.h includes the visualizer's (VTK) headers, whose static initialisers
-  # need vtkCommonCore: found directly, as for test_pcl, instead of through VTK's imported targets.
-  find_path(RGBDP_VTK_INCLUDE_DIR vtkSmartPointer.h PATH_SUFFIXES vtk-9.1 vtk-9.2 vtk-9.3 vtk)
-  find_library(RGBDP_VTK_COMMON_CORE NAMES vtkCommonCore-9.1 vtkCommonCore-9.2 vtkCommonCore-9.3 vtkCommonCore)
-  if(RGBDP_VTK_INCLUDE_DIR AND RGBDP_VTK_COMMON_CORE)
-    target_include_directories(rgbd_people_baseline SYSTEM PRIVATE ${RGBDP_VTK_INCLUDE_DIR})
-    target_link_libraries(rgbd_people_baseline PRIVATE ${RGBDP_VTK_COMMON_CORE})
-  endif()
+  rgbdp_link_vtk_common_core(rgbd_people_baseline)  # pcl/people/person_cluster.h includes VTK's headers
 else()
   message(STATUS "PCL not found: no PCL baseline (room baseline)")
 endif()

@@ -50,14 +50,7 @@ if(PCL_FOUND)
       target_link_libraries(test_pcl PRIVATE rgbd_people_baseline)
     endif()
     target_compile_definitions(test_pcl PRIVATE ${PCL_DEFINITIONS})
-    # pcl/people/person_classifier.h includes the visualizer's headers (VTK's); their static
-    # initialisers need vtkCommonCore, found directly instead of through VTK's imported targets.
-    find_path(RGBDP_VTK_INCLUDE_DIR vtkSmartPointer.h PATH_SUFFIXES vtk-9.1 vtk-9.2 vtk-9.3 vtk)
-    find_library(RGBDP_VTK_COMMON_CORE NAMES vtkCommonCore-9.1 vtkCommonCore-9.2 vtkCommonCore-9.3 vtkCommonCore)
-    if(RGBDP_VTK_INCLUDE_DIR AND RGBDP_VTK_COMMON_CORE)
-      target_include_directories(test_pcl SYSTEM PRIVATE ${RGBDP_VTK_INCLUDE_DIR})
-      target_link_libraries(test_pcl PRIVATE ${RGBDP_VTK_COMMON_CORE})
-    endif()
+    rgbdp_link_vtk_common_core(test_pcl)  # pcl/people/person_classifier.h includes VTK's headers
   endif()
 else()
   message(WARNING "PCL not found: the PCL cross-check tests are not built")
