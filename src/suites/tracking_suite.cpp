@@ -233,17 +233,8 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations) 
 // ---- the stress test -----------------------------------------------------------------------
 
 cv::Rect2d boxOf(const Pose& camera_from_world, const Intrinsics& K, const Track& t) {
-  const double h = t.height > 0.5 ? t.height : 1.7;
-  const Eigen::Vector3d top = camera_from_world * Eigen::Vector3d(t.world_xyz.x(), t.world_xyz.y(), h);
-  const Eigen::Vector3d bottom = camera_from_world * Eigen::Vector3d(t.world_xyz.x(), t.world_xyz.y(), 0.0);
-  if (top.z() < 0.1 || bottom.z() < 0.1) return {};
-  const Eigen::Vector2d a = K.project(top), b = K.project(bottom);
-  const double bh = b.y() - a.y();
-  if (!(bh > 0)) return {};
-  const cv::Rect2d box(a.x() - 0.25 * bh, a.y(), 0.5 * bh, bh);
-  const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
-  if (cx < 0 || cy < 0 || cx >= K.width || cy >= K.height) return {};
-  return box;
+  const cv::Rect2d box = track::personBox(camera_from_world, K, t.world_xyz.head<2>(), t.height > 0.5 ? t.height : 1.7);
+  return track::boxCentreInImage(box, K) ? box : cv::Rect2d();
 }
 
 StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frames, double min_visible, int jobs) {
@@ -261,7 +252,6 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
   // Render the three streams (in parallel) and detect on the processed frames only.
   struct Processed {
     double stamp;
-    int cam;
     std::int64_t index;
     track::TrackerInput input;
     FrameTruth truth;
@@ -290,7 +280,6 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
       if (!f.sensor_pose) continue;
       Processed p;
       p.stamp = f.stamp;
-      p.cam = int(c);
       p.index = f.index;
       p.input.detections = d.frame;
       p.input.detections.stamp = f.stamp;
@@ -338,14 +327,11 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
   };
   // The fuser releases frames in stamp order; each processed frame is evaluated right after the
   // tracker has taken it.
-  std::map<std::pair<int, std::int64_t>, const Processed*> by_key;
-  for (const Processed& p : all) by_key[{p.cam, p.index}] = &p;
+  std::map<std::pair<std::string, std::int64_t>, const Processed*> by_key;
+  for (const Processed& p : all) by_key[{p.input.detections.sensor_id, p.index}] = &p;
   auto consume = [&](std::vector<track::TrackerInput> ready) {
-    for (track::TrackerInput& in : ready) {
-      const int cam = std::stoi(in.detections.sensor_id.substr(6)) - 1;
-      const Processed* p = by_key.at({cam, in.detections.frame});
-      evaluate(*p, tracker.update(in));
-    }
+    for (track::TrackerInput& in : ready)
+      evaluate(*by_key.at({in.detections.sensor_id, in.detections.frame}), tracker.update(in));
   };
   for (const Processed& p : all) consume(fuser.push(p.input));
   consume(fuser.flush());
@@ -506,24 +492,22 @@ std::string metres(double x) {
 }
 double ratio(std::size_t a, std::size_t b) { return b ? double(a) / double(b) : std::nan(""); }
 
-std::string row2d(const std::string& name, const eval::MotMetrics& m, bool split_idsw = false) {
+// One table row; MOTP as the mean IoU (2D) or in metres (3D).
+std::string row(const std::string& name, const eval::MotMetrics& m, bool three_d, bool split_idsw = false) {
   std::ostringstream s;
-  s << "| " << name << " | " << pct(m.motp_iou) << " | " << pct(m.mota) << " | " << pct(ratio(m.fp, m.objects)) << " | "
-    << pct(ratio(m.fn, m.objects)) << " | " << m.idsw;
+  s << "| " << name << " | " << (three_d ? metres(m.motp) : pct(m.motp_iou)) << " | " << pct(m.mota) << " | "
+    << pct(ratio(m.fp, m.objects)) << " | " << pct(ratio(m.fn, m.objects)) << " | " << m.idsw;
   if (split_idsw) s << " (" << m.idsw_reentry << ")";
   s << " | " << pct(m.idf1) << " |\n";
   return s.str();
+}
+std::string row2d(const std::string& name, const eval::MotMetrics& m, bool split_idsw = false) {
+  return row(name, m, false, split_idsw);
 }
 std::string row3d(const std::string& name, const eval::MotMetrics& m, bool split_idsw = false) {
-  std::ostringstream s;
-  s << "| " << name << " | " << metres(m.motp) << " | " << pct(m.mota) << " | " << pct(ratio(m.fp, m.objects)) << " | "
-    << pct(ratio(m.fn, m.objects)) << " | " << m.idsw;
-  if (split_idsw) s << " (" << m.idsw_reentry << ")";
-  s << " | " << pct(m.idf1) << " |\n";
-  return s.str();
+  return row(name, m, true, split_idsw);
 }
-const char* kHead2d = "| | MOTP | MOTA | FP | FN | ID sw. | IDF1 |\n|---|---|---|---|---|---|---|\n";
-const char* kHead3d = "| | MOTP | MOTA | FP | FN | ID sw. | IDF1 |\n|---|---|---|---|---|---|---|\n";
+const char* kHead = "| | MOTP | MOTA | FP | FN | ID sw. | IDF1 |\n|---|---|---|---|---|---|---|\n";
 
 eval::MotMetrics subset(const VariantScore& v, const std::function<bool(const SuiteVideo&)>& keep, bool three_d) {
   std::vector<eval::MotMetrics> m;
@@ -544,25 +528,25 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
     << "re-entries (the person had left the ground truth for >= 1 s), as thesis Table 3.5 counts them. "
     << "Median per frame: detection " << r.detect_ms << " ms, tracking " << r.track_ms << " ms. Run time " << int(r.seconds)
     << " s.\n\n";
-  s << "## Overall (thesis Table 3.3)\n\n2D:\n\n" << kHead2d << row2d("full method", full.d2);
+  s << "## Overall (thesis Table 3.3)\n\n2D:\n\n" << kHead << row2d("full method", full.d2);
   for (const VariantScore& v : r.variants)
     if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row2d(v.name, v.d2);
-  s << "\n3D:\n\n" << kHead3d << row3d("full method", full.d3);
+  s << "\n3D:\n\n" << kHead << row3d("full method", full.d3);
   for (const VariantScore& v : r.variants)
     if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row3d(v.name, v.d3);
-  s << "\n## By video (thesis Table 3.4)\n\n" << kHead2d;
+  s << "\n## By video (thesis Table 3.4)\n\n" << kHead;
   for (const char* m : {"still", "translation", "rotation", "arc"})
     s << row2d(m, subset(full, [m](const SuiteVideo& v) { return v.motion == m; }, false));
-  s << "\n## By situation, 2D (thesis Table 3.5)\n\n" << kHead2d;
+  s << "\n## By situation, 2D (thesis Table 3.5)\n\n" << kHead;
   for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
     s << row2d(sit, subset(full, [sit](const SuiteVideo& v) { return v.situation == sit; }, false), true);
-  s << "\n## By situation, 3D (thesis Table 3.6)\n\n" << kHead3d;
+  s << "\n## By situation, 3D (thesis Table 3.6)\n\n" << kHead;
   for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
     s << row3d(sit, subset(full, [sit](const SuiteVideo& v) { return v.situation == sit; }, true), true);
   bool any_cs = false;
   for (const VariantScore& v : r.variants) any_cs |= v.group == "color space";
   if (any_cs) {
-    s << "\n## Colour spaces (thesis Table 3.7)\n\n" << kHead2d << row2d("full method (default space)", full.d2);
+    s << "\n## Colour spaces (thesis Table 3.7)\n\n" << kHead << row2d("full method (default space)", full.d2);
     for (const VariantScore& v : r.variants)
       if (v.group == "color space") s << row2d(v.name, v.d2);
   }
@@ -603,7 +587,7 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
     s << "\n## Stress test (thesis 3.9.4)\n\n" << st.sensors << " static cameras at 30 Hz on scenario " << st.scenario
       << "; a random " << pct(st.keep_fraction) << " of their frames is processed (" << st.frames_processed << " of "
       << st.frames_offered << "), fused by one tracker in time-stamp order. 2D on the processed images:\n\n"
-      << kHead2d << row2d("stress test", st.d2)
+      << kHead << row2d("stress test", st.d2)
       << "\nThe thesis reports MOTA 69.3 % with 24 ID switches on the RGB-D People dataset in this setting.\n";
   }
   s << "\n## Per video\n\n| video | 2D MOTP | 2D MOTA | FP | FN | ID sw. | 3D MOTP | 3D MOTA |\n|---|---|---|---|---|---|---|---|\n";
