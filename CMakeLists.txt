@@ -91,8 +91,25 @@ else()
   message(STATUS "PCL not found: no PCL baseline (room baseline)")
 endif()
 
+# ---- re-identification (thesis ch. 4; docs/reid.md) ---------------------------------------------
+# The 3D descriptors (PFH, PFHRGB, FPFH, SHOT, SHOTRGB) come from PCL: with PCL their sources
+# (src/reid3d, PCL in .cpp files only) join the room, privately; without it those methods are absent.
+rgbdp_room(reid DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_features2d opencv_flann)
+if(PCL_FOUND)
+  file(GLOB reid3d_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/reid3d/*.cpp)
+  if(reid3d_srcs)
+    target_sources(rgbd_people_reid PRIVATE ${reid3d_srcs})
+    target_include_directories(rgbd_people_reid SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_compile_definitions(rgbd_people_reid PRIVATE ${PCL_DEFINITIONS} RGBDP_HAVE_PCL_REID=1)
+    # component library files only (see the baseline room above)
+    target_link_libraries(rgbd_people_reid PRIVATE ${PCL_FEATURES_LIBRARY} ${PCL_FILTERS_LIBRARY}
+      ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_OCTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
+  endif()
+endif()
+target_link_libraries(rgbd_people_suites PUBLIC rgbd_people_reid)
+
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_suites)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_suites)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

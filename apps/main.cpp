@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cli::addSimulate(app, global);
   cli::addDetect(app, global);
   cli::addTrack(app, global);
+  cli::addReid(app, global);
   cli::addBench(app, global);
   cli::addEval(app, global);
 

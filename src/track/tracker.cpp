@@ -82,6 +82,7 @@ struct TrackData {
   double z = 0;
   cv::Rect2d box;
   bool visible = true;
+  int detection = -1;  // index of the associated detection in the current input, -1 none
   double distance = 0;
 };
 
@@ -170,6 +171,7 @@ struct Tracker::Impl {
     o.confidence = t.confidence;
     o.age = t.t - t.created;
     o.visible = t.visible;
+    o.detection = t.detection;
     o.distance = t.distance;
     return o;
   }
@@ -363,6 +365,7 @@ TrackFrame Tracker::update(const TrackerInput& input) {
       t.box = d.box;
       t.distance = d.camera_xyz.norm();
       t.visible = true;
+      t.detection = j;
       if (t.state == TrackState::Occluded) t.state = TrackState::Validated;
       if (t.state == TrackState::New && t.associations >= opt.validation_associations) t.state = TrackState::Validated;
       for (auto& term : im.terms) term.term->learn(t.id, std::size_t(j), othersOf(std::size_t(j)));
@@ -370,6 +373,7 @@ TrackFrame Tracker::update(const TrackerInput& input) {
     } else {
       bool in_view = true;
       t.visible = false;  // not associated in this frame
+      t.detection = -1;
       if (!input.view && stamp - t.last_assoc > opt.occluded_box_time) t.box = cv::Rect2d();
       if (input.view) {
         double dist = t.distance;
@@ -414,6 +418,7 @@ TrackFrame Tracker::update(const TrackerInput& input) {
     t.box = d.box;
     t.distance = d.camera_xyz.norm();
     t.visible = true;
+    t.detection = int(j);
     for (auto& term : im.terms) term.term->addTrack(t.id, j);
     im.tracks.push_back(std::move(t));
     ++im.stats.tracks_created;

@@ -460,6 +460,93 @@ struct TrackerOptions {
   void validate() const;
 };
 
+/// Short-term re-identification: the Skeleton-based Person Signature (thesis 4.1) and its baselines.
+struct ReidOptions {
+  /// Descriptor at the joints: sift | surf | orb | brisk | akaze | brief | freak (2D, thesis 4.1.4),
+  /// pfh | pfhrgb | fpfh | shot | shotrgb (3D, PCL) or a baseline: global-hist | local-hist |
+  /// sift-keypoints (thesis 4.1.9). SIFT gave the best rank-1 (Table 4.1).
+  std::string method = "sift";
+  /// R of eq. 4.1: metric radius of the descriptor around each joint, m; the pixel radius is
+  /// r = f R / z (thesis 4.1.4; the thesis does not state R: project choice, swept in docs/results.md).
+  double radius_m = 0.10;
+  /// z of eq. 4.1: "root" (the hip centre / torso depth, the target's distance) or "joint" (each joint's).
+  std::string radius_depth = "root";
+  /// Matching: "tj" (Tracked Joints: only joints tracked in the probe frame) or "aj" (All Joints: an
+  /// untracked joint takes its tracked mirror's descriptor), thesis 4.1.5.
+  std::string matching = "tj";
+  /// No Hands and Feet: leave wrists, hands, ankles and feet out of the signature (thesis 4.1.9).
+  bool no_hands_feet = false;
+  /// Frames used: those with at least this many tracked joints (Table 4.1 BIWI: all frames, 10-20 tracked;
+  /// IAS-Lab: all 15 tracked). 0 = every frame with a skeleton.
+  int min_tracked_joints = 0;
+  /// Frames with the person farther than this are not used, m (thesis 4.1.9, footnote 5).
+  double max_range = 3.5;
+  /// Frames with the person cut by the image's left or right border are not used (footnote 5): the
+  /// person's mask may come this close to the border, px.
+  int border_margin = 2;
+  /// Gallery search: "auto" (kd-tree / LSH index when the gallery has more than knn_min_gallery frames),
+  /// "brute", "index" (thesis 4.1.9: FLANN).
+  std::string search = "auto";
+  int knn_min_gallery = 2000;
+  /// Bins per channel of the RGB colour histograms of the baselines (thesis 4.1.9 gives none: project choice).
+  int hist_bins = 8;
+  /// Lowe's ratio of the sift-keypoints baseline (object-recognition matching, thesis 4.1.9).
+  double keypoint_ratio = 0.8;
+
+  template <class V>
+  void visit(V& v) {
+    v("method", method, "-", "descriptor at the joints (sift surf orb brisk akaze brief freak pfh pfhrgb fpfh shot shotrgb) or baseline (global-hist local-hist sift-keypoints)", "thesis 4.1.4, Table 4.1 (sift best)");
+    v("radius_m", radius_m, "m", "R of eq. 4.1: metric descriptor radius, r = f R / z pixels", "thesis eq. 4.1; R unstated: project choice");
+    v("radius_depth", radius_depth, "-", "z of eq. 4.1: root (the target's distance) | joint", "thesis eq. 4.1");
+    v("matching", matching, "-", "tj (tracked joints of the probe) | aj (all joints, untracked replaced by the tracked mirror)", "thesis 4.1.5");
+    v("no_hands_feet", no_hands_feet, "-", "leave wrists, hands, ankles and feet out (NHF)", "thesis 4.1.9");
+    v("min_tracked_joints", min_tracked_joints, "joints", "frames with fewer tracked joints are not used (0 = all)", "thesis 4.1.9, Fig. 4.3");
+    v("max_range", max_range, "m", "frames with the person farther than this are not used", "thesis 4.1.9, footnote 5");
+    v("border_margin", border_margin, "px", "frames with the person's mask this close to the left/right border are not used", "thesis 4.1.9, footnote 5");
+    v("search", search, "-", "gallery nearest neighbour: auto | brute | index (kd-tree / LSH)", "thesis 4.1.9 (FLANN)");
+    v("knn_min_gallery", knn_min_gallery, "frames", "auto search builds an index from this gallery size", "project choice (measured)");
+    v("hist_bins", hist_bins, "-", "bins per channel of the colour-histogram baselines", "thesis 4.1.9; count: project choice");
+    v("keypoint_ratio", keypoint_ratio, "-", "Lowe's ratio of the sift-keypoints baseline", "Lowe 2004; thesis 4.1.9");
+  }
+  /// Throws Error("reid: <key>: ...") (defined in src/reid/options.cpp).
+  void validate() const;
+};
+
+/// Re-identification inside tracking (beyond the thesis: its stated future work, 4.3): a new track is
+/// compared with the tracks lost recently and takes the id of the one it matches.
+struct ReidTrackOptions {
+  /// Off by default until measured on the ktp-like suite (docs/results.md).
+  bool enabled = false;
+  /// A new track is decided after this many frames with a usable signature (multi-frame voting, 4.1.8).
+  int min_frames = 5;
+  /// Lost tracks are candidates for this long, s.
+  double max_lost_age = 60.0;
+  /// Signatures kept per track in the gallery of lost tracks (the latest ones, every gallery_stride-th frame).
+  int gallery_frames = 30;
+  int gallery_stride = 3;
+  /// Share of the new track's votes the best lost track must get.
+  double vote_fraction = 0.6;
+  /// Largest mean signature distance accepted, in the method's own units (0 = no limit).
+  double max_distance = 0.0;
+  /// A lost track whose last position is farther from the new track's first one than
+  /// max_speed x the time between them cannot be the same person, m/s.
+  double max_speed = 2.5;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled, "-", "re-identify new tracks against recently lost ones", "thesis 4.3 (future work); project choice");
+    v("min_frames", min_frames, "frames", "usable frames of a new track before it is decided", "thesis 4.1.8 (voting); project choice");
+    v("max_lost_age", max_lost_age, "s", "how long a lost track stays a candidate", "project choice");
+    v("gallery_frames", gallery_frames, "frames", "signatures kept per track", "project choice");
+    v("gallery_stride", gallery_stride, "frames", "one signature kept every this many frames", "project choice");
+    v("vote_fraction", vote_fraction, "-", "share of the new track's votes the chosen lost track needs", "project choice");
+    v("max_distance", max_distance, "-", "largest mean signature distance accepted (0 = none)", "project choice (calibrated on ktp-like)");
+    v("max_speed", max_speed, "m/s", "lost tracks farther than max_speed x elapsed time are not candidates", "project choice");
+  }
+  /// Throws Error("reid_track: <key>: ...") (defined in src/reid/options.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -470,6 +557,8 @@ struct Config {
   DetectorOptions detector;
   ColorClassifierOptions color_classifier;
   TrackerOptions tracker;
+  ReidOptions reid;
+  ReidTrackOptions reid_track;
 
   template <class V>
   void visit(V& v) {
@@ -481,6 +570,8 @@ struct Config {
     v.section("detector", detector);
     v.section("color_classifier", color_classifier);
     v.section("tracker", tracker);
+    v.section("reid", reid);
+    v.section("reid_track", reid_track);
   }
 };
 

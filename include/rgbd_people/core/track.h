@@ -29,6 +29,9 @@ struct Track {
   double confidence = 0.0;              ///< detector confidence of the last association
   double age = 0.0;                     ///< seconds since the track was created
   bool visible = true;                  ///< associated with a detection in this frame
+  /// Index of that detection in the frame's input (TrackerInput::detections.detections); -1 when
+  /// not associated in this frame.
+  int detection = -1;
   double distance = 0.0;                ///< distance from the sensor, metres (for drawing)
 };
 

@@ -1,0 +1,98 @@
+// Short-term re-identification (thesis 4.1): one person in one frame (PersonView), its
+// Skeleton-based Person Signature (SPS, eqs. 4.2-4.4) and the extractors that compute it.
+// docs/reid.md describes the methods; ReidOptions (core/parameters.h, section `reid`) their defaults.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "rgbd_people/core/frame.h"
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/core/skeleton.h"
+
+namespace rgbd_people::reid {
+
+/// One person in one frame. The frame's images are shared (cv::Mat reference counting), not copied.
+struct PersonView {
+  Frame frame;          ///< colour (BGR) registered to depth, depth (m), intrinsics, stamp
+  cv::Mat mask;         ///< CV_8U, 0/255, depth-image size: the person's pixels
+  Skeleton skeleton;    ///< camera optical frame, with the skeletal tracker's joint states
+  int person = -1;      ///< subject id (gallery: the label; probe: the truth, -1 when unknown)
+  int sequence = -1;    ///< sequence (probe: the unit of multi-frame voting, thesis 4.1.8)
+};
+
+/// How two signatures of a method are compared (thesis 4.1.7 and 4.1.9).
+enum class Metric {
+  L2,             ///< real-valued descriptors: Euclidean distance over the concatenation (eq. 4.5)
+  Hamming,        ///< binary descriptors (CV_8U bytes): summed Hamming distance (eq. 4.6)
+  Bhattacharyya,  ///< colour histograms (baselines): mean Bhattacharyya distance of the rows
+  KeypointRatio   ///< sift-keypoints baseline: rows are SIFT descriptors at detected keypoints,
+                  ///< distance = 1 / (1 + matches passing Lowe's ratio test)
+};
+const char* toString(Metric metric);
+
+/// A person's signature in one frame.
+struct Signature {
+  std::string method;          ///< ReidOptions::method that computed it
+  Metric metric = Metric::L2;
+  bool per_joint = true;       ///< rows are the joints of `set` (row i = joint i of the set)
+  JointSet set = JointSet::Kinect20;
+  /// Per-joint methods: one row per joint of `set`; a row whose descriptor could not be computed
+  /// (joint off the image or off the person, no 3D neighbourhood, left out by no_hands_feet) is
+  /// zero with valid[i] = 0. Baselines: global-hist 1 row, local-hist one row per body link,
+  /// sift-keypoints one row per keypoint. CV_32F (L2, Bhattacharyya, KeypointRatio) or CV_8U (Hamming).
+  cv::Mat rows;
+  std::vector<std::uint8_t> valid;   ///< one per row
+  std::vector<JointState> state;     ///< per-joint methods: the skeleton's joint states; else empty
+  int person = -1;
+  int sequence = -1;
+  std::int64_t frame = -1;
+  double stamp = 0.0;
+};
+
+/// Eq. 4.1: descriptor radius in pixels, r = f R / z. Throws Error for f <= 0, R <= 0 or z <= 0 / NaN.
+double keypointRadiusPx(double focal_px, double radius_m, double depth_m);
+
+/// Joints used by the signature: every joint of the set, or without wrists, hands, ankles and feet
+/// (No Hands and Feet, thesis 4.1.9: 12 Kinect / 11 NiTE joints).
+std::vector<int> signatureJoints(JointSet set, bool no_hands_feet);
+
+/// All Joints (thesis 4.1.5): every joint that is not Tracked takes the row, validity and state of
+/// its mirror joint (Skeleton::mirrorJoint) when that one is Tracked and valid.
+Signature allJointsSubstitution(const Signature& signature);
+
+/// Whether a view may be used (thesis 4.1.9 and footnote 5): a skeleton with finite joints and at
+/// least min_tracked_joints tracked joints, the root (hip centre / torso) within max_range, a
+/// non-empty mask not within border_margin of the left or right image border. `why` (optional)
+/// receives the reason when it returns false.
+bool usableView(const PersonView& view, const ReidOptions& options, std::string* why = nullptr);
+
+/// Computes one method's signatures. Implementations are stateless after construction and safe to
+/// call from several threads at once.
+class Extractor {
+ public:
+  virtual ~Extractor() = default;
+  virtual const std::string& name() const = 0;
+  virtual Metric metric() const = 0;
+  virtual bool perJoint() const = 0;
+  /// Columns of a row (bytes for binary descriptors; bins for histograms).
+  virtual int dims() const = 0;
+  /// The signature of a view (person, sequence, frame and stamp copied from it). Joints whose
+  /// descriptor cannot be computed get valid = 0; throws Error only for a malformed view
+  /// (mask or image sizes that disagree, no colour where the method needs it).
+  virtual Signature compute(const PersonView& view) const = 0;
+};
+
+/// The extractor of options.method (after options.validate()); throws Error("reid: method: ...")
+/// listing the available methods for an unknown or unavailable one (3D methods need PCL).
+std::unique_ptr<Extractor> makeExtractor(const ReidOptions& options);
+
+/// Every method this build offers, in Table 4.1's order: 2D descriptors, 3D descriptors (with PCL),
+/// baselines.
+std::vector<std::string> methodNames();
+
+}  // namespace rgbd_people::reid

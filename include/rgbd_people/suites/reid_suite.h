@@ -1,0 +1,58 @@
+// Re-identification benchmarks on the synthetic world (thesis 4.1.9, Table 4.1), shaped like the
+// thesis's datasets: biwi-like (BIWI RGBD-ID: 28 people, the still sequence as gallery, the walking
+// one as probe, same clothes, Kinect-like skeletons) and ias-like-a / ias-like-b (IAS-Lab RGBD-ID:
+// 11 people, NiTE-like skeletons; probe TestingA in other clothes, TestingB in another room under a
+// strong brightness change in the same clothes). docs/reid.md, "Benchmarks".
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/eval/reid_eval.h"
+#include "rgbd_people/reid/signature.h"
+
+namespace rgbd_people::suites {
+
+struct ReidSuiteOptions {
+  std::string suite = "biwi-like";      ///< biwi-like | ias-like-a | ias-like-b
+  std::uint64_t seed = 1;
+  /// Methods to score (ReidOptions::method names); each with the config's `reid` section otherwise.
+  std::vector<std::string> methods{"sift"};
+  int people = 0;          ///< 0 = the suite's (28 / 11)
+  int frames = 0;          ///< frames per sequence, 0 = the suite's default
+  int jobs = 2;            ///< worker threads (rendering and extraction)
+  std::function<void(const std::string&)> log;  ///< progress lines; may be empty
+  void validate() const;   ///< Throws Error("reid suite", ...).
+};
+
+/// Names of the suites with a one-line description each.
+std::vector<std::pair<std::string, std::string>> reidSuites();
+
+struct ReidMethodResult {
+  std::string method;
+  eval::ReidScores scores;
+  std::size_t gallery_frames = 0, probe_frames = 0;
+  double extract_ms = 0;   ///< median time to compute one frame's signature, ms (one thread)
+  double match_ms = 0;     ///< median time to rank one probe frame against the gallery, ms
+};
+
+struct ReidSuiteResult {
+  std::string suite;
+  std::uint64_t seed = 1;
+  std::size_t gallery_views = 0, probe_views = 0;  ///< usable views generated (before method filters)
+  std::vector<ReidMethodResult> methods;
+};
+
+/// Generates the suite's sequences from the world and scores every method on them.
+ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& config);
+
+/// The views of a suite, generated: `sink(view, is_gallery)` for every person view (the person's
+/// true mask; skeleton = the world's skeletal-tracker-like skeleton). Views that fail usableView()
+/// are still passed on (the methods filter). Used by runReidSuite and `reid bench --write`.
+void generateReidViews(const ReidSuiteOptions& options, const Config& config,
+                       const std::function<void(const reid::PersonView&, bool is_gallery)>& sink);
+
+}  // namespace rgbd_people::suites
