@@ -57,6 +57,20 @@ struct Signature {
 /// Eq. 4.1: descriptor radius in pixels, r = f R / z. Throws Error for f <= 0, R <= 0 or z <= 0 / NaN.
 double keypointRadiusPx(double focal_px, double radius_m, double depth_m);
 
+/// A joint as a keypoint of the colour image.
+struct JointKeypoint {
+  cv::Point2f pixel;        ///< colour-image position (Frame::color_intrinsics)
+  float radius_px = 0.0f;   ///< eq. 4.1 radius r = f R / z (z per ReidOptions::radius_depth)
+  bool valid = false;       ///< finite joint in front of the camera, pixel inside the colour image
+};
+/// Keypoints of every joint of the view's skeleton (one per joint, in the set's order). f is the
+/// colour focal length (fx + fy) / 2; z is the root joint's depth (hip centre / torso) or each
+/// joint's own (radius_depth). Throws Error when the view has no colour intrinsics.
+std::vector<JointKeypoint> jointKeypoints(const PersonView& view, const ReidOptions& options);
+
+/// Index of the root joint of a set: HipCenter (Kinect20) or Torso (Nite15).
+int rootJoint(JointSet set);
+
 /// Joints used by the signature: every joint of the set, or without wrists, hands, ankles and feet
 /// (No Hands and Feet, thesis 4.1.9: 12 Kinect / 11 NiTE joints).
 std::vector<int> signatureJoints(JointSet set, bool no_hands_feet);

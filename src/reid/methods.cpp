@@ -1,0 +1,34 @@
+// reid::makeExtractor and reid::methodNames: the one list of re-identification methods.
+#include <string>
+#include <vector>
+
+#include "factories.h"
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::reid {
+
+std::vector<std::string> methodNames() {
+  std::vector<std::string> names{"sift", "surf", "orb", "brisk", "akaze", "brief", "freak"};
+#if RGBDP_HAVE_PCL_REID
+  for (const char* n : {"pfh", "pfhrgb", "fpfh", "shot", "shotrgb"}) names.emplace_back(n);
+#endif
+  for (const char* n : {"global-hist", "local-hist", "sift-keypoints"}) names.emplace_back(n);
+  return names;
+}
+
+std::unique_ptr<Extractor> makeExtractor(const ReidOptions& options) {
+  options.validate();
+  std::unique_ptr<Extractor> e;
+  if (!e) e = detail::make2dExtractor(options);
+  if (!e) e = detail::makeSurfExtractor(options);
+  if (!e) e = detail::makeBaselineExtractor(options);
+#if RGBDP_HAVE_PCL_REID
+  if (!e) e = detail::make3dExtractor(options);
+#endif
+  if (e) return e;
+  std::string list;
+  for (const auto& n : methodNames()) list += (list.empty() ? "" : " ") + n;
+  throw Error("reid", "method: '" + options.method + "' is not available in this build (available: " + list + ")");
+}
+
+}  // namespace rgbd_people::reid
