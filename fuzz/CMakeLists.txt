@@ -7,3 +7,10 @@ foreach(src ${fuzz_srcs})
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The gallery reader lives in the reid room, which the fuzz sub-build does not build (its rooms are
+# listed in the top CMakeLists.txt): the reid target compiles the three sources it needs itself.
+if(TARGET fuzz_reid_gallery)
+  target_sources(fuzz_reid_gallery PRIVATE ${PROJECT_SOURCE_DIR}/src/reid/matching.cpp
+                 ${PROJECT_SOURCE_DIR}/src/reid/signature.cpp ${PROJECT_SOURCE_DIR}/src/reid/options.cpp)
+  target_link_libraries(fuzz_reid_gallery PRIVATE opencv_imgproc)
+endif()

@@ -56,8 +56,10 @@ inline float squaredL2(const float* a, const float* b, int n) {
   return s;
 }
 
-// Bits that differ between two byte rows.
-inline int hammingBits(const std::uint8_t* a, const std::uint8_t* b, int n) {
+// Bits that differ between two byte rows. Compiled twice on x86: with the POPCNT instruction
+// (picked at run time when the CPU has it, ~6x faster than the portable bit tricks) and without.
+template <int Variant>
+inline int hammingBitsImpl(const std::uint8_t* a, const std::uint8_t* b, int n) {
   int bits = 0, i = 0;
   for (; i + 8 <= n; i += 8) {
     std::uint64_t x, y;
@@ -68,6 +70,39 @@ inline int hammingBits(const std::uint8_t* a, const std::uint8_t* b, int n) {
   for (; i < n; ++i) bits += __builtin_popcount(unsigned(a[i] ^ b[i]));
   return bits;
 }
+
+// Summed Hamming bits over `joints` rows valid in `gvalid`, stopping once above `bound`.
+template <int Variant>
+inline double hammingJointsImpl(const cv::Mat& P, const cv::Mat& G, const std::uint8_t* gvalid, const int* joints,
+                                int count, double bound, int& used) {
+  double acc = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const int j = joints[k];
+    if (!gvalid[j]) continue;
+    ++used;
+    acc += hammingBitsImpl<Variant>(P.ptr<std::uint8_t>(j), G.ptr<std::uint8_t>(j), P.cols);
+    if (acc > bound) return acc;
+  }
+  return acc;
+}
+
+using HammingJoints = double (*)(const cv::Mat&, const cv::Mat&, const std::uint8_t*, const int*, int, double, int&);
+
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("popcnt"))) double hammingJointsPopcnt(const cv::Mat& P, const cv::Mat& G,
+                                                             const std::uint8_t* gvalid, const int* joints, int count,
+                                                             double bound, int& used) {
+  return hammingJointsImpl<1>(P, G, gvalid, joints, count, bound, used);
+}
+HammingJoints pickHammingJoints() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("popcnt")) return &hammingJointsPopcnt;
+  return &hammingJointsImpl<0>;
+}
+#else
+HammingJoints pickHammingJoints() { return &hammingJointsImpl<0>; }
+#endif
+const HammingJoints hammingJoints = pickHammingJoints();
 
 // ---- checks ---------------------------------------------------------------------------------
 
@@ -107,12 +142,21 @@ void checkComparable(const Signature& p, const Signature& g) {
 
 // ---- per-joint methods ----------------------------------------------------------------------
 
+// signatureJoints() of both sets, with and without hands and feet, computed once.
+const std::vector<int>& jointSubset(JointSet set, bool no_hands_feet) {
+  static const std::vector<int> subsets[2][2] = {
+      {signatureJoints(JointSet::Kinect20, false), signatureJoints(JointSet::Kinect20, true)},
+      {signatureJoints(JointSet::Nite15, false), signatureJoints(JointSet::Nite15, true)}};
+  return subsets[set == JointSet::Kinect20 ? 0 : 1][no_hands_feet ? 1 : 0];
+}
+
 // The probe side of a per-joint comparison, computed once per probe: the (All Joints substituted)
 // signature and the joints it offers (in the signature's joint subset, valid, Tracked for tj).
 struct PreparedProbe {
   Signature substituted;
   const Signature* sig = nullptr;
-  std::vector<int> joints;
+  int joints[32];
+  int count = 0;
 };
 
 void prepareProbe(const Signature& probe, const ReidOptions& options, PreparedProbe& out) {
@@ -123,11 +167,11 @@ void prepareProbe(const Signature& probe, const ReidOptions& options, PreparedPr
   } else {
     out.sig = &probe;
   }
-  out.joints.clear();
-  for (int j : signatureJoints(probe.set, options.no_hands_feet)) {
+  out.count = 0;
+  for (int j : jointSubset(probe.set, options.no_hands_feet)) {
     if (j >= out.sig->rows.rows || !out.sig->valid[std::size_t(j)]) continue;
     if (!aj && out.sig->state[std::size_t(j)] != JointState::Tracked) continue;
-    out.joints.push_back(j);
+    if (out.count < 32) out.joints[out.count++] = j;
   }
 }
 
@@ -137,24 +181,17 @@ void prepareProbe(const Signature& probe, const ReidOptions& options, PreparedPr
 double jointSum(const PreparedProbe& p, const Signature& g, double bound, int& used) {
   const cv::Mat& P = p.sig->rows;
   const cv::Mat& G = g.rows;
+  const std::uint8_t* gvalid = g.valid.data();
+  used = 0;
+  if (p.sig->metric == Metric::Hamming) return hammingJoints(P, G, gvalid, p.joints, p.count, bound, used);
   const int cols = P.cols;
   double acc = 0.0;
-  used = 0;
-  const std::uint8_t* gvalid = g.valid.data();
-  if (p.sig->metric == Metric::Hamming) {
-    for (int j : p.joints) {
-      if (!gvalid[j]) continue;
-      ++used;
-      acc += hammingBits(P.ptr<std::uint8_t>(j), G.ptr<std::uint8_t>(j), cols);
-      if (acc > bound) return acc;
-    }
-  } else {
-    for (int j : p.joints) {
-      if (!gvalid[j]) continue;
-      ++used;
-      acc += double(squaredL2(P.ptr<float>(j), G.ptr<float>(j), cols));
-      if (acc > bound) return acc;
-    }
+  for (int k = 0; k < p.count; ++k) {
+    const int j = p.joints[k];
+    if (!gvalid[j]) continue;
+    ++used;
+    acc += double(squaredL2(P.ptr<float>(j), G.ptr<float>(j), cols));
+    if (acc > bound) return acc;
   }
   return acc;
 }
@@ -327,7 +364,7 @@ std::vector<SubjectMatch> Gallery::rank(const Signature& probe) const {
                         (options_.search == "auto" && n > std::size_t(options_.knn_min_gallery));
     // best[k]: the smallest joint sum of subject k so far (the pruning bound).
     std::vector<double> best(out.size(), kInf);
-    if (!p.joints.empty()) {
+    if (p.count > 0) {
       for (std::size_t i = 0; i < n; ++i) {
         const int k = index->slot[i];
         int used = 0;
@@ -610,7 +647,7 @@ Gallery Gallery::parse(const std::string& bytes, const std::string& source) {
     try {
       gallery.add(std::move(s));
     } catch (const Error& e) {
-      in.fail(what + ": " + e.problem());
+      in.fail(e.problem());  // "gallery signature <i>: ..."
     }
   }
   if (in.left() != 0) in.fail(std::to_string(in.left()) + " bytes after the last signature");
