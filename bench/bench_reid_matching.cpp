@@ -63,6 +63,30 @@ void BM_SignatureDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_SignatureDistance)->Arg(0)->Arg(1);
 
+// The sift-keypoints baseline: Lowe's ratio matching of n x n SIFT descriptors per pair.
+void BM_KeypointRatio(benchmark::State& state) {
+  const int n = int(state.range(0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uni(0.0f, 1.0f);
+  auto make = [&]() {
+    Signature s;
+    s.method = "sift-keypoints";
+    s.metric = Metric::KeypointRatio;
+    s.per_joint = false;
+    s.rows = cv::Mat(n, 128, CV_32F);
+    for (int i = 0; i < n * 128; ++i) s.rows.ptr<float>(0)[i] = uni(rng);
+    s.valid.assign(std::size_t(n), 1);
+    return s;
+  };
+  const Signature a = make(), b = make();
+  ReidOptions o;
+  o.method = "sift-keypoints";
+  for (auto _ : state) benchmark::DoNotOptimize(signatureDistance(a, b, o));
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::to_string(n) + " x " + std::to_string(n) + " keypoints");
+}
+BENCHMARK(BM_KeypointRatio)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+
 void BM_GalleryRank(benchmark::State& state) {
   const bool binary = state.range(0) == 1;
   ReidOptions o;
