@@ -32,7 +32,7 @@ constexpr double kMaskSlackAt640 = 3.0;
 // Smallest usable radius, px: below it no pattern has more than a few distinct pixels.
 constexpr double kMinRadiusPx = 2.0;
 // The grey crop around the joints: each joint's disc widened to what the method reads (see
-// cropReach), the origin put on a multiple of 16 so that the 2:1 pyramid subsampling (SIFT, AKAZE)
+// cropReach), the origin put on a multiple of 16 so that the 2:1 pyramid subsampling of SIFT
 // sees the same pixel grid as on the whole image.
 constexpr int kCropAlign = 16;
 
@@ -41,7 +41,10 @@ constexpr int kCropAlign = 16;
 // square circumscribing the disc of radius r. The octave and layer are those the SIFT detector
 // gives a keypoint of that size (size = 2 x 1.6 x 2^(octave + layer / 3)), so that the smoothing
 // grows with r as in scale space.
+// OpenCV 4.6's SIFT corrupts its heap for tiny keypoints (size 0.8 did, in test ExtremeRadii):
+// sizes stay >= 2 (the detector's smallest, octave -1), i.e. r < 6 px is described at 6 px.
 constexpr double kSiftSizePerRadius = 1.0 / 3.0;
+constexpr double kSiftMinSize = 2.0;
 constexpr double kSiftBaseSize = 3.2;
 // ORB: the 31 x 31 patch (half-side 15.5 px) at pyramid level 0 (ORB ignores KeyPoint::size).
 constexpr double kOrbHalfPatch = 15.5;
@@ -215,27 +218,19 @@ class Descriptor2d final : public Extractor {
       return;
     }
 
+    // SIFT and BRISK: one compute() on the crop; the candidate index rides in KeyPoint::class_id.
     std::vector<cv::KeyPoint> kps;
-    cv::Ptr<cv::Feature2D> f;
-    switch (kind_) {
-      case Kind::Sift: {
-        for (std::size_t k = 0; k < cand.size(); ++k) {
-          const double size = cand[k].radius * kSiftSizePerRadius;
-          const int layers = int(std::lround(3.0 * std::log2(size / kSiftBaseSize)));  // octave * 3 + layer
-          const int octave = layers < 1 ? 0 : std::min(6, (layers - 1) / 3);
-          const int layer = std::clamp(layers - 3 * octave, 0, 3);
-          // KeyPoint::octave packs octave | layer << 8 as the SIFT detector does; angle 0: upright.
-          kps.emplace_back(cand[k].pixel, float(size), 0.0f, 0.0f, octave | (layer << 8), int(k));
-        }
-        f = cv::SIFT::create();
-        break;
+    for (std::size_t k = 0; k < cand.size(); ++k) {
+      if (kind_ == Kind::Sift) {
+        const double size = std::max(kSiftMinSize, cand[k].radius * kSiftSizePerRadius);
+        const int layers = int(std::lround(3.0 * std::log2(size / kSiftBaseSize)));  // octave * 3 + layer
+        const int octave = layers < 1 ? 0 : std::min(6, (layers - 1) / 3);
+        const int layer = std::clamp(layers - 3 * octave, 0, 3);
+        // KeyPoint::octave packs octave | layer << 8 as the SIFT detector does; angle 0: upright.
+        kps.emplace_back(cand[k].pixel, float(size), 0.0f, 0.0f, octave | (layer << 8), int(k));
+      } else {  // BRISK ignores the angle given: it always estimates the orientation
+        kps.emplace_back(cand[k].pixel, float(cand[k].radius / kBriskReachPerSize), -1.0f, 0.0f, 0, int(k));
       }
-      case Kind::Brisk: {
-        for (std::size_t k = 0; k < cand.size(); ++k)
-          kps.emplace_back(cand[k].pixel, float(cand[k].radius / kBriskReachPerSize), -1.0f, 0.0f, 0, int(k));
-        break;
-      }
-      default: break;
     }
     if (kps.empty()) return;
     cv::Mat desc;
@@ -248,7 +243,7 @@ class Descriptor2d final : public Extractor {
       const std::lock_guard<std::mutex> lock(mutex);
       brisk->compute(grey, kps, desc);
     } else {
-      f->compute(grey, kps, desc);
+      cv::SIFT::create()->compute(grey, kps, desc);
     }
     if (desc.rows != int(kps.size()) || (!kps.empty() && (desc.cols != rows.cols || desc.type() != rows.type())))
       throw Error("reid", name_ + ": OpenCV returned " + std::to_string(desc.rows) + "x" + std::to_string(desc.cols) +
@@ -272,12 +267,18 @@ class Descriptor2d final : public Extractor {
     const double native = kind_ == Kind::Orb ? kOrbHalfPatch : kAkazeNativeHalfWidth;
     const double f = native / c.radius;  // crop px -> resampled px
     const double reach = cropReach(kind_, c.radius);
-    const cv::Rect region = cv::Rect(int(std::floor(c.pixel.x - reach)), int(std::floor(c.pixel.y - reach)),
-                                     int(std::ceil(2 * reach)) + 2, int(std::ceil(2 * reach)) + 2) &
-                            cv::Rect(0, 0, grey.cols, grey.rows);
+    // The neighbourhood, completed by reflection where it leaves the crop: the disc of radius r is
+    // inside the image (checked before), only the margin ORB and AKAZE want around it may not be.
+    const cv::Rect region(int(std::floor(c.pixel.x - reach)), int(std::floor(c.pixel.y - reach)),
+                          int(std::ceil(2 * reach)) + 2, int(std::ceil(2 * reach)) + 2);
+    const cv::Rect inside = region & cv::Rect(0, 0, grey.cols, grey.rows);
+    if (inside.area() == 0) return false;
+    cv::Mat neighbourhood;
+    cv::copyMakeBorder(grey(inside), neighbourhood, inside.y - region.y, region.br().y - inside.br().y,
+                       inside.x - region.x, region.br().x - inside.br().x, cv::BORDER_REFLECT_101);
     const cv::Size size(std::max(1, int(std::lround(region.width * f))), std::max(1, int(std::lround(region.height * f))));
     cv::Mat patch;
-    cv::resize(grey(region), patch, size, 0, 0, f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    cv::resize(neighbourhood, patch, size, 0, 0, f < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
     const double fx = double(size.width) / region.width, fy = double(size.height) / region.height;
     const cv::Point2f p(float((c.pixel.x - region.x + 0.5) * fx - 0.5), float((c.pixel.y - region.y + 0.5) * fy - 0.5));
     std::vector<cv::KeyPoint> kps;

@@ -351,5 +351,33 @@ TEST(Descriptors2d, MalformedViewsThrow) {
   }
 }
 
+// Tiny and large radii (far and near people, or odd R): no exception; below 2 px nothing is
+// described; a large disc is described where it fits.
+TEST(Descriptors2d, ExtremeRadii) {
+  const Intrinsics K = Intrinsics::kinectV1();
+  std::vector<cv::Point2f> px;
+  for (int i = 0; i < 20; ++i) px.emplace_back(80.0f + 120.0f * float(i % 5), 60.0f + 120.0f * float(i / 5));
+  px[12] = {319.5f, 239.5f};
+  const PersonView v = viewOf(texture(640, 480, 10, 3.0), K, skeletonAt(K, px, kZ));
+  for (const std::string& m : kMethods) {
+    for (const double R : {0.005, 0.009, 0.012, 0.02, 0.3}) {
+      ReidOptions o;
+      o.method = m;
+      o.radius_m = R;
+      o.radius_depth = "joint";
+      const Signature s = makeExtractor(o)->compute(v);
+      const auto n = std::count(s.valid.begin(), s.valid.end(), 1);
+      if (R == 0.005) {
+        EXPECT_EQ(n, 0) << m;  // r = 1.3 px
+      } else if (R < 0.1) {
+        EXPECT_EQ(n, 20) << m;  // r = 2.4, 3.2, 5.3 px
+      } else {
+        EXPECT_TRUE(s.valid[12]) << m;  // r = 79 px: only the discs of rows 2 and 3 fit
+        EXPECT_EQ(n, 10) << m;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rgbd_people::reid

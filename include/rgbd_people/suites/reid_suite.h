@@ -49,9 +49,22 @@ struct ReidSuiteResult {
 /// Generates the suite's sequences from the world and scores every method on them.
 ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& config);
 
+/// Scores one method (what runReidSuite does per method, also used by `reid eval`): a Gallery of
+/// `gallery` (options.method = the signatures' method), every probe ranked against it (match_ms:
+/// median time of one Gallery::rank), eval::scoreReid over the gallery's subjects. Probes of a
+/// subject without a gallery frame are left out (`log` says how many); extract_ms is the median of
+/// `extract_ms`. Throws Error("reid suite", ...) when the gallery is empty.
+ReidMethodResult scoreSignatures(const ReidOptions& options, const std::vector<reid::Signature>& gallery,
+                                 const std::vector<reid::Signature>& probes, std::vector<double> extract_ms,
+                                 const std::function<void(const std::string&)>& log = {});
+
 /// The views of a suite, generated: `sink(view, is_gallery)` for every person view (the person's
 /// true mask; skeleton = the world's skeletal-tracker-like skeleton). Views that fail usableView()
 /// are still passed on (the methods filter). Used by runReidSuite and `reid bench --write`.
+/// Sequences are rendered on options.jobs threads; `sink` is called from them one call at a time
+/// (serialized), sequences in any order, the frames of a sequence in order; the view owns its images.
+/// person = subject id (1..people), sequence = subject * 10 + kind (0 Still, 1 Walking, 2 Training,
+/// 3 TestingA, 4 TestingB).
 void generateReidViews(const ReidSuiteOptions& options, const Config& config,
                        const std::function<void(const reid::PersonView&, bool is_gallery)>& sink);
 

@@ -1,0 +1,446 @@
+// Re-identification benchmarks on the synthetic world (thesis 4.1.9, Table 4.1; docs/reid.md,
+// "Benchmarks"): every (subject, sequence) is its own small world with one person, rendered in
+// parallel; the views' signatures of every method are computed as the frames are made, so that no
+// frame is kept.
+#include "rgbd_people/suites/reid_suite.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/reid/matching.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+
+namespace rgbd_people::suites {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void require(bool ok, const std::string& problem) {
+  if (!ok) throw Error("reid suite", problem);
+}
+
+// f(i) for i in [0, n) on `jobs` threads; the first exception is rethrown.
+void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& f) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex m;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next++;
+      if (i >= n) return;
+      try {
+        f(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int t = std::max(1, std::min<int>(jobs, int(n)));
+  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
+  worker();
+  for (auto& th : threads) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// ---- the suites' sequences ----------------------------------------------------------------------
+
+// The kinds of sequence, also the last digit of PersonView::sequence (subject * 10 + kind).
+enum Kind { BiwiStill = 0, BiwiWalking = 1, IasTraining = 2, IasTestingA = 3, IasTestingB = 4 };
+
+struct SuiteDef {
+  std::string name, description;
+  int people = 0;
+  int frames = 0;  // per sequence
+  Kind gallery, probe;
+};
+
+const std::vector<SuiteDef>& suiteDefs() {
+  static const std::vector<SuiteDef> defs{
+      {"biwi-like",
+       "BIWI RGBD-ID-like: 28 people, lab; gallery = a Still sequence (standing 2-2.8 m away, turning "
+       "slightly), probe = a Walking one (frontal and diagonal walks towards and away from the robot, "
+       "back views), same clothes, Kinect 20-joint skeletons",
+       28, 40, BiwiStill, BiwiWalking},
+      {"ias-like-a",
+       "IAS-Lab RGBD-ID-like TestingA: 11 people; gallery = Training (walk up to the robot, turn once on "
+       "the spot, walk away, lab), probe = TestingA (the same in other clothes), NiTE 15-joint skeletons",
+       11, 60, IasTraining, IasTestingA},
+      {"ias-like-b",
+       "IAS-Lab RGBD-ID-like TestingB: 11 people; gallery = Training, probe = TestingB (same clothes, "
+       "office under another light, each person's brightness x0.45-0.55 or x1.5-1.7: the auto-exposure "
+       "change), NiTE 15-joint skeletons",
+       11, 60, IasTraining, IasTestingB}};
+  return defs;
+}
+
+const SuiteDef& suiteDef(const std::string& name) {
+  for (const SuiteDef& d : suiteDefs())
+    if (d.name == name) return d;
+  std::string list;
+  for (const SuiteDef& d : suiteDefs()) list += (list.empty() ? "" : ", ") + d.name;
+  throw Error("reid suite", "unknown suite '" + name + "' (suites: " + list + ")");
+}
+
+sim::ScriptStep walkTo(const Eigen::Vector2d& to, double speed) {
+  sim::ScriptStep s;
+  s.kind = sim::ScriptStep::Kind::Walk;
+  s.to = {to};
+  s.speed = speed;
+  return s;
+}
+sim::ScriptStep standFor(double duration, double face = std::numeric_limits<double>::quiet_NaN()) {
+  sim::ScriptStep s;
+  s.kind = sim::ScriptStep::Kind::Stand;
+  s.duration = duration;
+  s.face = face;
+  return s;
+}
+sim::ScriptStep turnFor(double duration, double rate) {
+  sim::ScriptStep s;
+  s.kind = sim::ScriptStep::Kind::Turn;
+  s.duration = duration;
+  s.rate = rate;
+  return s;
+}
+
+// Rough duration of a walk leg plus the quick turn (2.5 rad/s) a walk starts with when it points away.
+double legTime(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double speed, double heading_change) {
+  return (to - from).norm() / speed + std::abs(heading_change) / 2.5;
+}
+
+double sequenceFps(int frames, double duration) { return std::max(1.0, double(frames) / duration); }
+
+// One sequence of one subject: a world with that person alone. The person's id is
+// kind * 100 + subject so that the skeletal tracker's noise differs between sequences, while
+// `body` = subject keeps the body (and, with the same outfit, the clothes) across them.
+sim::Scenario sequenceScenario(Kind kind, int subject, std::uint64_t seed, int frames) {
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + std::uint64_t(subject) * 1000003ull + std::uint64_t(kind) * 7919ull + 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto U = [&](double a, double b) { return a + (b - a) * u(rng); };
+
+  sim::Scenario s;
+  s.name = "reid-suite-" + std::to_string(int(kind)) + "-" + std::to_string(subject);
+  sim::PersonScript p;
+  p.id = int(kind) * 100 + subject;
+  p.body = std::uint64_t(subject);
+  double duration = 0.0;
+  const double speed = U(1.0, 1.2);
+
+  if (kind == BiwiStill || kind == BiwiWalking) {
+    s.room = "lab";
+    s.skeleton = JointSet::Kinect20;
+    s.robot.start = Eigen::Vector2d(0.5, 0.0);
+    const double rx = s.robot.start.x();
+    if (kind == BiwiStill) {
+      // Standing in front of the robot, small turns to either side (BIWI "Still").
+      const double d = U(2.0, 2.8);
+      p.start = Eigen::Vector2d(rx + d, U(-0.3, 0.3));
+      p.start_heading = kPi + U(-0.15, 0.15);
+      const double rate = U(0.35, 0.55);
+      p.steps = {standFor(U(1.0, 1.6)), turnFor(0.8, rate), standFor(U(0.6, 1.2)), turnFor(1.6, -rate),
+                 standFor(U(0.6, 1.2)), turnFor(0.8, rate), standFor(U(1.0, 1.6))};
+      for (const auto& st : p.steps) duration += st.duration;
+    } else {
+      // Two frontal and two diagonal walks towards and away from the robot (BIWI "Walking").
+      const double far = U(3.2, 3.4), near = U(2.0, 2.2);
+      const Eigen::Vector2d a(rx + far, U(-0.2, 0.2));
+      const Eigen::Vector2d b(rx + near, U(-0.2, 0.2));
+      const Eigen::Vector2d c(rx + far, U(-0.55, -0.4));
+      const Eigen::Vector2d d(rx + near, U(0.3, 0.45));
+      const Eigen::Vector2d e(rx + far, U(-0.55, -0.4));
+      p.start = a;
+      p.start_heading = kPi;
+      p.steps = {walkTo(b, speed), walkTo(c, speed), walkTo(d, speed), walkTo(e, speed)};
+      duration = legTime(a, b, speed, 0) + legTime(b, c, speed, kPi) + legTime(c, d, speed, kPi) +
+                 legTime(d, e, speed, kPi) + 0.3;
+    }
+  } else {
+    // Walk up to the robot, turn once on the spot (every view), walk away (IAS-Lab RGBD-ID).
+    s.skeleton = JointSet::Nite15;
+    s.outfit = kind == IasTestingA ? 1 : 0;
+    const bool office = kind == IasTestingB;
+    s.room = office ? "office" : "lab";
+    s.robot.start = office ? Eigen::Vector2d(-0.5, -0.9) : Eigen::Vector2d(0.5, 0.0);
+    if (office) {
+      // Another room, another light; the brightness of the whole image changes strongly (the Kinect's
+      // auto-exposure settles at another level in the other room): darker or brighter per person.
+      const bool darker = (subject % 2) == 1;
+      const double k = darker ? U(0.45, 0.55) : U(1.5, 1.7);
+      s.light = sim::Light{Eigen::Vector3d(-0.6, -0.2, 1.0), 0.4 * k, 0.6 * k};
+    }
+    const Eigen::Vector2d r = s.robot.start;
+    const Eigen::Vector2d from(r.x() + U(3.2, 3.4), r.y() + U(-0.3, 0.3));
+    const Eigen::Vector2d at(r.x() + U(2.2, 2.6), r.y() + U(-0.2, 0.2));
+    const Eigen::Vector2d to(r.x() + U(3.2, 3.4), r.y() + U(-0.4, 0.4));
+    const double turn_rate = U(1.3, 1.6) * (u(rng) < 0.5 ? 1 : -1);
+    const double turn_time = 2 * kPi / std::abs(turn_rate);
+    p.start = from;
+    p.start_heading = std::atan2(at.y() - from.y(), at.x() - from.x());
+    p.steps = {walkTo(at, speed), standFor(0.4), turnFor(turn_time, turn_rate), walkTo(to, speed)};
+    duration = legTime(from, at, speed, 0) + 0.4 + turn_time + legTime(at, to, speed, kPi) + 0.3;
+  }
+  s.duration = duration;
+  // The sequence's frames spread over the whole script (BIWI: 8-10 fps; here frames / duration).
+  const double fps = sequenceFps(frames, duration);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", fps);
+  s.sensor.emplace_back("frame_rate", buf);
+  s.people.push_back(p);
+  s.validate();
+  return s;
+}
+
+struct Job {
+  int subject = 0;
+  Kind kind = BiwiStill;
+  bool gallery = true;
+};
+
+std::vector<Job> jobsOf(const SuiteDef& def, int people) {
+  std::vector<Job> jobs;
+  for (int s = 1; s <= people; ++s) {
+    jobs.push_back({s, def.gallery, true});
+    jobs.push_back({s, def.probe, false});
+  }
+  return jobs;
+}
+
+struct Resolved {
+  const SuiteDef* def = nullptr;
+  int people = 0, frames = 0;
+};
+
+Resolved resolve(const ReidSuiteOptions& o) {
+  o.validate();
+  Resolved r;
+  r.def = &suiteDef(o.suite);
+  r.people = o.people > 0 ? o.people : r.def->people;
+  r.frames = o.frames > 0 ? o.frames : r.def->frames;
+  return r;
+}
+
+// Renders one sequence and calls view(v) for each frame where the person has a tracker skeleton.
+// The frame's images are the world's buffers: valid during the call only.
+void renderSequence(const Job& job, std::uint64_t seed, int frames, const Config& config,
+                    const std::function<void(const reid::PersonView&)>& view) {
+  const sim::Scenario sc = sequenceScenario(job.kind, job.subject, seed, frames);
+  const int id = sc.people.front().id;
+  // The skeletal tracker's acquisition delay is counted in frames (of 30 Hz video): the same time
+  // at this sequence's frame rate.
+  Config c = config;
+  const double fps = sequenceFps(frames, sc.duration);
+  auto scaled = [&](int n) { return std::max(1, int(std::lround(n * fps / 30.0))); };
+  c.sim_skeleton.acquisition_frames = scaled(config.sim_skeleton.acquisition_frames);
+  c.sim_skeleton.nite_acquisition_frames = scaled(config.sim_skeleton.nite_acquisition_frames);
+  sim::World world(sc, c, seed, std::size_t(frames));
+  sim::WorldFrame wf;
+  reid::PersonView v;
+  while (world.next(wf)) {
+    const PersonTruth* truth = nullptr;
+    for (const PersonTruth& p : wf.truth.persons)
+      if (p.id == id) truth = &p;
+    if (!truth || !truth->tracker_skeleton) continue;
+    v.frame = wf.sensor.frame;
+    cv::compare(wf.sensor.person, cv::Scalar(id), v.mask, cv::CMP_EQ);
+    v.skeleton = *truth->tracker_skeleton;
+    v.person = job.subject;
+    v.sequence = job.subject * 10 + int(job.kind);
+    view(v);
+  }
+}
+
+}  // namespace
+
+void ReidSuiteOptions::validate() const {
+  suiteDef(suite);
+  require(!methods.empty(), "no method given");
+  require(people >= 0 && people <= 200, "people must lie in [0, 200] (0 = the suite's)");
+  require(frames >= 0 && frames <= 100000, "frames must lie in [0, 100000] (0 = the suite's)");
+  require(jobs >= 1 && jobs <= 64, "jobs must lie in [1, 64]");
+  std::set<std::string> seen;
+  for (const std::string& m : methods) require(seen.insert(m).second, "method '" + m + "' given twice");
+}
+
+std::vector<std::pair<std::string, std::string>> reidSuites() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const SuiteDef& d : suiteDefs()) out.emplace_back(d.name, d.description);
+  return out;
+}
+
+void generateReidViews(const ReidSuiteOptions& options, const Config& config,
+                       const std::function<void(const reid::PersonView&, bool is_gallery)>& sink) {
+  const Resolved r = resolve(options);
+  const std::vector<Job> jobs = jobsOf(*r.def, r.people);
+  std::mutex m;
+  parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
+    renderSequence(jobs[i], options.seed, r.frames, config, [&](const reid::PersonView& v) {
+      reid::PersonView copy = v;  // the world reuses its buffers: the sink may keep the view
+      copy.frame.color = v.frame.color.clone();
+      copy.frame.depth = v.frame.depth.clone();
+      if (!v.frame.points.empty()) copy.frame.points = v.frame.points.clone();
+      std::lock_guard<std::mutex> lock(m);
+      sink(copy, jobs[i].gallery);
+    });
+  });
+}
+
+ReidMethodResult scoreSignatures(const ReidOptions& options, const std::vector<reid::Signature>& gallery_sigs,
+                                 const std::vector<reid::Signature>& probe_sigs, std::vector<double> extract_ms,
+                                 const std::function<void(const std::string&)>& log) {
+  ReidMethodResult mr;
+  mr.method = options.method;
+  reid::Gallery gallery(options);
+  for (const reid::Signature& s : gallery_sigs) gallery.add(s);
+  mr.extract_ms = median(std::move(extract_ms));
+  mr.gallery_frames = gallery.size();
+  const std::vector<int> subjects = gallery.subjects();
+  require(!subjects.empty(), mr.method + ": no usable gallery view");
+  const std::set<int> known(subjects.begin(), subjects.end());
+  std::vector<eval::ReidProbe> probes;
+  std::vector<double> match_ms;
+  std::size_t unknown = 0;
+  for (const reid::Signature& s : probe_sigs) {
+    if (!known.count(s.person)) {  // the subject has no usable gallery frame
+      ++unknown;
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<reid::SubjectMatch> ranked = gallery.rank(s);
+    const auto t1 = std::chrono::steady_clock::now();
+    match_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    eval::ReidProbe p;
+    p.truth = s.person;
+    p.sequence = s.sequence;
+    for (const reid::SubjectMatch& sm : ranked) {
+      p.ranking.push_back(sm.person);
+      p.distances.push_back(sm.distance);
+    }
+    probes.push_back(std::move(p));
+  }
+  if (unknown && log)
+    log(mr.method + ": " + std::to_string(unknown) + " probe frames of subjects without a gallery frame left out");
+  mr.probe_frames = probes.size();
+  mr.match_ms = median(std::move(match_ms));
+  mr.scores = eval::scoreReid(probes, subjects);
+  return mr;
+}
+
+ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& config) {
+  const Resolved r = resolve(options);
+  config.reid.validate();
+  const std::size_t nm = options.methods.size();
+  std::vector<std::unique_ptr<reid::Extractor>> extractors;
+  std::vector<ReidOptions> method_options;
+  for (const std::string& name : options.methods) {
+    ReidOptions o = config.reid;
+    o.method = name;
+    extractors.push_back(reid::makeExtractor(o));
+    method_options.push_back(o);
+  }
+  auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+
+  // Signatures per job and method, and per-method extraction times (ms).
+  const std::vector<Job> jobs = jobsOf(*r.def, r.people);
+  struct JobOut {
+    std::vector<std::vector<reid::Signature>> sigs;  // [method][view]
+    std::vector<std::vector<double>> ms;              // [method][view]
+    std::size_t views = 0, usable = 0;
+  };
+  std::vector<JobOut> outs(jobs.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex log_mutex;
+  log("reid suite " + r.def->name + ": " + std::to_string(r.people) + " people x (" + std::to_string(r.frames) +
+      " gallery + " + std::to_string(r.frames) + " probe frames), " + std::to_string(nm) + " method(s), " +
+      std::to_string(options.jobs) + " jobs");
+
+  // Timings are of one thread: OpenCV's own worker threads are switched off meanwhile.
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  try {
+    parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
+      JobOut& out = outs[i];
+      out.sigs.resize(nm);
+      out.ms.resize(nm);
+      renderSequence(jobs[i], options.seed, r.frames, config, [&](const reid::PersonView& v) {
+        ++out.views;
+        if (!reid::usableView(v, config.reid)) return;
+        ++out.usable;
+        for (std::size_t m = 0; m < nm; ++m) {
+          const auto t0 = std::chrono::steady_clock::now();
+          reid::Signature s = extractors[m]->compute(v);
+          const auto t1 = std::chrono::steady_clock::now();
+          out.ms[m].push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+          out.sigs[m].push_back(std::move(s));
+        }
+      });
+      const std::size_t k = ++done;
+      if (options.log && (k % 10 == 0 || k == jobs.size())) {
+        std::lock_guard<std::mutex> lock(log_mutex);
+        options.log("reid suite " + r.def->name + ": " + std::to_string(k) + "/" + std::to_string(jobs.size()) +
+                    " sequences");
+      }
+    });
+  } catch (...) {
+    cv::setNumThreads(cv_threads);
+    throw;
+  }
+  cv::setNumThreads(cv_threads);
+
+  ReidSuiteResult result;
+  result.suite = r.def->name;
+  result.seed = options.seed;
+  std::size_t views = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    (jobs[i].gallery ? result.gallery_views : result.probe_views) += outs[i].usable;
+    views += outs[i].views;
+  }
+  log("reid suite " + r.def->name + ": " + std::to_string(views) + " views with a skeleton, " +
+      std::to_string(result.gallery_views) + " gallery + " + std::to_string(result.probe_views) + " probe usable");
+
+  for (std::size_t m = 0; m < nm; ++m) {
+    std::vector<reid::Signature> gallery, probes;
+    std::vector<double> extract_ms;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      extract_ms.insert(extract_ms.end(), outs[i].ms[m].begin(), outs[i].ms[m].end());
+      std::vector<reid::Signature>& to = jobs[i].gallery ? gallery : probes;
+      for (reid::Signature& s : outs[i].sigs[m]) to.push_back(std::move(s));
+      outs[i].sigs[m].clear();
+    }
+    ReidMethodResult mr = scoreSignatures(method_options[m], gallery, probes, std::move(extract_ms), log);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: rank-1 %.1f %%, nAUC %.1f %%, R1 multi %.1f %%, extract %.2f ms, match %.3f ms",
+                  mr.method.c_str(), 100 * mr.scores.rank1, 100 * mr.scores.nauc, 100 * mr.scores.rank1_multi,
+                  mr.extract_ms, mr.match_ms);
+    log("reid suite " + r.def->name + ": " + buf);
+    result.methods.push_back(std::move(mr));
+  }
+  return result;
+}
+
+}  // namespace rgbd_people::suites
