@@ -22,6 +22,7 @@
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
+#include "parallel.h"
 
 namespace rgbd_people::suites {
 
@@ -31,32 +32,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 void require(bool ok, const std::string& problem) {
   if (!ok) throw Error("reid suite", problem);
-}
-
-// f(i) for i in [0, n) on `jobs` threads; the first exception is rethrown.
-void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& f) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex m;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next++;
-      if (i >= n) return;
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        next = n;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  const int t = std::max(1, std::min<int>(jobs, int(n)));
-  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
-  worker();
-  for (auto& th : threads) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 double median(std::vector<double> v) {
