@@ -29,8 +29,11 @@ using Normals = pcl::PointCloud<pcl::Normal>;
 
 /// Voxel size of the person's cloud, m (voxel centroids; grid anchored at the root joint so that
 /// the cloud does not depend on where the person stands). At VGA and 2.5 m the depth pixels are
-/// 4.8 mm apart: about 4 pixels per voxel.
-constexpr float kVoxel = 0.01f;
+/// 4.8 mm apart: about 3 x 3 pixels per voxel, about 140 points within R = 0.1 m of a surface point.
+/// Measured (extraction_timing_test, one core): 0.01 m makes PFH 3x and FPFH 3x slower (PFH cost grows
+/// with the square of the neighbours), 0.02 m 3x faster; 0.015 m keeps every method >= 10x faster than
+/// the thesis's Table 4.1.
+constexpr float kVoxel = 0.015f;
 /// Radius of the normal estimation, m.
 constexpr float kNormalRadius = 0.05f;
 /// A joint is moved to the nearest point of the person's cloud (joints lie inside the body) when

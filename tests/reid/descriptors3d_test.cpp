@@ -105,13 +105,23 @@ TEST(Descriptors3d, TranslatedPersonGivesTheSameDescriptors) {
   for (const auto& [name, dims] : methods()) {
     const Signature& a = stripedSignature(name);
     const Signature b = run(name, w);
-    int compared = 0;
+    // SHOT's local reference frame fixes the signs of its axes by counting neighbours on either
+    // side; on the cylinder (mirror-symmetric about every plane through its axis) a keypoint on the
+    // mid line ties, and float rounding of the moved cloud may flip an axis. PFH/FPFH have no frame.
+    const bool shot = name == "shot" || name == "shotrgb";
+    int compared = 0, same = 0;
     for (int i = 0; i < 20; ++i) {
-      if (!a.valid[std::size_t(i)] || !b.valid[std::size_t(i)]) continue;
+      ASSERT_EQ(a.valid[std::size_t(i)], b.valid[std::size_t(i)]) << name << " " << i;
+      if (!a.valid[std::size_t(i)]) continue;
       ++compared;
-      EXPECT_LT(cv::norm(a.rows.row(i), b.rows.row(i)), 0.05 * cv::norm(a.rows.row(i)) + 1e-6) << name << " " << i;
+      const bool close = cv::norm(a.rows.row(i), b.rows.row(i)) < 0.05 * cv::norm(a.rows.row(i));
+      same += close;
+      if (!shot) {
+        EXPECT_TRUE(close) << name << " " << i;
+      }
     }
-    EXPECT_GE(compared, 10) << name;
+    EXPECT_EQ(compared, 12) << name;
+    EXPECT_GE(same, shot ? compared - 2 : compared) << name;
   }
 }
 

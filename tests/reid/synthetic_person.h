@@ -24,9 +24,11 @@ inline cv::Vec3b stripedColour(const Eigen::Vector3d& p, double zc) {
 }
 
 /// A cylinder of radius `radius` (m) with vertical axis x = 0, z = zc, from y = -0.9 to y = 0.8 (y down),
-/// seen by a Kinect-like camera of width x height (fx = 525 at VGA, scaled). Joints on the axis/inside.
+/// seen by a Kinect-like camera of width x height (fx = 525 at VGA, scaled). The joints lie inside, at
+/// depth joint_z (the axis, zc, when NaN).
 inline reid::PersonView cylinderPerson(int width, int height, double zc, const SurfaceColour& colour,
-                                       double radius = 0.17) {
+                                       double radius = 0.17, double joint_z = std::nan("")) {
+  if (std::isnan(joint_z)) joint_z = zc;
   const Intrinsics K = Intrinsics::kinectV1().scaled(double(width) / 640.0);
   reid::PersonView view;
   view.frame.index = 7;
@@ -51,7 +53,7 @@ inline reid::PersonView cylinderPerson(int width, int height, double zc, const S
     }
   Skeleton& sk = view.skeleton;
   auto set = [&](KinectJoint j, double x, double y) {
-    sk[j].position = Eigen::Vector3d(x, y, zc);
+    sk[j].position = Eigen::Vector3d(x, y, joint_z);
     sk[j].state = JointState::Tracked;
   };
   set(KinectJoint::HipCenter, 0, 0.0);
