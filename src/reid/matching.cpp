@@ -360,6 +360,9 @@ std::vector<SubjectMatch> Gallery::rank(const Signature& probe) const {
       throw Error("reid", "signature of '" + probe.method + "': per-joint rows need the l2 or hamming metric");
     PreparedProbe p;
     prepareProbe(probe, options_, p);
+    // "index": the exact pruned search (a frame stops adding joints once it is worse than its
+    // subject's best so far); same result as brute force. A FLANN kd-tree / LSH does not pay here
+    // (docs/reid-gallery-format.md, "Searching a gallery").
     const bool pruned = options_.search == "index" ||
                         (options_.search == "auto" && n > std::size_t(options_.knn_min_gallery));
     // best[k]: the smallest joint sum of subject k so far (the pruning bound).
@@ -638,7 +641,7 @@ Gallery Gallery::parse(const std::string& bytes, const std::string& source) {
           for (int b = 0; b < 4; ++b) bits |= std::uint32_t(std::uint8_t(data[4 * k + b])) << (8 * b);
           std::memcpy(dst + k, &bits, 4);
         }
-      } else {
+      } else if (payload > 0) {
         std::memcpy(s.rows.data, data, payload);
       }
     } else if (cols > 0) {
