@@ -8,6 +8,7 @@
 #include <numeric>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -376,6 +377,25 @@ TEST(Descriptors2d, ExtremeRadii) {
         EXPECT_EQ(n, 10) << m;
       }
     }
+  }
+}
+
+// One extractor used by two threads at once gives what it gives on one (Extractor's contract).
+TEST(Descriptors2d, ConcurrentCallsAgree) {
+  const PersonView v = viewOf(texture(320, 240, 11, 2.0), kBaseK, skeletonAt(kBaseK, gridPixels(), kZ));
+  for (const std::string& m : kMethods) {
+    ReidOptions o;
+    o.method = m;
+    const auto e = makeExtractor(o);
+    const Signature ref = e->compute(v);
+    std::vector<Signature> out(2);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 2; ++t)
+      threads.emplace_back([&, t] {
+        for (int k = 0; k < 3; ++k) out[std::size_t(t)] = e->compute(v);
+      });
+    for (auto& t : threads) t.join();
+    for (const Signature& s : out) EXPECT_EQ(cv::norm(s.rows, ref.rows, cv::NORM_INF), 0) << m;
   }
 }
 
