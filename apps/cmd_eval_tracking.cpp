@@ -43,6 +43,8 @@ void addEvalTracking(CLI::App& eval, Global& global) {
   cmd->add_option("--min-visible", a->o.min_visible, "ground-truth people less visible than this are don't care")
       ->capture_default_str();
   cmd->add_flag("!--no-stress", a->o.stress, "skip the multi-sensor stress test");
+  cmd->add_flag("--reid", a->o.reid,
+                "also run the full method with re-identification of new tracks against lost ones (reid, reid_track sections)");
   cmd->add_option("--report", a->report, "folder for report.md, plots (PNG) and per-video CSV");
   cmd->add_flag("--json", a->json, "print the results as one JSON object");
   cmd->callback([&global, a] {
@@ -65,13 +67,20 @@ void addEvalTracking(CLI::App& eval, Global& global) {
       json variants = json::array();
       for (std::size_t k = 1; k < r.variants.size(); ++k) {
         const auto& v = r.variants[k];
-        variants.push_back(json{{"group", v.group}, {"name", v.name}, {"2d", metricsJson(v.d2)}, {"3d", metricsJson(v.d3)}});
+        json jv{{"group", v.group}, {"name", v.name}, {"2d", metricsJson(v.d2)}, {"3d", metricsJson(v.d3)}};
+        if (v.reid)
+          jv["linker"] = json{{"decided", v.linker.decided},         {"relinked", v.linker.relinked},
+                              {"no_candidate", v.linker.no_candidate}, {"timed_out", v.linker.timed_out},
+                              {"from_occluded", v.linker.from_occluded}, {"held_frames", v.linker.held_frames}};
+        variants.push_back(jv);
       }
       j["variants"] = variants;
       if (r.stress) j["stress"] = json{{"keep_fraction", r.stress->keep_fraction}, {"frames_offered", r.stress->frames_offered},
                                        {"frames_processed", r.stress->frames_processed}, {"2d", metricsJson(r.stress->d2)}};
       j["detect_ms"] = r.detect_ms;
       j["track_ms"] = r.track_ms;
+      if (a->o.reid)
+        j["signatures"] = json{{"computed", r.signatures}, {"median_ms", r.signature_ms}, {"misses", r.signature_misses}};
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << suites::trackingReportMarkdown(r);

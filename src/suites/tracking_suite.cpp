@@ -13,7 +13,11 @@
 #include <sstream>
 #include <thread>
 
+#include <opencv2/core.hpp>
+
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/reid/signature.h"
+#include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
 #include "rgbd_people/track/pipeline.h"
@@ -69,15 +73,55 @@ struct DetectedVideo {
   std::vector<std::optional<track::TrackerInput>> inputs;  // per frame; detections = every candidate
   std::vector<FrameTruth> truth;
   std::vector<double> detect_ms;
+  // Re-identification runs only: per frame, per detection of `inputs` (same order), its signature
+  // (null: below the detection threshold, no truth person within 0.5 m, or no usable view).
+  std::vector<std::vector<std::shared_ptr<const reid::Signature>>> signatures;
+  std::vector<double> signature_ms;  // per signature computed
+  std::size_t signature_misses = 0;
 };
 
-DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64_t seed, std::size_t frames) {
+double thresholdOf(const DetectorOptions& d);
+
+// The signature of one detection from the truth person nearest to it on the ground (camera x-z
+// plane, <= 0.5 m): that person's pixels (with depth) as the mask and the simulated skeletal
+// tracker's skeleton. The truth id only selects the pixels and the skeleton; the linker never sees it.
+std::shared_ptr<const reid::Signature> detectionSignature(const Detection& d, const sim::WorldFrame& wf,
+                                                          const reid::Extractor& extractor,
+                                                          const ReidOptions& options) {
+  const PersonTruth* best = nullptr;
+  double best_d = 0.5;
+  for (const PersonTruth& p : wf.truth.persons) {
+    const double dx = p.centroid_camera.x() - d.camera_xyz.x(), dz = p.centroid_camera.z() - d.camera_xyz.z();
+    const double dist = std::hypot(dx, dz);
+    if (dist <= best_d) {
+      best_d = dist;
+      best = &p;
+    }
+  }
+  if (!best || !best->tracker_skeleton) return nullptr;
+  const Frame& f = wf.sensor.frame;
+  if (wf.sensor.person.empty() || f.depth.empty() || wf.sensor.person.size() != f.depth.size()) return nullptr;
+  reid::PersonView view;
+  view.frame = f;
+  cv::bitwise_and(cv::Mat(wf.sensor.person == best->id), cv::Mat(f.depth > 0), view.mask);  // NaN > 0 is false
+  view.skeleton = *best->tracker_skeleton;
+  if (!reid::usableView(view, options)) return nullptr;
+  auto sig = std::make_shared<reid::Signature>(extractor.compute(view));
+  sig->person = -1;  // the linker must not see the truth
+  return sig;
+}
+
+DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64_t seed, std::size_t frames,
+                          bool with_signatures = false) {
   DetectedVideo out;
   out.video = v;
   sim::World world(sim::scenario(v.scenario, seed), config, seed, frames);
   track::TrackingPipeline pipeline(config);
   sim::WorldFrame wf;
   const int max_samples = config.color_classifier.max_samples;
+  std::unique_ptr<reid::Extractor> extractor;
+  if (with_signatures) extractor = reid::makeExtractor(config.reid);
+  const double thr = thresholdOf(config.detector), thr_depth = config.detector.min_confidence_depth;
   while (world.next(wf)) {
     track::PipelineResult r = pipeline.process(wf.sensor.frame);
     out.detect_ms.push_back(r.detect_ms);
@@ -95,9 +139,28 @@ DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64
         }
         in.detections.detections.push_back(std::move(c.detection));
       }
+      if (extractor) {
+        std::vector<std::shared_ptr<const reid::Signature>> sigs;
+        for (const Detection& d : in.detections.detections) {
+          // Only detections the full method keeps (replay drops the others before tracking).
+          if (d.confidence < (d.has_image_confidence ? thr : thr_depth)) {
+            sigs.emplace_back();
+            continue;
+          }
+          const auto t0 = std::chrono::steady_clock::now();
+          sigs.push_back(detectionSignature(d, wf, *extractor, config.reid));
+          if (sigs.back())
+            out.signature_ms.push_back(
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          else
+            ++out.signature_misses;
+        }
+        out.signatures.push_back(std::move(sigs));
+      }
       out.inputs.push_back(std::move(in));
     } else {
       out.inputs.push_back(std::nullopt);
+      if (extractor) out.signatures.emplace_back();
     }
     wf.truth.index = wf.sensor.frame.index;
     for (PersonTruth& p : wf.truth.persons) {  // the suite needs no skeletons
@@ -117,9 +180,19 @@ double thresholdOf(const DetectorOptions& d) {
 }
 
 // Replays a detected video through a fresh tracker with `config`'s tracker options, keeping the
-// candidates above `config`'s detection thresholds.
-std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std::vector<double>* track_ms = nullptr) {
+// candidates above `config`'s detection thresholds; with `linker_stats`, the tracker's output goes
+// through a fresh reid::TrackLinker (config.reid_track) fed with the cached signatures.
+std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std::vector<double>* track_ms = nullptr,
+                               reid::TrackLinkerStats* linker_stats = nullptr) {
   track::Tracker tracker(config.tracker, config.color_classifier);
+  std::optional<reid::TrackLinker> linker;
+  if (linker_stats) {
+    require(v.signatures.size() == v.inputs.size(), "re-identification needs the signatures of the detections");
+    linker.emplace(config.reid_track, config.reid);
+  }
+  auto link = [&](TrackFrame f, const std::map<int, reid::Signature>& sigs) {
+    return linker ? linker->update(f, sigs) : f;
+  };
   const double thr = thresholdOf(config.detector), thr_depth = config.detector.min_confidence_depth;
   std::vector<TrackFrame> out;
   out.reserve(v.inputs.size());
@@ -129,22 +202,33 @@ std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std
       track::TrackerInput empty;
       empty.detections.frame = index;
       empty.detections.stamp = v.truth[k].stamp;
-      out.push_back(tracker.update(empty));
+      TrackFrame f = tracker.update(empty);
+      f.frame = index;
+      out.push_back(link(std::move(f), {}));
       continue;
     }
     track::TrackerInput in = *v.inputs[k];
     in.min_confidence = thr;
     in.min_confidence_depth = thr_depth;
     auto& d = in.detections.detections;
-    d.erase(std::remove_if(d.begin(), d.end(),
-                           [&](const Detection& x) { return x.confidence < (x.has_image_confidence ? thr : thr_depth); }),
-            d.end());
+    // Keep the detections above the thresholds; sigs is keyed by the index among the kept ones
+    // (Track::detection).
+    std::map<int, reid::Signature> sigs;
+    std::vector<Detection> kept;
+    kept.reserve(d.size());
+    for (std::size_t j = 0; j < d.size(); ++j) {
+      if (d[j].confidence < (d[j].has_image_confidence ? thr : thr_depth)) continue;
+      if (linker && j < v.signatures[k].size() && v.signatures[k][j]) sigs.emplace(int(kept.size()), *v.signatures[k][j]);
+      kept.push_back(std::move(d[j]));
+    }
+    d = std::move(kept);
     const auto t0 = std::chrono::steady_clock::now();
     TrackFrame f = tracker.update(in);
     if (track_ms) track_ms->push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     f.frame = index;
-    out.push_back(std::move(f));
+    out.push_back(link(std::move(f), sigs));
   }
+  if (linker) *linker_stats = linker->stats();
   return out;
 }
 
@@ -172,11 +256,28 @@ struct Variant {
   std::function<void(Config&)> apply;
   bool detector = false;  // changes the detection itself: detect again
   bool same_as_full = false;  // a sweep point at the full method's own value: its scores are copied
+  bool reid = false;      // the tracker's output goes through the track linker
 };
 
-std::vector<Variant> variants(const Config& full, const std::string& ablations) {
+std::vector<Variant> variants(const Config& full, const std::string& ablations, bool reid) {
   std::vector<Variant> v;
   v.push_back({"full", "full method", "", 0, [](Config&) {}, false});
+  if (reid) {
+    v.push_back({"reid", "re-identification (" + full.reid.method + ")", "", 0, [](Config&) {}, false, false, true});
+    // The linker's distance limit and vote share, replayed on the same detections and signatures.
+    for (double x : {0.0, 500.0, 1000.0, 1500.0, 2000.0, 3000.0}) {
+      std::ostringstream n;
+      n << "reid_track.max_distance=" << x;
+      v.push_back({"reid sweep", n.str(), "reid_track.max_distance", x,
+                   [x](Config& c) { c.reid_track.max_distance = x; }, false, false, true});
+    }
+    for (double x : {0.5, 0.6, 0.8, 1.0}) {
+      std::ostringstream n;
+      n << "reid_track.vote_fraction=" << x;
+      v.push_back({"reid sweep", n.str(), "reid_track.vote_fraction", x,
+                   [x](Config& c) { c.reid_track.vote_fraction = x; }, false, false, true});
+    }
+  }
   if (ablations == "none") return v;
   auto add = [&](const std::string& group, const std::string& name, std::function<void(Config&)> f, bool det = false) {
     v.push_back({group, name, "", 0, std::move(f), det});
@@ -369,7 +470,12 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
   result.suite = options.suite;
   result.seed = options.seed;
   const std::vector<SuiteVideo> videos = suiteVideos(options.suite);
-  const std::vector<Variant> vars = variants(config, options.ablations);
+  const std::vector<Variant> vars = variants(config, options.ablations, options.reid);
+  if (options.reid) {  // fail before the long detection stage
+    config.reid.validate();
+    config.reid_track.validate();
+    (void)reid::makeExtractor(config.reid);
+  }
 
   // Stage 1: simulate and detect every video with the full method's detector.
   auto detectAll = [&](const Config& c, const std::string& what) {
@@ -377,7 +483,7 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
     std::atomic<std::size_t> done{0};
     std::mutex m;
     parallelFor(videos.size(), options.jobs, [&](std::size_t i) {
-      detected[i] = detectVideo(videos[i], c, options.seed, options.frames);
+      detected[i] = detectVideo(videos[i], c, options.seed, options.frames, options.reid && &c == &config);
       std::lock_guard<std::mutex> lock(m);
       log(what + ": " + videos[i].scenario + " (" + std::to_string(detected[i].truth.size()) + " frames, " +
           std::to_string(++done) + "/" + std::to_string(videos.size()) + ")");
@@ -391,6 +497,15 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
     result.frames += d.truth.size();
   }
   result.detect_ms = median(detect_ms);
+  if (options.reid) {
+    std::vector<double> sig_ms;
+    for (const DetectedVideo& d : base) {
+      sig_ms.insert(sig_ms.end(), d.signature_ms.begin(), d.signature_ms.end());
+      result.signature_misses += d.signature_misses;
+    }
+    result.signatures = sig_ms.size();
+    result.signature_ms = median(sig_ms);
+  }
 
   // Stage 2: every variant.
   for (const Variant& var : vars) {
@@ -413,14 +528,25 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
     vs.name = var.name;
     vs.key = var.key;
     vs.value = var.value;
+    vs.reid = var.reid;
     vs.videos.resize(src.size());
     std::vector<eval::MotAccumulator> acc3(src.size());
     std::vector<std::vector<double>> tms(src.size());
+    std::vector<reid::TrackLinkerStats> lstats(src.size());
     const bool is_full = &var == &vars.front();
     parallelFor(src.size(), options.jobs, [&](std::size_t i) {
-      const std::vector<TrackFrame> tracks = replay(src[i], c, is_full ? &tms[i] : nullptr);
+      const std::vector<TrackFrame> tracks =
+          replay(src[i], c, is_full ? &tms[i] : nullptr, var.reid && !var.detector ? &lstats[i] : nullptr);
       vs.videos[i] = score(src[i], tracks, options.min_visible, is_full ? &acc3[i] : nullptr);
     });
+    for (const reid::TrackLinkerStats& l : lstats) {
+      vs.linker.decided += l.decided;
+      vs.linker.relinked += l.relinked;
+      vs.linker.no_candidate += l.no_candidate;
+      vs.linker.timed_out += l.timed_out;
+      vs.linker.from_occluded += l.from_occluded;
+      vs.linker.held_frames += l.held_frames;
+    }
     std::vector<eval::MotMetrics> m2, m3;
     for (const SequenceScore& s : vs.videos) {
       m2.push_back(s.d2);
@@ -534,6 +660,23 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
   s << "\n3D:\n\n" << kHead << row3d("full method", full.d3);
   for (const VariantScore& v : r.variants)
     if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row3d(v.name, v.d3);
+  for (const VariantScore& v : r.variants) {
+    if (v.group != "reid") continue;
+    const reid::TrackLinkerStats& l = v.linker;
+    s << "\n## Re-identification in tracking\n\nThe full method's tracks with and without the track linker "
+      << "(new tracks re-identified against recently lost ones; docs/tracking.md). ID switches split into re-entries "
+      << "(the person had left the ground truth for >= 1 s) and swaps.\n\n"
+      << "| | 2D MOTA | ID sw. | re-entry | swap | IDF1 | 3D MOTA | 3D ID sw. | 3D IDF1 |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const VariantScore* x : {&full, &v})
+      s << "| " << (x == &full ? std::string("without re-identification") : v.name) << " | " << pct(x->d2.mota) << " | "
+        << x->d2.idsw << " | " << x->d2.idsw_reentry << " | " << x->d2.idsw_swap << " | " << pct(x->d2.idf1) << " | "
+        << pct(x->d3.mota) << " | " << x->d3.idsw << " | " << pct(x->d3.idf1) << " |\n";
+    s << "\nLinker: " << l.decided << " new tracks decided, " << l.relinked << " relinked (" << l.from_occluded
+      << " taking over a still-occluded track), " << l.no_candidate << " without a candidate, " << l.timed_out
+      << " given up after hold_time, " << l.held_frames << " track-frames held back. " << r.signatures
+      << " usable signatures (median " << r.signature_ms << " ms each), " << r.signature_misses
+      << " detections without a usable view.\n";
+  }
   s << "\n## By video (thesis Table 3.4)\n\n" << kHead;
   for (const char* m : {"still", "translation", "rotation", "arc"})
     s << row2d(m, subset(full, [m](const SuiteVideo& v) { return v.motion == m; }, false));

@@ -531,6 +531,10 @@ struct ReidTrackOptions {
   /// A lost track whose last position is farther from the new track's first one than
   /// max_speed x the time between them cannot be the same person, m/s.
   double max_speed = 2.5;
+  /// A new track that could still be linked (a candidate exists, not decided yet) is reported as New
+  /// (held back from the output) for at most this long after its first frame, s, so that a link
+  /// does not change a reported id (two ID switches instead of one). 0 = never held.
+  double hold_time = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -542,6 +546,7 @@ struct ReidTrackOptions {
     v("vote_fraction", vote_fraction, "-", "share of the new track's votes the chosen lost track needs", "project choice");
     v("max_distance", max_distance, "-", "largest mean signature distance accepted (0 = none)", "project choice (calibrated on ktp-like)");
     v("max_speed", max_speed, "m/s", "lost tracks farther than max_speed x elapsed time are not candidates", "project choice");
+    v("hold_time", hold_time, "s", "an undecided new track with candidates is held back (reported New) this long at most", "project choice");
   }
   /// Throws Error("reid_track: <key>: ...") (defined in src/reid/options.cpp).
   void validate() const;

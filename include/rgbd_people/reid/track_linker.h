@@ -20,6 +20,9 @@ struct TrackLinkerStats {
   std::size_t decided = 0;   ///< new tracks compared with lost ones
   std::size_t relinked = 0;  ///< of those, given a lost track's id
   std::size_t no_candidate = 0;  ///< new tracks decided while no lost track was a candidate
+  std::size_t timed_out = 0;  ///< new tracks given up (hold_time passed before min_frames usable signatures)
+  std::size_t from_occluded = 0;  ///< relinks whose candidate was a still-live occluded track (taken over)
+  std::size_t held_frames = 0;    ///< track-frames reported as New while waiting for a decision
 };
 
 class TrackLinker {

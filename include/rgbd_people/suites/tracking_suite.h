@@ -14,6 +14,7 @@
 
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/eval/mot_eval.h"
+#include "rgbd_people/reid/track_linker.h"
 
 namespace rgbd_people::suites {
 
@@ -28,6 +29,12 @@ struct TrackingSuiteOptions {
   /// sub-clustering, voxel sizes), which detect every video again.
   std::string ablations = "tracker";
   bool stress = true;     ///< run the multi-sensor stress test
+  /// Also run the full method with re-identification of new tracks against lost ones (variant
+  /// "re-identification (<reid.method>)", group "reid": the full tracker's output through a
+  /// reid::TrackLinker with config.reid / config.reid_track). Each detection's signature comes from
+  /// the truth person nearest to it (mask and simulated skeletal-tracker skeleton), computed once
+  /// while detecting. docs/tracking.md, "Re-identification in tracking".
+  bool reid = false;
   int jobs = 2;           ///< videos simulated and detected in parallel
   double min_visible = 0.5;  ///< ground-truth people less visible than this are "don't care"
   /// Progress messages (one line each); may be empty.
@@ -58,6 +65,8 @@ struct VariantScore {
   double value = 0;   ///< its value
   std::vector<SequenceScore> videos;
   eval::MotMetrics d2, d3;  ///< overall (py-motmetrics' overall: summed counts)
+  bool reid = false;                ///< output passed through the track linker
+  reid::TrackLinkerStats linker;    ///< its counts summed over the videos (reid variants)
 };
 
 /// 3D MOTP by distance from the sensor (thesis Fig. 3.17) for the full method.
@@ -85,6 +94,9 @@ struct TrackingSuiteResult {
   std::vector<RangeBin> ranges;
   std::optional<StressResult> stress;
   double detect_ms = 0, track_ms = 0;    ///< medians per frame of the full method
+  double signature_ms = 0;               ///< median signature time per detection (reid runs)
+  std::size_t signatures = 0;            ///< usable signatures computed (reid runs)
+  std::size_t signature_misses = 0;      ///< detections (above threshold) without a usable view
   double seconds = 0;                    ///< wall time of the run
   const VariantScore& full() const { return variants.front(); }
 };
