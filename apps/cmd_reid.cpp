@@ -280,7 +280,7 @@ void addReidEnroll(CLI::App& reid, Global& global) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("recording", a->recording, "recording folder with ground truth (masks, tracker skeletons)")->required();
-  cmd->add_option("-o,--output", a->output, "gallery file to write (.rgbg)")->required();
+  cmd->add_option("-o,--output", a->output, "gallery file to write (e.g. people.gal, docs/reid-gallery-format.md)")->required();
   cmd->add_option("--method", a->method, "method (default: the config's reid.method)");
   cmd->callback([&global, a] {
     resolveConfig(global);
