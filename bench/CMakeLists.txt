@@ -24,3 +24,8 @@ rgbdp_warnings(bench_color)
 add_executable(bench_track bench_track.cpp)
 target_link_libraries(bench_track PRIVATE rgbd_people_track benchmark::benchmark)
 rgbdp_warnings(bench_track)
+
+# Re-identification matching (issue 8): signature distances and gallery ranking, brute vs pruned vs FLANN.
+add_executable(bench_reid_matching bench_reid_matching.cpp)
+target_link_libraries(bench_reid_matching PRIVATE rgbd_people_reid opencv_flann benchmark::benchmark)
+rgbdp_warnings(bench_reid_matching)
