@@ -203,8 +203,15 @@ void addReidBench(CLI::App& reid, Global& global) {
     a->o.log = [&global](const std::string& m) {
       if (!global.quiet) spdlog::info("{}", m);
     };
+    // A progress bar that also stops the run after Ctrl-C (Progress::update throws Interrupted).
+    std::unique_ptr<Progress> bar;
+    a->o.progress = [&bar, &global](std::size_t done, std::size_t total) {
+      if (!bar) bar = std::make_unique<Progress>("reid bench", total, !global.quiet);
+      bar->update(done);
+    };
     const auto t0 = std::chrono::steady_clock::now();
     const suites::ReidSuiteResult r = suites::runReidSuite(a->o, global.config);
+    bar.reset();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::ostringstream md;
     md << "Re-identification suite " << r.suite << " (seed " << r.seed << "): " << r.gallery_views << " gallery + "

@@ -271,6 +271,7 @@ void generateReidViews(const ReidSuiteOptions& options, const Config& config,
   const Resolved r = resolve(options);
   const std::vector<Job> jobs = jobsOf(*r.def, r.people);
   std::mutex m;
+  std::size_t done = 0;
   parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
     renderSequence(jobs[i], options.seed, r.frames, config, [&](const reid::PersonView& v) {
       reid::PersonView copy = v;  // the world reuses its buffers: the sink may keep the view
@@ -280,6 +281,9 @@ void generateReidViews(const ReidSuiteOptions& options, const Config& config,
       std::lock_guard<std::mutex> lock(m);
       sink(copy, jobs[i].gallery);
     });
+    std::lock_guard<std::mutex> lock(m);
+    ++done;
+    if (options.progress) options.progress(done, jobs.size());
   });
 }
 
@@ -374,9 +378,10 @@ ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& conf
           out.sigs[m].push_back(std::move(s));
         }
       });
+      std::lock_guard<std::mutex> lock(log_mutex);
       const std::size_t k = ++done;
+      if (options.progress) options.progress(k, jobs.size());
       if (options.log && (k % 10 == 0 || k == jobs.size())) {
-        std::lock_guard<std::mutex> lock(log_mutex);
         options.log("reid suite " + r.def->name + ": " + std::to_string(k) + "/" + std::to_string(jobs.size()) +
                     " sequences");
       }

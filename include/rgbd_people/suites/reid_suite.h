@@ -25,6 +25,9 @@ struct ReidSuiteOptions {
   int frames = 0;          ///< frames per sequence, 0 = the suite's default
   int jobs = 2;            ///< worker threads (rendering and extraction)
   std::function<void(const std::string&)> log;  ///< progress lines; may be empty
+  /// Called after each rendered sequence (done, total), from the worker threads one at a time; may
+  /// throw to stop the run (the exception is rethrown by runReidSuite / generateReidViews). May be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
   void validate() const;   ///< Throws Error("reid suite", ...).
 };
 
