@@ -271,11 +271,31 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations, 
       v.push_back({"reid sweep", n.str(), "reid_track.max_distance", x,
                    [x](Config& c) { c.reid_track.max_distance = x; }, false, false, true});
     }
-    for (double x : {0.5, 0.6, 0.8, 1.0}) {
+    for (double x : {0.5, 0.8, 1.0}) {
       std::ostringstream n;
       n << "reid_track.vote_fraction=" << x;
       v.push_back({"reid sweep", n.str(), "reid_track.vote_fraction", x,
                    [x](Config& c) { c.reid_track.vote_fraction = x; }, false, false, true});
+    }
+    for (double x : {0.0, 0.2, 0.3, 0.5}) {
+      std::ostringstream n;
+      n << "reid_track.hold_time=" << x;
+      v.push_back({"reid sweep", n.str(), "reid_track.hold_time", x, [x](Config& c) { c.reid_track.hold_time = x; },
+                   false, false, true});
+    }
+    for (double x : {2.0, 3.0}) {
+      std::ostringstream n;
+      n << "reid_track.min_frames=" << x;
+      v.push_back({"reid sweep", n.str(), "reid_track.min_frames", x,
+                   [x](Config& c) { c.reid_track.min_frames = int(x); }, false, false, true});
+      std::ostringstream n2;
+      n2 << "reid_track.min_frames=" << x << ", hold_time=0.3";
+      v.push_back({"reid sweep", n2.str(), "", x,
+                   [x](Config& c) {
+                     c.reid_track.min_frames = int(x);
+                     c.reid_track.hold_time = 0.3;
+                   },
+                   false, false, true});
     }
   }
   if (ablations == "none") return v;
