@@ -56,6 +56,7 @@ void ReidTrackOptions::validate() const {
           "must be in (0, 1]");
   require(finite(max_distance) && max_distance >= 0, "reid_track", "max_distance", "must be >= 0");
   require(finite(max_speed) && max_speed > 0, "reid_track", "max_speed", "must be > 0");
+  require(finite(hold_time) && hold_time >= 0, "reid_track", "hold_time", "must be >= 0");
 }
 
 }  // namespace rgbd_people

@@ -147,8 +147,6 @@ struct TrackLinker::Impl {
 TrackLinker::TrackLinker(const ReidTrackOptions& options, const ReidOptions& reid) : impl_(std::make_unique<Impl>()) {
   options.validate();
   reid.validate();
-  if (!(std::isfinite(options.hold_time) && options.hold_time >= 0))
-    throw Error("reid_track", "hold_time: must be >= 0");
   impl_->options = options;
   impl_->reid = reid;
 }
@@ -227,9 +225,17 @@ TrackFrame TrackLinker::update(const TrackFrame& frame, const std::map<int, Sign
   std::set<int> live_outputs;  // ids reported by decided, not retired tracks
   for (const auto& [id, t] : m.tracks)
     if (t.decided && !t.retired) live_outputs.insert(t.output);
+  // A track the tracker reports now (validated or occluded) whose hold time is over decides with
+  // the signatures it has, however few: its id is about to be reported and never changes after.
+  std::set<int> reported_now;
+  for (const Track& tr : frame.tracks)
+    if (tr.state != TrackState::New && tr.state != TrackState::Deleted) reported_now.insert(tr.id);
   std::vector<int> deciding;
-  for (auto& [id, t] : m.tracks)
-    if (!t.decided && !t.retired && t.probe.size() >= std::size_t(o.min_frames)) deciding.push_back(id);
+  for (auto& [id, t] : m.tracks) {
+    if (t.decided || t.retired || t.probe.empty()) continue;
+    const bool due = reported_now.count(id) && now - t.first_stamp >= o.hold_time - 1e-9;
+    if (t.probe.size() >= std::size_t(o.min_frames) || due) deciding.push_back(id);
+  }
   std::set<int> taken;
   while (!deciding.empty()) {
     int best_track = -1;
