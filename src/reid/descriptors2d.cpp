@@ -160,8 +160,10 @@ class Descriptor2d final : public Extractor {
     const int y0 = std::max(0, int(std::floor(box.y)) / kCropAlign * kCropAlign);
     const int x1 = std::min(colour.cols, int(std::ceil(box.x + box.width)));
     const int y1 = std::min(colour.rows, int(std::ceil(box.y + box.height)));
+    const cv::Rect crop(x0, y0, x1 - x0, y1 - y0);
     cv::Mat grey;
-    cv::cvtColor(colour(cv::Rect(x0, y0, x1 - x0, y1 - y0)), grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(colour(crop), grey, cv::COLOR_BGR2GRAY);
+    if (options_.mask_background) fillBackground(view.mask, colour.size(), crop, grey);
     for (Candidate& c : candidates) c.pixel -= cv::Point2f(float(x0), float(y0));
 
     std::vector<std::uint8_t> ok(candidates.size(), 0);
@@ -196,6 +198,25 @@ class Descriptor2d final : public Extractor {
     if (view.mask.size() != expected && view.mask.size() != f.color.size())
       throw Error(src, "person mask is " + std::to_string(view.mask.cols) + "x" + std::to_string(view.mask.rows) +
                            ", not the depth image's " + std::to_string(expected.width) + "x" + std::to_string(expected.height));
+  }
+
+  // reid.mask_background: the crop's pixels off the person's mask (the mask itself, not widened)
+  // take the mean grey of its pixels on the mask, so that a pattern reaching over the silhouette
+  // sees the person's outline against a plain surround instead of whatever is behind the person
+  // (which differs between gallery and probe). A crop with no mask pixel is left as it is.
+  static void fillBackground(const cv::Mat& mask, cv::Size colour, const cv::Rect& crop, cv::Mat& grey) {
+    cv::Mat on;
+    if (mask.size() == colour) {
+      on = mask(crop) != 0;
+    } else {
+      // A depth-grid mask: nearest neighbour (the same pixels as onMask's at 2:1).
+      cv::Mat full;
+      cv::resize(mask, full, colour, 0, 0, cv::INTER_NEAREST);
+      on = full(crop) != 0;
+    }
+    if (cv::countNonZero(on) == 0) return;
+    const double mean = cv::mean(grey, on)[0];
+    grey.setTo(cv::Scalar(std::round(mean)), ~on);
   }
 
   // One row of `rows` per candidate (crop coordinates); ok[k] = 1 where the descriptor exists.

@@ -476,6 +476,10 @@ struct ReidOptions {
   std::string matching = "tj";
   /// No Hands and Feet: leave wrists, hands, ankles and feet out of the signature (thesis 4.1.9).
   bool no_hands_feet = false;
+  /// 2D descriptors at the joints: pixels off the person's mask take the person's mean grey before
+  /// describing, so patches over the silhouette do not describe the background (project extension;
+  /// docs/reid-descriptors.md).
+  bool mask_background = false;
   /// Frames used: those with at least this many tracked joints (Table 4.1 BIWI: all frames, 10-20 tracked;
   /// IAS-Lab: all 15 tracked). 0 = every frame with a skeleton.
   int min_tracked_joints = 0;
@@ -500,6 +504,7 @@ struct ReidOptions {
     v("radius_depth", radius_depth, "-", "z of eq. 4.1: root (the target's distance) | joint", "thesis eq. 4.1");
     v("matching", matching, "-", "tj (tracked joints of the probe) | aj (all joints, untracked replaced by the tracked mirror)", "thesis 4.1.5");
     v("no_hands_feet", no_hands_feet, "-", "leave wrists, hands, ankles and feet out (NHF)", "thesis 4.1.9");
+    v("mask_background", mask_background, "-", "2D descriptors: pixels off the person's mask take the person's mean grey", "project extension (docs/reid-descriptors.md)");
     v("min_tracked_joints", min_tracked_joints, "joints", "frames with fewer tracked joints are not used (0 = all)", "thesis 4.1.9, Fig. 4.3");
     v("max_range", max_range, "m", "frames with the person farther than this are not used", "thesis 4.1.9, footnote 5");
     v("border_margin", border_margin, "px", "frames with the person's mask this close to the left/right border are not used", "thesis 4.1.9, footnote 5");
