@@ -188,6 +188,28 @@ class SiftKeypoints final : public Extractor {
 
 }  // namespace
 
+}  // namespace rgbd_people::reid::detail
+
+namespace rgbd_people::reid {
+
+Signature colorSamplesSignature(const std::vector<cv::Vec3b>& bgr, const ReidOptions& options) {
+  const int bins = options.hist_bins;
+  if (bins < 2 || bins > 64) throw Error("reid", "hist_bins: must be in [2, 64]");
+  Signature sig;
+  sig.method = "global-hist";
+  sig.metric = Metric::Bhattacharyya;
+  sig.per_joint = false;
+  sig.rows = cv::Mat::zeros(1, bins * bins * bins, CV_32F);
+  float* h = sig.rows.ptr<float>(0);
+  for (const cv::Vec3b& c : bgr) h[detail::rgbBin(c, bins)] += 1.0f;
+  sig.valid.assign(1, detail::normalizeRow(h, sig.rows.cols) ? 1 : 0);
+  return sig;
+}
+
+}  // namespace rgbd_people::reid
+
+namespace rgbd_people::reid::detail {
+
 std::unique_ptr<Extractor> makeBaselineExtractor(const ReidOptions& options) {
   if (options.method == "global-hist") return std::make_unique<GlobalHist>(options);
   if (options.method == "local-hist") return std::make_unique<LocalHist>(options);

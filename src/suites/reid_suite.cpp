@@ -22,7 +22,7 @@
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
-#include "parallel.h"
+#include "suite_util.h"
 
 namespace rgbd_people::suites {
 
@@ -32,13 +32,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 void require(bool ok, const std::string& problem) {
   if (!ok) throw Error("reid suite", problem);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // ---- the suites' sequences ----------------------------------------------------------------------

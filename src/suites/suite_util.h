@@ -1,4 +1,4 @@
-// Private to the suites room: a parallel loop over independent items.
+// Private to the suites room: a parallel loop over independent items and the median of timings.
 #pragma once
 
 #include <algorithm>
@@ -37,6 +37,14 @@ inline void parallelFor(std::size_t n, int jobs, const std::function<void(std::s
   worker();
   for (auto& th : threads) th.join();
   if (error) std::rethrow_exception(error);
+}
+
+/// Median (mean of the two middle values for an even count); 0 for none.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace rgbd_people::suites

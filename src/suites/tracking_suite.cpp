@@ -23,6 +23,7 @@
 #include "rgbd_people/track/pipeline.h"
 #include "rgbd_people/track/tracker.h"
 #include "plot.h"
+#include "suite_util.h"
 
 namespace fs = std::filesystem;
 
@@ -32,38 +33,6 @@ namespace {
 
 void require(bool ok, const std::string& problem) {
   if (!ok) throw Error("tracking suite", problem);
-}
-
-// Runs f(i) for i in [0, n) on `jobs` threads; the first exception is rethrown.
-void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& f) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex m;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next++;
-      if (i >= n) return;
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        next = n;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  const int t = std::max(1, std::min<int>(jobs, int(n)));
-  for (int k = 1; k < t; ++k) threads.emplace_back(worker);
-  worker();
-  for (auto& th : threads) th.join();
-  if (error) std::rethrow_exception(error);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // A video detected once: every candidate (with its colours) per frame, so that tracker variants and
@@ -148,7 +117,12 @@ DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64
             continue;
           }
           const auto t0 = std::chrono::steady_clock::now();
-          sigs.push_back(detectionSignature(d, wf, *extractor, config.reid));
+          // global-hist: the detection's own colour samples (no truth, no skeleton: the live path);
+          // other methods: the truth person's mask and simulated skeleton.
+          if (config.reid.method == "global-hist")
+            sigs.push_back(std::make_shared<const reid::Signature>(reid::colorSamplesSignature(d.colors, config.reid)));
+          else
+            sigs.push_back(detectionSignature(d, wf, *extractor, config.reid));
           if (sigs.back())
             out.signature_ms.push_back(
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

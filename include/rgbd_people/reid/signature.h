@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/matx.hpp>
 
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/parameters.h"
@@ -100,6 +101,12 @@ class Extractor {
   /// (mask or image sizes that disagree, no colour where the method needs it).
   virtual Signature compute(const PersonView& view) const = 0;
 };
+
+/// The global-hist signature (options.hist_bins^3 RGB bins, Bhattacharyya) of colour samples such
+/// as Detection::colors, the detector's cluster voxels: needs no skeleton and no mask, so it is
+/// available for every detection from its first frame (re-identification in tracking without a
+/// skeletal tracker). Signatures of views computed by the "global-hist" extractor compare with it.
+Signature colorSamplesSignature(const std::vector<cv::Vec3b>& bgr, const ReidOptions& options);
 
 /// The extractor of options.method (after options.validate()); throws Error("reid: method: ...")
 /// listing the available methods for an unknown or unavailable one (3D methods need PCL).
