@@ -8,12 +8,15 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/io/mot.h"
+#include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/track/pipeline.h"
 #include "rgbd_people/viz/draw.h"
 #include "rgbd_people/viz/topview.h"
@@ -37,6 +40,12 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (!a.video.empty()) video = std::make_unique<VideoWriter>(a.video, config.output);
   MotTrackFilter filter;  // what the MOT file reports: validated tracks, occluded ones included
   filter.include_new = false;
+  // Re-identification of new tracks against lost ones (reid_track; docs/tracking.md): without a
+  // skeletal tracker the signature is the colour histogram of each detection's own samples.
+  ReidOptions link_reid = config.reid;
+  link_reid.method = "global-hist";
+  std::optional<reid::TrackLinker> linker;
+  if (config.reid_track.enabled) linker.emplace(config.reid_track, link_reid);
 
   TrackRunSummary s;
   std::vector<TrackFrame> all;
@@ -47,6 +56,15 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   Frame f;
   while (s.frames < a.max_frames && source->next(f)) {
     track::PipelineResult r = pipeline.process(f);
+    if (linker) {
+      std::map<int, reid::Signature> signatures;  // key: the detection's index in the tracker's input
+      if (r.input)
+        for (std::size_t j = 0; j < r.input->detections.detections.size(); ++j) {
+          const Detection& d = r.input->detections.detections[j];
+          if (!d.colors.empty()) signatures[int(j)] = reid::colorSamplesSignature(d.colors, link_reid);
+        }
+      r.tracks = linker->update(r.tracks, signatures);
+    }
     detect_ms.push_back(r.detect_ms);
     track_ms.push_back(r.track_ms);
     s.detections += r.detection.frame.detections.size();
@@ -96,6 +114,7 @@ void addTrack(CLI::App& app, Global& global) {
     TrackRunArgs run;
     SourceFlags flags;
     std::string appearance;
+    bool reid = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("input", a->run.input, "recording, PCD file/folder, image-pair folder or disparity PGM")->required();
@@ -106,11 +125,13 @@ void addTrack(CLI::App& app, Global& global) {
   cmd->add_option("--detections", a->run.detections, "the detections too, as JSON Lines");
   cmd->add_option("--appearance", a->appearance, "tracker appearance term: online | fixed | bhattacharyya | none");
   cmd->add_option("--max-frames", a->run.max_frames, "process at most this many frames");
+  cmd->add_flag("--reid", a->reid, "re-identify new tracks against recently lost ones by colour (reid_track.enabled)");
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
     Config c = global.config;
     if (!a->appearance.empty()) c.tracker.appearance = a->appearance;
+    if (a->reid) c.reid_track.enabled = true;
     a->run.source_options = a->flags.options(global);
     a->run.print = true;
     const TrackRunSummary s = runTracking(a->run, c, global.quiet);

@@ -23,7 +23,10 @@
 namespace rgbd_people::reid::detail {
 namespace {
 
-enum class Kind { Sift, Orb, Brisk, Akaze, Brief, Freak };
+enum class Kind { Sift, OpponentSift, Orb, Brisk, Akaze, Brief, Freak };
+// SIFT on the intensity and on the two opponent-colour channels (van de Sande et al. 2010,
+// "OpponentSIFT"): grey SIFT cannot tell plain clothes of similar intensity apart.
+bool siftLike(Kind k) { return k == Kind::Sift || k == Kind::OpponentSift; }
 
 // A joint is described only when its pixel lies on the person's mask dilated by this many pixels
 // (at 640 mask columns; scaled with the mask's width, at least 1): joints a little off the
@@ -67,6 +70,7 @@ struct Candidate {
 const char* kindName(Kind k) {
   switch (k) {
     case Kind::Sift: return "sift";
+    case Kind::OpponentSift: return "opponent-sift";
     case Kind::Orb: return "orb";
     case Kind::Brisk: return "brisk";
     case Kind::Akaze: return "akaze";
@@ -79,6 +83,7 @@ const char* kindName(Kind k) {
 int kindDims(Kind k) {
   switch (k) {
     case Kind::Sift: return 128;
+    case Kind::OpponentSift: return 3 * 128;
     case Kind::Orb: return 32;
     case Kind::Brisk: return 64;
     case Kind::Akaze: return 61;
@@ -91,7 +96,8 @@ int kindDims(Kind k) {
 // How far from a joint (px) the method reads pixels, with its smoothing, for radius r.
 double cropReach(Kind k, double r) {
   switch (k) {
-    case Kind::Sift: return 2.5 * r + 16.0;                 // window radius 1.77 r, level blur 3 x r / 6
+    case Kind::Sift:
+    case Kind::OpponentSift: return 2.5 * r + 16.0;                 // window radius 1.77 r, level blur 3 x r / 6
     // ORB and AKAZE are resampled to their native radius (describeResampled): at that scale ORB
     // needs 31 px to the edge besides the 15.5 px patch (40 px = 2.6 x 15.5), AKAZE its grid corner
     // (28 px) and some room for the diffusion (48 px = 2.4 x 20).
@@ -118,7 +124,7 @@ class Descriptor2d final : public Extractor {
   }
 
   const std::string& name() const override { return name_; }
-  Metric metric() const override { return kind_ == Kind::Sift ? Metric::L2 : Metric::Hamming; }
+  Metric metric() const override { return siftLike(kind_) ? Metric::L2 : Metric::Hamming; }
   bool perJoint() const override { return true; }
   int dims() const override { return kindDims(kind_); }
 
@@ -133,7 +139,7 @@ class Descriptor2d final : public Extractor {
     s.metric = metric();
     s.per_joint = true;
     s.set = sk.jointSet();
-    s.rows = cv::Mat::zeros(n, dims(), kind_ == Kind::Sift ? CV_32F : CV_8U);
+    s.rows = cv::Mat::zeros(n, dims(), siftLike(kind_) ? CV_32F : CV_8U);
     s.valid.assign(std::size_t(n), 0);
     for (std::size_t i = 0; i < sk.size(); ++i) s.state.push_back(sk[i].state);
     s.person = view.person;
@@ -161,17 +167,41 @@ class Descriptor2d final : public Extractor {
     const int x1 = std::min(colour.cols, int(std::ceil(box.x + box.width)));
     const int y1 = std::min(colour.rows, int(std::ceil(box.y + box.height)));
     const cv::Rect crop(x0, y0, x1 - x0, y1 - y0);
-    cv::Mat grey;
-    cv::cvtColor(colour(crop), grey, cv::COLOR_BGR2GRAY);
-    if (options_.mask_background) fillBackground(view.mask, colour.size(), crop, grey);
+    std::vector<cv::Mat> channels;  // grey, or intensity + the two opponent channels
+    if (kind_ == Kind::OpponentSift) {
+      cv::Mat f;
+      colour(crop).convertTo(f, CV_32F);
+      std::vector<cv::Mat> bgr;
+      cv::split(f, bgr);
+      const cv::Mat &B = bgr[0], &G = bgr[1], &R = bgr[2];
+      for (const cv::Mat& o : {cv::Mat((R + G + B) / 3.0), cv::Mat((R - G) * 0.5 + 127.5),
+                               cv::Mat((R + G - 2 * B) * 0.25 + 127.5)}) {
+        cv::Mat u;
+        o.convertTo(u, CV_8U);
+        channels.push_back(u);
+      }
+    } else {
+      cv::Mat grey;
+      cv::cvtColor(colour(crop), grey, cv::COLOR_BGR2GRAY);
+      channels.push_back(grey);
+    }
+    if (options_.mask_background)
+      for (cv::Mat& c : channels) fillBackground(view.mask, colour.size(), crop, c);
     for (Candidate& c : candidates) c.pixel -= cv::Point2f(float(x0), float(y0));
 
-    std::vector<std::uint8_t> ok(candidates.size(), 0);
+    std::vector<std::uint8_t> ok(candidates.size(), 1);
     cv::Mat rows(int(candidates.size()), dims(), s.rows.type(), cv::Scalar(0));
-    try {
-      describe(grey, candidates, rows, ok);
-    } catch (const cv::Exception& e) {
-      throw Error("reid", name_ + ": OpenCV failed on a person view: " + e.err);
+    const int per_channel = dims() / int(channels.size());
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      std::vector<std::uint8_t> ok_c(candidates.size(), 0);
+      cv::Mat rows_c(int(candidates.size()), per_channel, s.rows.type(), cv::Scalar(0));
+      try {
+        describe(channels[c], candidates, rows_c, ok_c);
+      } catch (const cv::Exception& e) {
+        throw Error("reid", name_ + ": OpenCV failed on a person view: " + e.err);
+      }
+      rows_c.copyTo(rows.colRange(int(c) * per_channel, int(c + 1) * per_channel));
+      for (std::size_t k = 0; k < ok.size(); ++k) ok[k] = ok[k] && ok_c[k];
     }
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       if (!ok[k]) continue;
@@ -242,7 +272,7 @@ class Descriptor2d final : public Extractor {
     // SIFT and BRISK: one compute() on the crop; the candidate index rides in KeyPoint::class_id.
     std::vector<cv::KeyPoint> kps;
     for (std::size_t k = 0; k < cand.size(); ++k) {
-      if (kind_ == Kind::Sift) {
+      if (siftLike(kind_)) {
         const double size = std::max(kSiftMinSize, cand[k].radius * kSiftSizePerRadius);
         const int layers = int(std::lround(3.0 * std::log2(size / kSiftBaseSize)));  // octave * 3 + layer
         const int octave = layers < 1 ? 0 : std::min(6, (layers - 1) / 3);
@@ -335,7 +365,7 @@ class Descriptor2d final : public Extractor {
 }  // namespace
 
 std::unique_ptr<Extractor> make2dExtractor(const ReidOptions& options) {
-  for (Kind k : {Kind::Sift, Kind::Orb, Kind::Brisk, Kind::Akaze, Kind::Brief, Kind::Freak})
+  for (Kind k : {Kind::Sift, Kind::OpponentSift, Kind::Orb, Kind::Brisk, Kind::Akaze, Kind::Brief, Kind::Freak})
     if (options.method == kindName(k)) return std::make_unique<Descriptor2d>(k, options);
   return nullptr;
 }

@@ -10,7 +10,7 @@
 
 namespace rgbd_people::reid::detail {
 
-/// sift orb brisk akaze (OpenCV) brief freak (the project's own): src/reid/descriptors2d.cpp.
+/// sift opponent-sift orb brisk akaze (OpenCV) brief freak (the project's own): src/reid/descriptors2d.cpp.
 std::unique_ptr<Extractor> make2dExtractor(const ReidOptions& options);
 /// surf (the project's own): src/reid/surf.cpp.
 std::unique_ptr<Extractor> makeSurfExtractor(const ReidOptions& options);

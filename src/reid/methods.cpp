@@ -8,7 +8,7 @@
 namespace rgbd_people::reid {
 
 std::vector<std::string> methodNames() {
-  std::vector<std::string> names{"sift", "surf", "orb", "brisk", "akaze", "brief", "freak"};
+  std::vector<std::string> names{"sift", "opponent-sift", "surf", "orb", "brisk", "akaze", "brief", "freak"};
 #if RGBDP_HAVE_PCL_REID
   for (const char* n : {"pfh", "pfhrgb", "fpfh", "shot", "shotrgb"}) names.emplace_back(n);
 #endif

@@ -17,7 +17,7 @@ bool finite(double x) { return std::isfinite(x); }
 
 // Every method name the project knows (a build without PCL lacks the 3D ones: makeExtractor says so).
 const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> names{"sift",   "surf",   "orb",  "brisk", "akaze", "brief",
+  static const std::vector<std::string> names{"sift",   "opponent-sift", "surf",   "orb",  "brisk", "akaze", "brief",
                                               "freak",  "pfh",    "pfhrgb", "fpfh", "shot", "shotrgb",
                                               "global-hist", "local-hist", "sift-keypoints"};
   return names;

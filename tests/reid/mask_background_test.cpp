@@ -55,6 +55,7 @@ Signature run(const std::string& method, bool mask_background, const PersonView&
   ReidOptions o;
   o.method = method;
   o.mask_background = mask_background;
+  o.radius_m = 0.10;  // the view's geometry: centre joints' patterns stay on the person at R = 0.1 m
   return makeExtractor(o)->compute(v);
 }
 
@@ -62,7 +63,7 @@ double rowDistance(const Signature& a, const Signature& b, int i) {
   return cv::norm(a.rows.row(i), b.rows.row(i), a.metric == Metric::Hamming ? cv::NORM_HAMMING : cv::NORM_L2);
 }
 
-TEST(MaskBackground, OffByDefault) { EXPECT_FALSE(ReidOptions().mask_background); }
+TEST(MaskBackground, OnByDefault) { EXPECT_TRUE(ReidOptions().mask_background); }
 
 TEST(MaskBackground, EdgeJointsNoLongerDependOnTheBackground) {
   const PersonView a = view(1), b = view(2);

@@ -462,13 +462,17 @@ struct TrackerOptions {
 
 /// Short-term re-identification: the Skeleton-based Person Signature (thesis 4.1) and its baselines.
 struct ReidOptions {
-  /// Descriptor at the joints: sift | surf | orb | brisk | akaze | brief | freak (2D, thesis 4.1.4),
-  /// pfh | pfhrgb | fpfh | shot | shotrgb (3D, PCL) or a baseline: global-hist | local-hist |
-  /// sift-keypoints (thesis 4.1.9). SIFT gave the best rank-1 (Table 4.1).
-  std::string method = "sift";
+  /// Descriptor at the joints: sift | opponent-sift | surf | orb | brisk | akaze | brief | freak (2D,
+  /// thesis 4.1.4; opponent-sift is the project's: SIFT on intensity and the two opponent-colour
+  /// channels), pfh | pfhrgb | fpfh | shot | shotrgb (3D, PCL) or a baseline: global-hist |
+  /// local-hist | sift-keypoints (thesis 4.1.9). SIFT gave the thesis's best rank-1 (Table 4.1).
+  /// Default: opponent-sift, which reaches multi-frame rank-1 100 % on the synthetic suites
+  /// (docs/results.md); set "sift" for the thesis's own method.
+  std::string method = "opponent-sift";
   /// R of eq. 4.1: metric radius of the descriptor around each joint, m; the pixel radius is
-  /// r = f R / z (thesis 4.1.4; the thesis does not state R: project choice, swept in docs/results.md).
-  double radius_m = 0.10;
+  /// r = f R / z (thesis 4.1.4; the thesis does not state R: project choice, swept in docs/results.md:
+  /// with the background masked 0.2-0.3 m is best for SIFT on the synthetic suites).
+  double radius_m = 0.3;
   /// z of eq. 4.1: "root" (the hip centre / torso depth, the target's distance) or "joint" (each joint's).
   std::string radius_depth = "root";
   /// Matching: "tj" (Tracked Joints: only joints tracked in the probe frame) or "aj" (All Joints: an
@@ -479,7 +483,7 @@ struct ReidOptions {
   /// 2D descriptors at the joints: pixels off the person's mask take the person's mean grey before
   /// describing, so patches over the silhouette do not describe the background (project extension;
   /// docs/reid-descriptors.md).
-  bool mask_background = false;
+  bool mask_background = true;
   /// Frames used: those with at least this many tracked joints (Table 4.1 BIWI: all frames, 10-20 tracked;
   /// IAS-Lab: all 15 tracked). 0 = every frame with a skeleton.
   int min_tracked_joints = 0;
@@ -488,10 +492,12 @@ struct ReidOptions {
   /// Frames with the person cut by the image's left or right border are not used (footnote 5): the
   /// person's mask may come this close to the border, px.
   int border_margin = 2;
-  /// Gallery search: "auto" (kd-tree / LSH index when the gallery has more than knn_min_gallery frames),
-  /// "brute", "index" (thesis 4.1.9: FLANN).
+  /// Gallery search: "brute", "index" (exact pruned search: a frame stops adding joints once it is
+  /// worse than its subject's best so far; the same ranking as brute force, never slower) or "auto"
+  /// (index from knn_min_gallery frames). The thesis used FLANN (4.1.9); an approximate kd-tree does
+  /// not pay here (docs/reid-gallery-format.md).
   std::string search = "auto";
-  int knn_min_gallery = 2000;
+  int knn_min_gallery = 100;
   /// Bins per channel of the RGB colour histograms of the baselines (thesis 4.1.9 gives none: project choice).
   int hist_bins = 8;
   /// Lowe's ratio of the sift-keypoints baseline (object-recognition matching, thesis 4.1.9).
@@ -499,8 +505,8 @@ struct ReidOptions {
 
   template <class V>
   void visit(V& v) {
-    v("method", method, "-", "descriptor at the joints (sift surf orb brisk akaze brief freak pfh pfhrgb fpfh shot shotrgb) or baseline (global-hist local-hist sift-keypoints)", "thesis 4.1.4, Table 4.1 (sift best)");
-    v("radius_m", radius_m, "m", "R of eq. 4.1: metric descriptor radius, r = f R / z pixels", "thesis eq. 4.1; R unstated: project choice");
+    v("method", method, "-", "descriptor at the joints (sift opponent-sift surf orb brisk akaze brief freak pfh pfhrgb fpfh shot shotrgb) or baseline (global-hist local-hist sift-keypoints)", "thesis 4.1.4, Table 4.1 (sift best)");
+    v("radius_m", radius_m, "m", "R of eq. 4.1: metric descriptor radius, r = f R / z pixels", "thesis eq. 4.1; R unstated: project choice (swept, docs/results.md)");
     v("radius_depth", radius_depth, "-", "z of eq. 4.1: root (the target's distance) | joint", "thesis eq. 4.1");
     v("matching", matching, "-", "tj (tracked joints of the probe) | aj (all joints, untracked replaced by the tracked mirror)", "thesis 4.1.5");
     v("no_hands_feet", no_hands_feet, "-", "leave wrists, hands, ankles and feet out (NHF)", "thesis 4.1.9");
@@ -508,8 +514,8 @@ struct ReidOptions {
     v("min_tracked_joints", min_tracked_joints, "joints", "frames with fewer tracked joints are not used (0 = all)", "thesis 4.1.9, Fig. 4.3");
     v("max_range", max_range, "m", "frames with the person farther than this are not used", "thesis 4.1.9, footnote 5");
     v("border_margin", border_margin, "px", "frames with the person's mask this close to the left/right border are not used", "thesis 4.1.9, footnote 5");
-    v("search", search, "-", "gallery nearest neighbour: auto | brute | index (kd-tree / LSH)", "thesis 4.1.9 (FLANN)");
-    v("knn_min_gallery", knn_min_gallery, "frames", "auto search builds an index from this gallery size", "project choice (measured)");
+    v("search", search, "-", "gallery nearest neighbour: auto | brute | index (exact pruned search)", "thesis 4.1.9 (FLANN); project choice (measured)");
+    v("knn_min_gallery", knn_min_gallery, "frames", "auto search uses the pruned index from this gallery size", "project choice (measured)");
     v("hist_bins", hist_bins, "-", "bins per channel of the colour-histogram baselines", "thesis 4.1.9; count: project choice");
     v("keypoint_ratio", keypoint_ratio, "-", "Lowe's ratio of the sift-keypoints baseline", "Lowe 2004; thesis 4.1.9");
   }
@@ -520,7 +526,8 @@ struct ReidOptions {
 /// Re-identification inside tracking (beyond the thesis: its stated future work, 4.3): a new track is
 /// compared with the tracks lost recently and takes the id of the one it matches.
 struct ReidTrackOptions {
-  /// Off by default until measured on the ktp-like suite (docs/results.md).
+  /// `rgbd-people track` links tracks by default when this is on (or with --reid); the library's
+  /// TrackingPipeline does not use it (the linker is a separate stage, docs/tracking.md).
   bool enabled = false;
   /// A new track is decided after this many frames with a usable signature (multi-frame voting, 4.1.8).
   int min_frames = 5;
@@ -539,7 +546,7 @@ struct ReidTrackOptions {
   /// A new track that could still be linked (a candidate exists, not decided yet) is reported as New
   /// (held back from the output) for at most this long after its first frame, s, so that a link
   /// does not change a reported id (two ID switches instead of one). 0 = never held.
-  double hold_time = 1.0;
+  double hold_time = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -551,7 +558,7 @@ struct ReidTrackOptions {
     v("vote_fraction", vote_fraction, "-", "share of the new track's votes the chosen lost track needs", "project choice");
     v("max_distance", max_distance, "-", "largest mean signature distance accepted (0 = none)", "project choice (calibrated on ktp-like)");
     v("max_speed", max_speed, "m/s", "lost tracks farther than max_speed x elapsed time are not candidates", "project choice");
-    v("hold_time", hold_time, "s", "an undecided new track with candidates is held back (reported New) this long at most", "project choice");
+    v("hold_time", hold_time, "s", "an undecided new track with candidates is held back (reported New) this long at most", "project choice (measured on ktp-like: 0 is best)");
   }
   /// Throws Error("reid_track: <key>: ...") (defined in src/reid/options.cpp).
   void validate() const;
