@@ -186,3 +186,21 @@ TEST(TrackCli, CorruptFrameMidwayLeavesExistingOutputsUntouched) {
   for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
   EXPECT_EQ(names, (std::set<std::string>{"old.jsonl", "old.txt", "rec"}));
 }
+
+// --reid puts the track linker after the tracker: with nobody lost and found again (two people
+// walking in together) it must leave every id as the tracker gave it; invalid reid_track options
+// are refused with one line naming the key.
+TEST(TrackCli, ReidKeepsIdsWhenNobodyReenters) {
+  const std::string dir = test::tempDir();
+  const std::string rec = makeRecording(dir);
+  const CliRun plain = run("-q track " + rec + " -o " + dir + "/plain.jsonl");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const CliRun linked = run("-q track " + rec + " --reid -o " + dir + "/linked.jsonl");
+  ASSERT_EQ(linked.status, 0) << linked.err;
+  const std::string a = readAll(dir + "/plain.jsonl"), b = readAll(dir + "/linked.jsonl");
+  EXPECT_EQ(lines(a), 40);
+  EXPECT_EQ(a, b);
+  const std::string args = "-q --set reid_track.min_frames=0 track " + rec + " --reid -o " + dir + "/bad.jsonl";
+  expectOneLineError(run(args), args, "min_frames");
+  EXPECT_FALSE(fs::exists(dir + "/bad.jsonl"));
+}
