@@ -169,17 +169,13 @@ class Descriptor2d final : public Extractor {
     const cv::Rect crop(x0, y0, x1 - x0, y1 - y0);
     std::vector<cv::Mat> channels;  // grey, or intensity + the two opponent channels
     if (kind_ == Kind::OpponentSift) {
-      cv::Mat f;
-      colour(crop).convertTo(f, CV_32F);
-      std::vector<cv::Mat> bgr;
-      cv::split(f, bgr);
-      const cv::Mat &B = bgr[0], &G = bgr[1], &R = bgr[2];
-      for (const cv::Mat& o : {cv::Mat((R + G + B) / 3.0), cv::Mat((R - G) * 0.5 + 127.5),
-                               cv::Mat((R + G - 2 * B) * 0.25 + 127.5)}) {
-        cv::Mat u;
-        o.convertTo(u, CV_8U);
-        channels.push_back(u);
-      }
+      // One pass over the BGR crop: rows = O3 = (R+G+B)/3, O1 = (R-G)/2 + 127.5, O2 = (R+G-2B)/4 + 127.5.
+      static const cv::Matx34f kOpponent(1.f / 3, 1.f / 3, 1.f / 3, 0.f,  //
+                                         0.f, -0.5f, 0.5f, 127.5f,        //
+                                         -0.5f, 0.25f, 0.25f, 127.5f);
+      cv::Mat opponent;
+      cv::transform(colour(crop), opponent, kOpponent);
+      cv::split(opponent, channels);
     } else {
       cv::Mat grey;
       cv::cvtColor(colour(crop), grey, cv::COLOR_BGR2GRAY);

@@ -33,6 +33,7 @@ void ReidOptions::validate() const {
     throw Error("reid", "method: unknown method '" + method + "' (one of: " + list + ")");
   }
   require(finite(radius_m) && radius_m > 0, "reid", "radius_m", "must be > 0");
+  require(finite(radius_3d_m) && radius_3d_m > 0, "reid", "radius_3d_m", "must be > 0");
   require(radius_depth == "root" || radius_depth == "joint", "reid", "radius_depth",
           "must be root or joint (got '" + radius_depth + "')");
   require(matching == "tj" || matching == "aj", "reid", "matching", "must be tj or aj (got '" + matching + "')");

@@ -159,7 +159,7 @@ class Descriptor3d final : public Extractor {
     tree->setInputCloud(cloud);
 
     // Keypoints: the joints moved to the nearest point of the cloud.
-    const float radius = float(options_.radius_m);
+    const float radius = float(options_.radius_3d_m);
     Cloud::Ptr keypoints(new Cloud);
     std::vector<int> rows_of;
     std::vector<int> idx;

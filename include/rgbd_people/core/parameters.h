@@ -473,6 +473,10 @@ struct ReidOptions {
   /// r = f R / z (thesis 4.1.4; the thesis does not state R: project choice, swept in docs/results.md:
   /// with the background masked 0.2-0.3 m is best for SIFT on the synthetic suites).
   double radius_m = 0.3;
+  /// R of the 3D descriptors (PFH, FPFH, SHOT and their colour variants): the radius of the
+  /// neighbourhood on the person's cloud, m (thesis 4.1.4: a fixed metric radius; PFH's cost grows
+  /// with the square of the points inside: project choice).
+  double radius_3d_m = 0.10;
   /// z of eq. 4.1: "root" (the hip centre / torso depth, the target's distance) or "joint" (each joint's).
   std::string radius_depth = "root";
   /// Matching: "tj" (Tracked Joints: only joints tracked in the probe frame) or "aj" (All Joints: an
@@ -507,6 +511,7 @@ struct ReidOptions {
   void visit(V& v) {
     v("method", method, "-", "descriptor at the joints (sift opponent-sift surf orb brisk akaze brief freak pfh pfhrgb fpfh shot shotrgb) or baseline (global-hist local-hist sift-keypoints)", "thesis 4.1.4, Table 4.1 (sift best)");
     v("radius_m", radius_m, "m", "R of eq. 4.1: metric descriptor radius, r = f R / z pixels", "thesis eq. 4.1; R unstated: project choice (swept, docs/results.md)");
+    v("radius_3d_m", radius_3d_m, "m", "R of the 3D descriptors: neighbourhood radius on the person's cloud", "thesis 4.1.4; value: project choice");
     v("radius_depth", radius_depth, "-", "z of eq. 4.1: root (the target's distance) | joint", "thesis eq. 4.1");
     v("matching", matching, "-", "tj (tracked joints of the probe) | aj (all joints, untracked replaced by the tracked mirror)", "thesis 4.1.5");
     v("no_hands_feet", no_hands_feet, "-", "leave wrists, hands, ankles and feet out (NHF)", "thesis 4.1.9");
