@@ -66,9 +66,15 @@ endif()
 
 rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
 rgbdp_room(eval DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs)
-rgbdp_room(track DEPS rgbd_people_core rgbd_people_io rgbd_people_detect opencv_core opencv_imgproc)
+rgbdp_room(track DEPS rgbd_people_core rgbd_people_io rgbd_people_detect rgbd_people_pose opencv_core opencv_imgproc)
+# The project's own skeletal tracker (issue 10, docs/skeleton.md); the shipped forest lives in models/.
+rgbdp_room(pose DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc Threads::Threads)
+target_compile_definitions(rgbd_people_pose PRIVATE RGBDP_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
+                           RGBDP_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/share/rgbd_people/models")
+# Action recognition (thesis ch. 5, docs/actions.md).
+rgbdp_room(action DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_imgcodecs opencv_ml Threads::Threads)
 # Evaluation suites on the synthetic world (benchmarks that combine every room).
-rgbdp_room(suites DEPS rgbd_people_sim rgbd_people_detect rgbd_people_track rgbd_people_eval rgbd_people_viz opencv_imgproc opencv_imgcodecs Threads::Threads)
+rgbdp_room(suites DEPS rgbd_people_sim rgbd_people_pose rgbd_people_action rgbd_people_detect rgbd_people_track rgbd_people_eval rgbd_people_viz opencv_imgproc opencv_imgcodecs Threads::Threads)
 
 # ---- optional room: the PCL baseline (docs/baseline-pcl.md) ------------------------------------
 # PCL's own GroundBasedPeopleDetectionApp behind a PCL-free header (include/rgbd_people/baseline),
@@ -109,7 +115,7 @@ endif()
 target_link_libraries(rgbd_people_suites PUBLIC rgbd_people_reid)
 
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_suites)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action rgbd_people_suites)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

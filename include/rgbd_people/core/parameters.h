@@ -569,6 +569,164 @@ struct ReidTrackOptions {
   void validate() const;
 };
 
+/// The project's own skeletal tracker (issue 10, docs/skeleton.md; beyond the thesis, which used the
+/// Kinect SDK and NiTE, Appendix A): per-pixel body-part classification of the person's depth pixels
+/// with a randomized decision forest on depth-difference features (Shotton et al., CVPR 2011), joint
+/// proposals by mean shift, skeleton assembly with bone-length constraints, temporal smoothing and a
+/// front/back stage. "Shotton" below is that paper.
+struct SkeletonOptions {
+  /// Forest model file; empty = the shipped models/skeleton_forest.rgbf (pose::defaultModelPath()).
+  std::string model;
+  /// The person's depth is resampled so that the focal length is this (the forest was trained at
+  /// QVGA Kinect intrinsics; depth-difference offsets are in pixel x metre units), px.
+  double focal_px = 262.5;
+  /// Classify every stride-th pixel in x and y of the resampled person crop (Shotton: subsampled).
+  int stride = 2;
+  /// Trees of the model used (0 = all).
+  int trees = 0;
+  /// Depth given to probes that fall off the person mask or on missing depth (Shotton: a large constant), m.
+  double background_depth = 10.0;
+  /// Mean shift: Gaussian bandwidth on the world surface, m (Shotton: b_c about 0.065 m).
+  double meanshift_bandwidth = 0.065;
+  /// Pixels with a class probability below this do not vote for that class's joint (Shotton: lambda_c 0.14).
+  double prob_threshold = 0.14;
+  /// Modes kept per joint (the assembly picks among them).
+  int max_proposals = 3;
+  /// A joint whose best mode has less weight than this fraction of the person's median joint weight is
+  /// Inferred (predicted from the bones / the previous frame), not Tracked.
+  double tracked_min_weight = 0.1;
+  /// A bone deviating more than this fraction from the person's expected length rejects the mode.
+  double bone_tolerance = 0.3;
+  /// Temporal smoothing: constant-velocity Kalman filter per joint; innovations farther than the gate
+  /// restart the joint, m. 0 disables smoothing.
+  double smoothing_gate_m = 0.3;
+  double smoothing_process_noise = 2.0;   ///< acceleration std, m/s^2
+  double smoothing_measurement_noise = 0.03;  ///< joint measurement std, m
+  /// Front/back: frames of consistent evidence needed before the facing hypothesis switches.
+  int facing_hysteresis = 5;
+  /// A person whose tracked state is older than this is forgotten (a new person then), s.
+  double forget_after = 1.0;
+  /// Person mask from a detection (detect/person_mask.h): depth pixels inside the detection's box whose
+  /// point lies within this horizontal radius of the person's position and above the floor band, m.
+  double mask_radius_m = 0.45;
+  double mask_floor_band_m = 0.04;
+
+  template <class V>
+  void visit(V& v) {
+    v("model", model, "-", "forest model file (empty = shipped models/skeleton_forest.rgbf)", "project (issue 10)");
+    v("focal_px", focal_px, "px", "depth resampled to this focal length before classification", "Shotton et al. 2011 (QVGA Kinect depth)");
+    v("stride", stride, "px", "classify every stride-th pixel of the resampled crop", "Shotton et al. 2011 (subsampling); value project choice (speed)");
+    v("trees", trees, "-", "trees of the model used (0 = all)", "Shotton et al. 2011 (3 trees)");
+    v("background_depth", background_depth, "m", "depth of probes off the person or on missing depth", "Shotton et al. 2011 (large constant b)");
+    v("meanshift_bandwidth", meanshift_bandwidth, "m", "mean-shift bandwidth of the joint proposals", "Shotton et al. 2011 (b_c ~ 0.065 m)");
+    v("prob_threshold", prob_threshold, "-", "pixels below this class probability do not vote for the joint", "Shotton et al. 2011 (lambda_c = 0.14)");
+    v("max_proposals", max_proposals, "-", "mean-shift modes kept per joint", "project choice");
+    v("tracked_min_weight", tracked_min_weight, "-", "joint Tracked when its mode weighs at least this x the median joint weight", "project choice");
+    v("bone_tolerance", bone_tolerance, "-", "largest relative bone-length deviation of an accepted mode", "project choice");
+    v("smoothing_gate_m", smoothing_gate_m, "m", "per-joint Kalman gate (0 = no smoothing)", "project choice");
+    v("smoothing_process_noise", smoothing_process_noise, "m/s^2", "per-joint constant-velocity acceleration std", "project choice");
+    v("smoothing_measurement_noise", smoothing_measurement_noise, "m", "per-joint measurement std", "project choice");
+    v("facing_hysteresis", facing_hysteresis, "frames", "consistent frames before the front/back hypothesis switches", "project choice");
+    v("forget_after", forget_after, "s", "a person unseen this long starts afresh", "project choice");
+    v("mask_radius_m", mask_radius_m, "m", "person mask: horizontal radius around the detection", "project choice");
+    v("mask_floor_band_m", mask_floor_band_m, "m", "person mask: points this close to the floor are not the person", "project choice (thesis 3.3.1 ground removal)");
+  }
+  /// Throws Error("skeleton", "<key>: ...") (defined in src/pose/options.cpp).
+  void validate() const;
+};
+
+/// Training of the skeletal tracker's forest (`rgbd-people skeleton train`): data generated by the
+/// synthetic world from a seed, bounded in time (issue 10: about 30 minutes on this machine).
+struct SkeletonTrainOptions {
+  int images = 10000;          ///< rendered person crops
+  int pixels_per_image = 150;  ///< body pixels sampled per crop and tree (Shotton: 2000 per image)
+  int trees = 3;               ///< Shotton: 3
+  int max_depth = 20;          ///< Shotton: 20
+  int candidate_features = 1000;   ///< features tried per node (Shotton: 2000)
+  int candidate_thresholds = 32;   ///< thresholds tried per feature (Shotton: 50)
+  double max_offset = 65.0;    ///< largest probe offset, px x m at focal_px (Shotton: 129 at VGA)
+  int min_samples_leaf = 100;  ///< a node with fewer pixels becomes a leaf
+  double min_gain = 0.01;      ///< a split gaining less entropy (bits) makes a leaf
+  double budget_minutes = 30.0;  ///< pixels per tree shrink when the calibration predicts more
+  int threads = 2;
+  /// Body ids of the training people start here (the evaluation suites use ids below it).
+  int first_body_id = 10000;
+
+  template <class V>
+  void visit(V& v) {
+    v("images", images, "-", "rendered person crops for training", "project choice (budget, issue 10)");
+    v("pixels_per_image", pixels_per_image, "-", "body pixels sampled per crop and tree", "Shotton et al. 2011 (2000); project choice (budget)");
+    v("trees", trees, "-", "trees of the forest", "Shotton et al. 2011");
+    v("max_depth", max_depth, "-", "deepest tree level", "Shotton et al. 2011");
+    v("candidate_features", candidate_features, "-", "depth features tried per node", "Shotton et al. 2011 (2000); halved for the budget");
+    v("candidate_thresholds", candidate_thresholds, "-", "thresholds tried per feature", "Shotton et al. 2011 (50)");
+    v("max_offset", max_offset, "px m", "largest probe offset at focal_px", "Shotton et al. 2011 (129 px m at VGA)");
+    v("min_samples_leaf", min_samples_leaf, "-", "nodes with fewer pixels become leaves", "project choice (model size)");
+    v("min_gain", min_gain, "bits", "smallest information gain of a split", "project choice");
+    v("budget_minutes", budget_minutes, "min", "training time bound; pixels per tree shrink to fit", "issue 10 (about 30 minutes)");
+    v("threads", threads, "-", "training threads (the result does not depend on it)", "project choice (2 cores)");
+    v("first_body_id", first_body_id, "-", "body ids of training people start here (evaluation uses lower ids)", "project choice");
+  }
+  /// Throws Error("skeleton_train", "<key>: ...") (defined in src/pose/train_options.cpp).
+  void validate() const;
+};
+
+/// Action recognition (thesis ch. 5): 3D motion flow on coloured person clouds (5.2.1), the gridded
+/// flow descriptors (5.2.2), skeleton descriptors (5.3.1), sequence classification (5.4) and online
+/// action detection (beyond the thesis: its stated future work). docs/actions.md.
+struct ActionOptions {
+  // 3D motion flow (5.2.1)
+  double voxel_size = 0.02;     ///< person clouds are voxelized at this size, m (thesis 5.2.1)
+  int flow_knn = 50;            ///< K nearest neighbours in XYZ among the source points (thesis 5.2.1)
+  double min_speed = 0.3;       ///< flow vectors slower than this are dropped, m/s (thesis 5.2.1)
+  double isolated_speed = 0.75; ///< a moving point with no neighbour faster than this is dropped, m/s (5.2.1)
+  double isolated_radius = 0.04;///< neighbourhood of that test, m (project choice: 2 voxels)
+  // Grid descriptor (5.2.2)
+  int grid_x = 4, grid_y = 4, grid_z = 4;
+  double grid_width = 2.0;      ///< m, for a person of grid_reference_height (thesis 5.2.2)
+  double grid_height = 2.3;
+  double grid_depth = 1.8;
+  double grid_reference_height = 1.75;
+  // Sequence descriptor and classification (5.4)
+  int frames = 30;              ///< frames evenly spaced in a clip (thesis 5.4)
+  double pca_variance = 0.99;   ///< PCA keeps this share of the variance (thesis 5.4); 0 = no PCA
+  std::string classifier = "nn";///< nn (Euclidean nearest neighbour, thesis 5.4) | svm
+  std::string method = "sumflow";  ///< descriptor used by default (see docs/actions.md)
+  double standard_height = 1.75;   ///< skeleton descriptors are scaled to this height (thesis 5.3.1), m
+  // Online action detection (beyond the thesis)
+  double window_s = 2.0;        ///< sliding window length, s
+  double window_step_s = 0.25;  ///< window step, s
+  double min_score = 0.5;       ///< below this the window is "no action"
+  double min_segment_s = 0.5;   ///< shorter segments are merged into their neighbours, s
+
+  template <class V>
+  void visit(V& v) {
+    v("voxel_size", voxel_size, "m", "person clouds voxelized at this size", "thesis 5.2.1");
+    v("flow_knn", flow_knn, "-", "XYZ nearest neighbours searched before the HSV match", "thesis 5.2.1 (K = 50)");
+    v("min_speed", min_speed, "m/s", "flow slower than this is dropped", "thesis 5.2.1");
+    v("isolated_speed", isolated_speed, "m/s", "moving points without a neighbour this fast are dropped", "thesis 5.2.1");
+    v("isolated_radius", isolated_radius, "m", "neighbourhood of the isolated-point test", "project choice (2 voxels)");
+    v("grid_x", grid_x, "-", "grid cells across (x)", "thesis 5.2.2 (4x4x4)");
+    v("grid_y", grid_y, "-", "grid cells vertically", "thesis 5.2.2 (4x4x4)");
+    v("grid_z", grid_z, "-", "grid cells in depth", "thesis 5.2.2 (4x4x4)");
+    v("grid_width", grid_width, "m", "grid width for a person of the reference height", "thesis 5.2.2");
+    v("grid_height", grid_height, "m", "grid height for a person of the reference height", "thesis 5.2.2");
+    v("grid_depth", grid_depth, "m", "grid depth for a person of the reference height", "thesis 5.2.2");
+    v("grid_reference_height", grid_reference_height, "m", "person height the grid sizes refer to", "thesis 5.2.2");
+    v("frames", frames, "-", "frames evenly spaced in a clip", "thesis 5.4");
+    v("pca_variance", pca_variance, "-", "PCA keeps this share of the variance (0 = no PCA)", "thesis 5.4");
+    v("classifier", classifier, "-", "nn | svm", "thesis 5.4 (nearest neighbour)");
+    v("method", method, "-", "default descriptor (docs/actions.md)", "thesis 5.5; project choice");
+    v("standard_height", standard_height, "m", "skeleton descriptors scaled to this height", "thesis 5.3.1");
+    v("window_s", window_s, "s", "online detection: sliding window length", "project choice (beyond the thesis)");
+    v("window_step_s", window_step_s, "s", "online detection: window step", "project choice");
+    v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice");
+    v("min_segment_s", min_segment_s, "s", "online detection: shorter segments are merged away", "project choice");
+  }
+  /// Throws Error("action", "<key>: ...") (defined in src/action/options.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -581,6 +739,9 @@ struct Config {
   TrackerOptions tracker;
   ReidOptions reid;
   ReidTrackOptions reid_track;
+  SkeletonOptions skeleton;
+  SkeletonTrainOptions skeleton_train;
+  ActionOptions action;
 
   template <class V>
   void visit(V& v) {
@@ -594,6 +755,9 @@ struct Config {
     v.section("tracker", tracker);
     v.section("reid", reid);
     v.section("reid_track", reid_track);
+    v.section("skeleton", skeleton);
+    v.section("skeleton_train", skeleton_train);
+    v.section("action", action);
   }
 };
 

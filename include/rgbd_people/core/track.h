@@ -4,8 +4,11 @@
 #include <Eigen/Core>
 #include <opencv2/core/types.hpp>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "rgbd_people/core/skeleton.h"
 
 namespace rgbd_people {
 
@@ -33,6 +36,9 @@ struct Track {
   /// not associated in this frame.
   int detection = -1;
   double distance = 0.0;                ///< distance from the sensor, metres (for drawing)
+  /// The person's skeleton in this frame (camera optical frame) when the pipeline estimates skeletons
+  /// (SkeletonOptions, `rgbd-people track --skeletons`); empty otherwise.
+  std::optional<Skeleton> skeleton;
 };
 
 /// All tracks of one frame.

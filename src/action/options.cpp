@@ -1,0 +1,40 @@
+// Validation of the action-recognition options (core/parameters.h, section action).
+#include <cmath>
+#include <string>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/core/parameters.h"
+
+namespace rgbd_people {
+namespace {
+
+void need(bool ok, const std::string& key, const std::string& problem) {
+  if (!ok) throw Error("action", key + ": " + problem);
+}
+bool positive(double x) { return std::isfinite(x) && x > 0; }
+
+}  // namespace
+
+void ActionOptions::validate() const {
+  need(positive(voxel_size), "voxel_size", "must be > 0");
+  need(flow_knn >= 1, "flow_knn", "must be >= 1");
+  need(std::isfinite(min_speed) && min_speed >= 0, "min_speed", "must be >= 0");
+  need(std::isfinite(isolated_speed) && isolated_speed >= 0, "isolated_speed", "must be >= 0");
+  need(positive(isolated_radius), "isolated_radius", "must be > 0");
+  need(grid_x >= 1 && grid_y >= 1 && grid_z >= 1, "grid_x/grid_y/grid_z", "must be >= 1");
+  need(positive(grid_width), "grid_width", "must be > 0");
+  need(positive(grid_height), "grid_height", "must be > 0");
+  need(positive(grid_depth), "grid_depth", "must be > 0");
+  need(positive(grid_reference_height), "grid_reference_height", "must be > 0");
+  need(frames >= 1, "frames", "must be >= 1");
+  need(std::isfinite(pca_variance) && pca_variance >= 0 && pca_variance <= 1, "pca_variance", "must be in [0, 1]");
+  need(classifier == "nn" || classifier == "svm", "classifier", "must be nn or svm (got '" + classifier + "')");
+  need(!method.empty(), "method", "must not be empty");
+  need(positive(standard_height), "standard_height", "must be > 0");
+  need(positive(window_s), "window_s", "must be > 0");
+  need(positive(window_step_s), "window_step_s", "must be > 0");
+  need(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score", "must be in [0, 1]");
+  need(std::isfinite(min_segment_s) && min_segment_s >= 0, "min_segment_s", "must be >= 0");
+}
+
+}  // namespace rgbd_people
