@@ -21,7 +21,8 @@ namespace rgbd_people::suites {
 struct SkeletonView {
   Frame frame;                 ///< noisy depth + colour + intrinsics (sensor model), stamp
   cv::Mat mask;                ///< CV_8UC1 0/255, depth size: the person's pixels with valid depth
-  cv::Mat part;                ///< CV_8UC1 sim::BodyPart labels (true)
+  cv::Mat part;                ///< CV_8UC1 sim::BodyPart labels (true) of this person only (0 elsewhere)
+  cv::Mat true_depth;          ///< CV_32FC1 exact depth before the sensor model (labels); may be empty
   Skeleton truth;              ///< true Kinect20 skeleton, camera optical frame
   /// The world's "skeletal-tracker-like" Kinect20 skeleton (sim::TrackerSkeletonSimulator, the
   /// reference of what the thesis's trackers delivered); nullopt when it reports none for the frame.
@@ -47,6 +48,9 @@ struct SkeletonDataOptions {
   int frames_per_clip = 0;     ///< 0 = the suite's default (train: 1)
   int first_body_id = 1;       ///< train: SkeletonTrainOptions::first_body_id
   int jobs = 2;
+  /// Sensor image scale used instead of config.sensor.resolution_scale (0.5 = QVGA, the forest's
+  /// focal length); 0 = config.sensor.resolution_scale.
+  double resolution_scale = 0.5;
   std::function<void(std::size_t, std::size_t)> progress;  ///< (done, total) clips; may throw to stop
   void validate() const;       ///< Throws Error("skeleton data", ...)
 };
