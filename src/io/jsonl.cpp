@@ -32,6 +32,27 @@ Json boxJson(const cv::Rect2d& b) {
   return Json::array({number(b.x), number(b.y), number(b.width), number(b.height)});
 }
 
+// A skeleton as the "skeleton" member of a track (docs/output-formats.md): joints by name.
+Json skeletonObject(const Skeleton& s) {
+  Json o;
+  o["joint_set"] = toString(s.jointSet());
+  o["frame_id"] = s.frame_id;
+  Json joints = Json::object();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Joint& jt = s[i];
+    Json j;
+    j["position"] = numbers(jt.position);
+    j["state"] = toString(jt.state);
+    if (jt.orientation) {
+      const Eigen::Quaterniond& q = *jt.orientation;
+      j["orientation"] = Json::array({number(q.w()), number(q.x()), number(q.y()), number(q.z())});
+    }
+    joints[Skeleton::jointName(s.jointSet(), i)] = std::move(j);
+  }
+  o["joints"] = std::move(joints);
+  return o;
+}
+
 std::string dumpLine(const Json& j, const char* what, std::int64_t frame) {
   try {
     return j.dump(-1, ' ', false, Json::error_handler_t::strict);
@@ -210,6 +231,42 @@ DetectionFrame readDetectionFrame(const Json& j, const LineReader& r) {
   return f;
 }
 
+Skeleton readSkeleton(const Json& j, const LineReader& r, const std::string& w) {
+  r.expectObject(j, w, {"joint_set", "frame_id", "joints"});
+  const std::string set_name = r.string(r.member(j, w, "joint_set"), w + ".joint_set");
+  JointSet set = JointSet::Kinect20;
+  if (set_name == "kinect20") set = JointSet::Kinect20;
+  else if (set_name == "nite15") set = JointSet::Nite15;
+  else r.fail(w + ".joint_set", "unknown joint set \"" + printableExcerpt(set_name) + "\" (kinect20, nite15)");
+  Skeleton s(set);
+  if (j.contains("frame_id")) s.frame_id = r.string(j["frame_id"], w + ".frame_id");
+  const Json& joints = r.member(j, w, "joints");
+  const std::string wj = w + ".joints";
+  if (!joints.is_object()) r.fail(wj, std::string("expected an object, got ") + typeName(joints));
+  for (auto it = joints.begin(); it != joints.end(); ++it)
+    if (Skeleton::jointIndex(set, it.key()) < 0)
+      r.fail(wj, "unknown " + set_name + " joint \"" + printableExcerpt(it.key()) + "\"");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::string& name = Skeleton::jointName(set, i);
+    const std::string wi = wj + "." + name;
+    const Json& jt = r.member(joints, wj, name.c_str());
+    r.expectObject(jt, wi, {"position", "state", "orientation"});
+    Joint& out = s[i];
+    out.position = r.vec3(jt, wi, "position");
+    const std::string state = r.string(r.member(jt, wi, "state"), wi + ".state");
+    if (state == "tracked") out.state = JointState::Tracked;
+    else if (state == "inferred") out.state = JointState::Inferred;
+    else if (state == "not_tracked") out.state = JointState::NotTracked;
+    else r.fail(wi + ".state", "unknown joint state \"" + printableExcerpt(state) + "\" (tracked, inferred, not_tracked)");
+    if (jt.contains("orientation")) {
+      double q[4];
+      r.fixedNumbers(jt, wi, "orientation", q, 4);
+      out.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    }
+  }
+  return s;
+}
+
 TrackFrame readTrackFrame(const Json& j, const LineReader& r) {
   r.expectObject(j, "", {"frame", "stamp", "tracks"});
   TrackFrame f;
@@ -222,7 +279,7 @@ TrackFrame readTrackFrame(const Json& j, const LineReader& r) {
     const Json& t = tracks[i];
     r.expectObject(t, w,
                    {"id", "state", "world_xyz", "velocity", "box", "height", "confidence", "age", "visible",
-                    "distance", "covariance"});
+                    "distance", "covariance", "skeleton"});
     Track tr;
     tr.id = static_cast<int>(r.integer(t, w, "id", kIntMin, kIntMax));
     const std::string state = r.string(r.member(t, w, "state"), w + ".state");
@@ -244,6 +301,11 @@ TrackFrame readTrackFrame(const Json& j, const LineReader& r) {
     r.fixedNumbers(t, w, "covariance", v, 16);
     for (int row = 0; row < 4; ++row)
       for (int col = 0; col < 4; ++col) tr.covariance(row, col) = v[row * 4 + col];
+    if (t.contains("skeleton")) {
+      tr.skeleton = readSkeleton(t["skeleton"], r, w + ".skeleton");
+      tr.skeleton->person_id = tr.id;
+      tr.skeleton->stamp = f.stamp;
+    }
     f.tracks.push_back(std::move(tr));
   }
   return f;
@@ -296,10 +358,15 @@ std::string toJsonLine(const TrackFrame& frame) {
     for (int row = 0; row < 4; ++row)
       for (int col = 0; col < 4; ++col) cov.push_back(number(t.covariance(row, col)));
     o["covariance"] = std::move(cov);
+    if (t.skeleton) o["skeleton"] = skeletonObject(*t.skeleton);
     tracks.push_back(std::move(o));
   }
   j["tracks"] = std::move(tracks);
   return dumpLine(j, "tracks", frame.frame);
+}
+
+std::string skeletonJsonObject(const Skeleton& skeleton) {
+  return dumpLine(skeletonObject(skeleton), "skeleton", 0);
 }
 
 std::vector<DetectionFrame> parseDetectionsJsonl(const std::string& text, const std::string& source) {

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -120,6 +121,46 @@ void drawTracks(cv::Mat& image, const TrackFrame& frame) {
     std::string label = "id " + std::to_string(t.id);
     if (std::isfinite(t.distance)) label += " " + fmt("%.1fm", t.distance);
     drawLabel(image, t.box, label, c);
+  }
+}
+
+cv::Scalar jointStateColor(JointState state) {
+  switch (state) {
+    case JointState::Tracked: return {0, 200, 0};
+    case JointState::Inferred: return {0, 220, 255};
+    case JointState::NotTracked: return {0, 0, 230};
+  }
+  return {128, 128, 128};
+}
+
+void drawSkeleton(cv::Mat& image, const Skeleton& skeleton, const Intrinsics& intrinsics, const cv::Scalar& bone_color) {
+  prepare(image, "drawSkeleton");
+  const int thick = std::max(1, image.rows / 240);
+  std::vector<cv::Point> at(skeleton.size());
+  std::vector<bool> ok(skeleton.size(), false);
+  for (std::size_t i = 0; i < skeleton.size(); ++i) {
+    const Eigen::Vector3d& p = skeleton[i].position;
+    if (!p.allFinite() || !(p.z() > 1e-3)) continue;
+    const Eigen::Vector2d uv = intrinsics.project(p);
+    if (!uv.allFinite()) continue;
+    at[i] = cv::Point(px(uv.x()), px(uv.y()));
+    ok[i] = true;
+  }
+  for (const auto& [a, b] : Skeleton::bones(skeleton.jointSet())) {
+    const auto ia = std::size_t(a), ib = std::size_t(b);
+    if (!ok[ia] || !ok[ib]) continue;
+    const JointState sa = skeleton[ia].state, sb = skeleton[ib].state;
+    if (sa == JointState::NotTracked || sb == JointState::NotTracked) continue;
+    if (sa == JointState::Tracked && sb == JointState::Tracked)
+      cv::line(image, at[ia], at[ib], bone_color, thick + 1, cv::LINE_AA);
+    else
+      dashedLine(image, at[ia], at[ib], bone_color, thick + 1);
+  }
+  const int r = std::max(2, image.rows / 160);
+  for (std::size_t i = 0; i < skeleton.size(); ++i) {
+    if (!ok[i]) continue;
+    cv::circle(image, at[i], r, jointStateColor(skeleton[i].state), cv::FILLED, cv::LINE_AA);
+    cv::circle(image, at[i], r, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
 }
 

@@ -25,8 +25,12 @@ class AtomicFile;
 /// One frame of detections as one JSON line (no trailing newline). Throws Error("detections", ...)
 /// when a string (a sensor id) is not valid UTF-8.
 std::string toJsonLine(const DetectionFrame& frame);
-/// One frame of tracks as one JSON line (no trailing newline).
+/// One frame of tracks as one JSON line (no trailing newline). A track with a skeleton gets a
+/// "skeleton" member (docs/output-formats.md, "Skeletons in tracks").
 std::string toJsonLine(const TrackFrame& frame);
+/// A skeleton as the JSON object of a track's "skeleton" member (joint set, frame id, joints by name
+/// with position, state and orientation), one line.
+std::string skeletonJsonObject(const Skeleton& skeleton);
 
 /// Parses JSON Lines text holding detection frames; `source` names the text in errors
 /// ("<source>:<line>: <problem>").

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "rgbd_people/core/detection.h"
+#include "rgbd_people/core/intrinsics.h"
+#include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/core/track.h"
 
 namespace rgbd_people {
@@ -26,6 +28,16 @@ void drawDetections(cv::Mat& image, const DetectionFrame& frame);
 /// Draws each track's box in colorForId(id) with "id <n> <distance>m": solid for validated, thin for
 /// new, dashed for occluded or not visible in this frame; deleted tracks are not drawn.
 void drawTracks(cv::Mat& image, const TrackFrame& frame);
+
+/// Colour of a joint state in drawSkeleton: Tracked green, Inferred yellow, NotTracked red.
+cv::Scalar jointStateColor(JointState state);
+
+/// Draws a skeleton (camera optical frame) projected with `intrinsics` (those of `image`: the colour
+/// intrinsics on a colour image, the depth intrinsics on a depth picture): bones in `bone_color`
+/// (solid between two Tracked joints, dashed when an end is Inferred, not drawn when an end is
+/// NotTracked), joints as dots in jointStateColor. Joints behind the camera or non-finite are
+/// skipped. Throws Error("draw", ...) like drawDetections.
+void drawSkeleton(cv::Mat& image, const Skeleton& skeleton, const Intrinsics& intrinsics, const cv::Scalar& bone_color);
 
 /// A visible BGR picture of a depth image: CV_32FC1 metres (NaN, Inf and <= 0 = missing) or CV_16UC1
 /// millimetres (0 = missing). Depths in [min_depth, max_depth] are mapped near = red to far = blue
