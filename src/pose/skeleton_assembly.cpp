@@ -1,0 +1,376 @@
+// Skeleton assembly, link orientations, mirroring, per-joint smoothing and the front/back stage of the
+// skeleton estimator (src/pose/skeleton_assembly.h, include/rgbd_people/pose/skeleton_estimator.h).
+#include "skeleton_assembly.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "rgbd_people/pose/skeleton_estimator.h"
+
+namespace rgbd_people::pose {
+
+namespace detail {
+
+namespace {
+
+using K = KinectJoint;
+using Eigen::Vector3d;
+constexpr int k(K j) { return static_cast<int>(j); }
+
+int parentOf(int joint) {
+  for (const auto& [p, c] : Skeleton::bones(JointSet::Kinect20))
+    if (c == joint) return p;
+  return -1;
+}
+
+const std::array<int, kJoints>& parents() {
+  static const std::array<int, kJoints> table = [] {
+    std::array<int, kJoints> t{};
+    for (int j = 0; j < kJoints; ++j) t[static_cast<std::size_t>(j)] = parentOf(j);
+    return t;
+  }();
+  return table;
+}
+
+bool finiteVec(const Vector3d& v) { return v.allFinite(); }
+
+// Slack of a bone check: relative tolerance, but never below the joint noise of a mode (m).
+constexpr double kMinSlack = 0.04;
+
+}  // namespace
+
+JointArray standardBoneLengths(double h) {
+  // Ratios of sim::BodyShape::standard (Drillis & Contini via Winter), male.
+  JointArray L{};
+  auto set = [&](K j, double ratio) { L[static_cast<std::size_t>(k(j))] = ratio * h; };
+  set(K::Spine, 0.080);
+  set(K::ShoulderCenter, 0.818 - (0.039 + 0.246 + 0.245 + 0.020 + 0.080));  // upper trunk 0.188
+  set(K::Head, 0.117);
+  const double shoulder = 0.5 * (0.259 - 2.0 * 0.029);                   // half joint separation
+  set(K::ShoulderLeft, shoulder);
+  set(K::ShoulderRight, shoulder);
+  for (K j : {K::ElbowLeft, K::ElbowRight}) set(j, 0.186);
+  for (K j : {K::WristLeft, K::WristRight}) set(j, 0.146);
+  for (K j : {K::HandLeft, K::HandRight}) set(j, 0.45 * 0.108);
+  const double hip = std::hypot(0.5 * 0.55 * 0.191, 0.020);
+  set(K::HipLeft, hip);
+  set(K::HipRight, hip);
+  for (K j : {K::KneeLeft, K::KneeRight}) set(j, 0.245);
+  for (K j : {K::AnkleLeft, K::AnkleRight}) set(j, 0.246);
+  for (K j : {K::FootLeft, K::FootRight}) set(j, std::hypot(0.5 * 0.152, 0.7 * 0.039));
+  return L;
+}
+
+Eigen::Vector3d restDirection(int joint) {
+  switch (static_cast<K>(joint)) {
+    case K::HipCenter: case K::Spine: case K::ShoulderCenter: case K::Head: return Vector3d::UnitZ();
+    case K::ShoulderLeft: return Vector3d::UnitY();
+    case K::ShoulderRight: return -Vector3d::UnitY();
+    case K::HipLeft: return Vector3d(0, 0.5 * 0.55 * 0.191, -0.020).normalized();
+    case K::HipRight: return Vector3d(0, -0.5 * 0.55 * 0.191, -0.020).normalized();
+    case K::FootLeft: case K::FootRight: return Vector3d(0.5 * 0.152, 0, -0.7 * 0.039).normalized();
+    default: return -Vector3d::UnitZ();
+  }
+}
+
+bool torsoAxes(const Skeleton& s, Eigen::Vector3d& left, Eigen::Vector3d& up) {
+  left = (s[K::ShoulderLeft].position - s[K::ShoulderRight].position) +
+         (s[K::HipLeft].position - s[K::HipRight].position);
+  up = s[K::ShoulderCenter].position - s[K::HipCenter].position;
+  return finiteVec(left) && finiteVec(up) && left.norm() > 1e-6 && up.norm() > 1e-6;
+}
+
+AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& proposals, const AssemblyInput& in) {
+  AssemblyResult r;
+  Skeleton& s = r.skeleton;
+  const auto& par = parents();
+  auto modes = [&](int j) -> const std::vector<JointProposal>& {
+    static const std::vector<JointProposal> none;
+    return j < static_cast<int>(proposals.size()) ? proposals[static_cast<std::size_t>(j)] : none;
+  };
+  auto strongest = [&](int j) -> std::optional<Vector3d> {
+    if (modes(j).empty()) return std::nullopt;
+    return modes(j).front().position;
+  };
+
+  // Body axes in the camera frame from the strongest torso proposals (for rest-pose fills).
+  Vector3d up(0, -1, 0), left(1, 0, 0);  // a person upright, facing the camera
+  {
+    const auto hc = strongest(k(K::HipCenter)), sc = strongest(k(K::ShoulderCenter));
+    if (hc && sc && (*sc - *hc).norm() > 0.1) up = (*sc - *hc).normalized();
+    Vector3d l(0, 0, 0);
+    const auto sl = strongest(k(K::ShoulderLeft)), sr = strongest(k(K::ShoulderRight));
+    const auto hl = strongest(k(K::HipLeft)), hr = strongest(k(K::HipRight));
+    if (sl && sr) l += *sl - *sr;
+    if (hl && hr) l += *hl - *hr;
+    l -= l.dot(up) * up;
+    if (l.norm() > 0.05) left = l.normalized();
+    else left = (left - left.dot(up) * up).normalized();
+  }
+  const Vector3d forward = left.cross(up);
+  Eigen::Matrix3d body;  // body axes (x forward, y left, z up) -> camera
+  body.col(0) = forward;
+  body.col(1) = left;
+  body.col(2) = up;
+
+  auto slack = [&](double length) { return std::max(in.tolerance * length, kMinSlack); };
+
+  // Root.
+  {
+    const int root = k(K::HipCenter);
+    if (!modes(root).empty()) {
+      s[K::HipCenter].position = modes(root).front().position;
+      r.from_mode[0] = true;
+      r.weight[0] = modes(root).front().weight;
+    } else {
+      const auto hl = strongest(k(K::HipLeft)), hr = strongest(k(K::HipRight)), sp = strongest(k(K::Spine));
+      if (hl && hr) s[K::HipCenter].position = 0.5 * (*hl + *hr);
+      else if (sp) s[K::HipCenter].position = *sp - in.expected[static_cast<std::size_t>(k(K::Spine))] * up;
+      else s[K::HipCenter].position = in.fallback_root;
+      s[K::HipCenter].state = (in.previous || hl || hr || sp) ? JointState::Inferred : JointState::NotTracked;
+    }
+  }
+
+  for (const auto& [p, j] : Skeleton::bones(JointSet::Kinect20)) {
+    const std::size_t uj = static_cast<std::size_t>(j), up_ = static_cast<std::size_t>(p);
+    const double L = in.expected[uj];
+    const Vector3d& parent = s[static_cast<std::size_t>(p)].position;
+    // Nearest ancestor placed on its own proposal, and the chain length to it.
+    int anchor = p;
+    double chain = L;
+    while (anchor > 0 && !r.from_mode[static_cast<std::size_t>(anchor)]) {
+      chain += in.expected[static_cast<std::size_t>(anchor)];
+      anchor = par[static_cast<std::size_t>(anchor)];
+    }
+    const bool anchored_parent = r.from_mode[up_];
+    const Vector3d& anchor_pos = s[static_cast<std::size_t>(anchor)].position;
+    const bool anchor_known = r.from_mode[static_cast<std::size_t>(anchor)];
+    for (const auto& m : modes(j)) {
+      bool ok;
+      if (anchored_parent) ok = std::abs((m.position - parent).norm() - L) <= slack(L);
+      else if (anchor_known) ok = (m.position - anchor_pos).norm() <= chain + slack(chain);
+      else ok = true;  // nothing placed to check against
+      if (ok) {
+        s[uj].position = m.position;
+        r.from_mode[uj] = true;
+        r.weight[uj] = m.weight;
+        break;
+      }
+    }
+    if (!r.from_mode[uj]) {
+      Vector3d dir = body * restDirection(j);
+      if (in.previous) {
+        const Vector3d d = (*in.previous)[uj].position - (*in.previous)[up_].position;
+        if (finiteVec(d) && d.norm() > 1e-6) dir = d.normalized();
+      }
+      s[uj].position = parent + L * dir;
+      s[uj].state = (in.previous || !modes(j).empty()) ? JointState::Inferred : JointState::NotTracked;
+    }
+  }
+
+  // Tracked / Inferred of the joints on a proposal: against the median chosen weight.
+  std::vector<double> w;
+  for (int j = 0; j < kJoints; ++j)
+    if (r.from_mode[static_cast<std::size_t>(j)]) w.push_back(r.weight[static_cast<std::size_t>(j)]);
+  double median = 0;
+  if (!w.empty()) {
+    std::nth_element(w.begin(), w.begin() + static_cast<long>(w.size() / 2), w.end());
+    median = w[w.size() / 2];
+  }
+  for (int j = 0; j < kJoints; ++j) {
+    const std::size_t uj = static_cast<std::size_t>(j);
+    if (!r.from_mode[uj]) continue;
+    s[uj].state = r.weight[uj] >= in.tracked_min_weight * median ? JointState::Tracked : JointState::Inferred;
+  }
+  return r;
+}
+
+Eigen::Vector3d JointFilter::update(const Eigen::Vector3d& z, double dt, double accel_std, double r, double gate) {
+  const double r2 = r * r;
+  if (!initialised || !(dt >= 0) || !std::isfinite(dt)) {
+    initialised = true;
+    p = z;
+    v.setZero();
+    P00 = r2;
+    P01 = 0;
+    P11 = 1.0;  // (1 m/s)^2: a joint starts with unknown velocity
+    return p;
+  }
+  const double q = accel_std * accel_std;
+  p += v * dt;
+  P00 += dt * (2.0 * P01 + dt * P11) + q * dt * dt * dt * dt / 4.0;
+  P01 += dt * P11 + q * dt * dt * dt / 2.0;
+  P11 += q * dt * dt;
+  const Vector3d y = z - p;
+  if (gate > 0 && y.norm() > gate) {
+    initialised = false;
+    return update(z, dt, accel_std, r, gate);
+  }
+  const double S = P00 + r2;
+  const double K0 = P00 / S, K1 = P01 / S;
+  p += K0 * y;
+  v += K1 * y;
+  const double p00 = (1 - K0) * P00, p01 = (1 - K0) * P01, p11 = P11 - K1 * P01;
+  P00 = p00;
+  P01 = p01;
+  P11 = p11;
+  return p;
+}
+
+bool FacingFilter::decide(const Skeleton& raw, const Skeleton* previous,
+                          const std::optional<Eigen::Vector3d>& velocity, int hysteresis) {
+  Vector3d left, up;
+  if (!torsoAxes(raw, left, up)) return false;
+  const Vector3d u = up.normalized();
+  auto perp = [&](const Vector3d& a) { return Vector3d(a - a.dot(u) * u); };
+  auto cosine = [](const Vector3d& a, const Vector3d& b) {
+    const double n = a.norm() * b.norm();
+    return n > 1e-12 ? a.dot(b) / n : 0.0;
+  };
+  const Vector3d front = perp(left.cross(up));
+  const Vector3d to_camera = perp(-raw[K::HipCenter].position);
+  const double c_self = cosine(front, to_camera);
+  const bool decisive = std::abs(c_self) > 0.3;  // not a side view
+  const bool raw_away = c_self < 0;
+
+  double vote = 0;  // > 0: faces away
+  if (decisive) vote += raw_away ? 1.0 : -1.0;
+  if (velocity && velocity->allFinite()) {
+    const Vector3d v = perp(*velocity);
+    if (v.norm() > 0.3) {  // people walk forward
+      const double c_v = cosine(v, to_camera);
+      if (std::abs(c_v) > 0.3) vote += c_v < 0 ? 2.0 : -2.0;
+    }
+  }
+  std::optional<double> c_cont;
+  if (previous) {
+    Vector3d pl, pu;
+    if (torsoAxes(*previous, pl, pu)) {
+      const double c = cosine(perp(left), perp(pl));
+      if (std::abs(c) > 0.5) c_cont = c;
+    }
+  }
+  if (c_cont && decisive) vote += ((*c_cont > 0) == raw_away) ? 1.5 : -1.5;
+
+  if (vote != 0) {
+    const bool d = vote > 0;
+    if (!initialised) {
+      initialised = true;
+      away = d;
+      contrary = 0;
+    } else if (d != away) {
+      if (++contrary >= std::max(1, hysteresis)) {
+        away = d;
+        contrary = 0;
+      }
+    } else {
+      contrary = 0;
+    }
+  }
+  if (decisive && initialised) return raw_away != away;
+  if (c_cont) return *c_cont < 0;  // side view: keep the sides of the previous frame
+  return false;
+}
+
+}  // namespace detail
+
+namespace {
+
+using K = KinectJoint;
+using Eigen::Vector3d;
+
+Vector3d unitOr(const Vector3d& v, const Vector3d& fallback) {
+  const double n = v.norm();
+  return (n > 1e-9 && std::isfinite(n)) ? Vector3d(v / n) : fallback;
+}
+
+Vector3d orthoUnit(const Vector3d& a, const Vector3d& y, const Vector3d& fallback) {
+  return unitOr(a - a.dot(y) * y, fallback);
+}
+
+Eigen::Quaterniond frameQuat(const Vector3d& y, const Vector3d& z) {
+  Eigen::Matrix3d m;
+  m.col(0) = y.cross(z);
+  m.col(1) = y;
+  m.col(2) = z;
+  return Eigen::Quaterniond(m).normalized();
+}
+
+}  // namespace
+
+void setLinkOrientations(Skeleton& s) {
+  if (s.jointSet() != JointSet::Kinect20 || !s.finite()) {
+    for (std::size_t j = 0; j < s.size(); ++j) s[j].orientation.reset();
+    return;
+  }
+  auto P = [&](K j) -> const Vector3d& { return s[j].position; };
+  const Vector3d up = unitOr(P(K::ShoulderCenter) - P(K::HipCenter), Vector3d(0, -1, 0));
+  const Vector3d shoulder_left = P(K::ShoulderLeft) - P(K::ShoulderRight);
+  const Vector3d hip_left = P(K::HipLeft) - P(K::HipRight);
+  const Vector3d any_left = orthoUnit(shoulder_left + hip_left, up, orthoUnit(Vector3d(1, 0, 0), up, Vector3d(0, 0, 1)));
+  const Vector3d thorax_left = orthoUnit(shoulder_left, up, any_left);
+  const Vector3d pelvis_left = orthoUnit(hip_left, up, any_left);
+  const Vector3d thorax_front = thorax_left.cross(up).normalized();
+  const Vector3d pelvis_front = pelvis_left.cross(up).normalized();
+  const Vector3d lumbar_front = unitOr(thorax_front + pelvis_front, pelvis_front);
+
+  // Torso links: y along the bone, z the segment's front made orthogonal.
+  auto torso = [&](K joint, K parent, const Vector3d& front, const Vector3d& fallback_dir) {
+    const Vector3d y = unitOr(P(joint) - P(parent), fallback_dir);
+    const Vector3d z = orthoUnit(front, y, orthoUnit(up, y, Vector3d::UnitZ()));
+    s[joint].orientation = frameQuat(y, z);
+    return y.cross(z);  // the link's x
+  };
+  // HipCenter: the pelvis frame, y up, z forward.
+  {
+    const Vector3d z = pelvis_front;
+    const Vector3d y = z.cross(pelvis_left).normalized();
+    s[K::HipCenter].orientation = frameQuat(y, z);
+  }
+  torso(K::Spine, K::HipCenter, lumbar_front, up);
+  torso(K::ShoulderCenter, K::Spine, thorax_front, up);
+  torso(K::Head, K::ShoulderCenter, thorax_front, up);
+  torso(K::ShoulderLeft, K::ShoulderCenter, thorax_front, thorax_left);
+  torso(K::ShoulderRight, K::ShoulderCenter, thorax_front, -thorax_left);
+  torso(K::HipLeft, K::HipCenter, pelvis_front, pelvis_left);
+  torso(K::HipRight, K::HipCenter, pelvis_front, -pelvis_left);
+
+  // Limb links: hinge-like chains. The first link's z is y x (segment's left axis) (the front at rest,
+  // it turns with flexion); each further link's z is (parent link's x) x y. Near a degenerate axis the
+  // segment's front fills in.
+  auto limb = [&](K joint, K parent, const Vector3d& hinge_x, const Vector3d& front) {
+    const Vector3d y = unitOr(P(joint) - P(parent), -up);
+    Vector3d z = hinge_x.cross(y);
+    const double n = z.norm();
+    if (n < 0.5) z += (0.5 - n) * orthoUnit(front, y, Vector3d::Zero());
+    z = orthoUnit(z, y, orthoUnit(front, y, orthoUnit(up, y, Vector3d::UnitX())));
+    s[joint].orientation = frameQuat(y, z);
+    return Vector3d(y.cross(z));
+  };
+  for (int side = 0; side < 2; ++side) {
+    const bool L = side == 0;
+    Vector3d x = limb(L ? K::ElbowLeft : K::ElbowRight, L ? K::ShoulderLeft : K::ShoulderRight, -thorax_left,
+                      thorax_front);
+    x = limb(L ? K::WristLeft : K::WristRight, L ? K::ElbowLeft : K::ElbowRight, x, thorax_front);
+    limb(L ? K::HandLeft : K::HandRight, L ? K::WristLeft : K::WristRight, x, thorax_front);
+    x = limb(L ? K::KneeLeft : K::KneeRight, L ? K::HipLeft : K::HipRight, -pelvis_left, pelvis_front);
+    x = limb(L ? K::AnkleLeft : K::AnkleRight, L ? K::KneeLeft : K::KneeRight, x, pelvis_front);
+    limb(L ? K::FootLeft : K::FootRight, L ? K::AnkleLeft : K::AnkleRight, x, up);
+  }
+}
+
+Skeleton mirrorLeftRight(const Skeleton& in) {
+  Skeleton out = in;
+  for (std::size_t j = 0; j < in.size(); ++j) {
+    const Joint& src = in[static_cast<std::size_t>(Skeleton::mirrorJoint(in.jointSet(), static_cast<int>(j)))];
+    out[j].position = src.position;
+    out[j].state = src.state;
+    out[j].orientation.reset();
+  }
+  if (out.jointSet() == JointSet::Kinect20) setLinkOrientations(out);
+  return out;
+}
+
+}  // namespace rgbd_people::pose

@@ -1,0 +1,218 @@
+// Skeleton estimator stages: assembly, link orientations, mirroring, smoothing, front/back
+// (include/rgbd_people/pose/skeleton_estimator.h, src/pose/skeleton_assembly.h).
+#include "rgbd_people/pose/skeleton_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "../../src/pose/skeleton_assembly.h"
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/sim/body.h"
+#include "rgbd_people/sim/motion.h"
+#include "rgbd_people/sim/tracker_skeleton.h"
+
+namespace rgbd_people::pose {
+namespace {
+
+using K = KinectJoint;
+constexpr std::size_t k(K j) { return static_cast<std::size_t>(j); }
+
+// A camera `distance` m in front of the world origin at 1.2 m height looking along world -x (a person
+// with heading 0 at the origin faces it): optical z = world -x, y = world -z, x = y cross z = world +y.
+Pose worldToCamera(double distance = 3.0) {
+  Eigen::Matrix3d R_wc;  // columns: camera axes in the world
+  R_wc.col(1) = Eigen::Vector3d(0, 0, -1);
+  R_wc.col(2) = Eigen::Vector3d(-1, 0, 0);
+  R_wc.col(0) = R_wc.col(1).cross(R_wc.col(2));
+  Pose T_wc = Pose::Identity();
+  T_wc.linear() = R_wc;
+  T_wc.translation() = Eigen::Vector3d(distance, 0, 1.2);
+  return T_wc.inverse();
+}
+
+Skeleton trueCamera(const sim::BodyPose& pose, double distance = 3.0) {
+  const sim::BodyShape shape = sim::BodyShape::standard();
+  return sim::toFrame(sim::bodySkeleton(shape, pose), worldToCamera(distance), "camera_optical");
+}
+
+Skeleton positionsOnly(const Skeleton& s) {
+  Skeleton out(s.jointSet());
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    out[j].position = s[j].position;
+    out[j].state = s[j].state;
+  }
+  return out;
+}
+
+double angleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b) * 180.0 / M_PI;
+}
+
+TEST(SkeletonEstimator, LinkOrientationsReproduceBodySkeleton) {
+  const sim::BodyShape shape = sim::BodyShape::standard();
+  std::vector<sim::BodyPose> poses;
+  sim::BodyPose rest;
+  rest.heading = 0.7;
+  poses.push_back(rest);
+  const sim::Gait gait = sim::Gait::forSpeed(shape, 1.3);
+  for (double t : {0.1, 0.35, 0.6, 0.9}) poses.push_back(sim::placePose(sim::locomotionPose(shape, gait, t), {0, 0}, 2.5));
+  double worst = 0;
+  for (const auto& pose : poses) {
+    const Skeleton truth = trueCamera(pose);
+    Skeleton s = positionsOnly(truth);
+    setLinkOrientations(s);
+    for (std::size_t j = 0; j < 20; ++j) {
+      ASSERT_TRUE(s[j].orientation.has_value());
+      const double a = angleDeg(*s[j].orientation, *truth[j].orientation);
+      worst = std::max(worst, a);
+      EXPECT_LT(a, 8.0) << Skeleton::jointName(JointSet::Kinect20, j) << " heading " << pose.heading;
+    }
+  }
+  RecordProperty("worst_orientation_error_deg", std::to_string(worst));
+}
+
+TEST(SkeletonEstimator, MirrorLeftRightTwiceIsIdentity) {
+  const sim::BodyShape shape = sim::BodyShape::standard();
+  Skeleton s = positionsOnly(trueCamera(sim::locomotionPose(shape, sim::Gait::forSpeed(shape, 1.3), 0.3)));
+  s[k(K::HandLeft)].state = JointState::Inferred;
+  s[k(K::FootRight)].state = JointState::NotTracked;
+  setLinkOrientations(s);
+  const Skeleton m = mirrorLeftRight(s);
+  EXPECT_EQ(m[k(K::HandRight)].state, JointState::Inferred);
+  EXPECT_EQ(m[k(K::FootLeft)].state, JointState::NotTracked);
+  EXPECT_EQ(m[k(K::ElbowLeft)].position, s[k(K::ElbowRight)].position);
+  EXPECT_EQ(m[k(K::Head)].position, s[k(K::Head)].position);
+  // The mirrored person faces the other way.
+  EXPECT_NE(sim::facingAway(s), sim::facingAway(m));
+  const Skeleton back = mirrorLeftRight(m);
+  for (std::size_t j = 0; j < 20; ++j) {
+    EXPECT_EQ(back[j].position, s[j].position);
+    EXPECT_EQ(back[j].state, s[j].state);
+    ASSERT_TRUE(back[j].orientation && s[j].orientation);
+    EXPECT_LT(angleDeg(*back[j].orientation, *s[j].orientation), 1e-6);
+  }
+}
+
+detail::AssemblyInput inputFor(double height = 1.75) {
+  detail::AssemblyInput in;
+  in.expected = detail::standardBoneLengths(height);
+  return in;
+}
+
+std::vector<std::vector<JointProposal>> proposalsAt(const Skeleton& s) {
+  std::vector<std::vector<JointProposal>> p(kBodyClasses);
+  for (std::size_t j = 0; j < 20; ++j) p[j].push_back({s[j].position, 100.0});
+  return p;
+}
+
+TEST(SkeletonEstimator, AssemblyPicksTheBoneConsistentMode) {
+  const Skeleton truth = trueCamera(sim::BodyPose{});
+  auto proposals = proposalsAt(truth);
+  // The strongest HandLeft mode lies 0.45 m from the wrist (the forest voting on the other hand).
+  const Eigen::Vector3d wrong = truth[k(K::WristLeft)].position + Eigen::Vector3d(0.45, 0.1, 0.0);
+  proposals[k(K::HandLeft)].insert(proposals[k(K::HandLeft)].begin(), JointProposal{wrong, 300.0});
+  const detail::AssemblyResult r = detail::assembleSkeleton(proposals, inputFor());
+  EXPECT_LT((r.skeleton[K::HandLeft].position - truth[k(K::HandLeft)].position).norm(), 1e-9);
+  EXPECT_EQ(r.skeleton[K::HandLeft].state, JointState::Tracked);
+  for (std::size_t j = 0; j < 20; ++j) {
+    EXPECT_LT((r.skeleton[j].position - truth[j].position).norm(), 1e-9) << j;
+    EXPECT_TRUE(r.from_mode[j]);
+  }
+  // Only a wrong mode: the hand is filled from the wrist along the rest direction (down the forearm), Inferred.
+  proposals[k(K::HandLeft)].erase(proposals[k(K::HandLeft)].begin() + 1);
+  const detail::AssemblyResult f = detail::assembleSkeleton(proposals, inputFor());
+  EXPECT_EQ(f.skeleton[K::HandLeft].state, JointState::Inferred);
+  EXPECT_FALSE(f.from_mode[k(K::HandLeft)]);
+  EXPECT_LT((f.skeleton[K::HandLeft].position - truth[k(K::HandLeft)].position).norm(), 0.02);
+  // No proposal at all and no previous frame: NotTracked, still finite.
+  proposals[k(K::HandLeft)].clear();
+  const detail::AssemblyResult n = detail::assembleSkeleton(proposals, inputFor());
+  EXPECT_EQ(n.skeleton[K::HandLeft].state, JointState::NotTracked);
+  EXPECT_TRUE(n.skeleton.finite());
+  // With a previous frame, the fill follows its bone direction and the joint is Inferred.
+  Skeleton previous = truth;
+  previous[k(K::HandLeft)].position = truth[k(K::WristLeft)].position + Eigen::Vector3d(0, 0, -0.0851);
+  detail::AssemblyInput in = inputFor();
+  in.previous = &previous;
+  const detail::AssemblyResult pv = detail::assembleSkeleton(proposals, in);
+  EXPECT_EQ(pv.skeleton[K::HandLeft].state, JointState::Inferred);
+  const Eigen::Vector3d dir = pv.skeleton[K::HandLeft].position - pv.skeleton[K::WristLeft].position;
+  EXPECT_NEAR(dir.normalized().z(), -1.0, 1e-9);
+}
+
+TEST(SkeletonEstimator, AssemblyWeakModesAreInferred) {
+  const Skeleton truth = trueCamera(sim::BodyPose{});
+  auto proposals = proposalsAt(truth);
+  proposals[k(K::FootRight)][0].weight = 5.0;  // < 0.1 x the median 100
+  const detail::AssemblyResult r = detail::assembleSkeleton(proposals, inputFor());
+  EXPECT_EQ(r.skeleton[K::FootRight].state, JointState::Inferred);
+  EXPECT_EQ(r.skeleton[K::FootLeft].state, JointState::Tracked);
+  EXPECT_EQ(r.skeleton.trackedCount(), 19u);
+}
+
+TEST(SkeletonEstimator, SmoothingReducesJitterAndFollowsMotion) {
+  const SkeletonOptions o;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  detail::JointFilter still, moving;
+  double raw2 = 0, filtered2 = 0, lag = 0;
+  const Eigen::Vector3d p0(0.2, -0.1, 2.5), v(1.0, 0.0, 0.3);
+  const int frames = 120;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / 30.0, dt = i == 0 ? 0.0 : 1.0 / 30.0;
+    const Eigen::Vector3d n(noise(rng), noise(rng), noise(rng));
+    const Eigen::Vector3d out =
+        still.update(p0 + n, dt, o.smoothing_process_noise, o.smoothing_measurement_noise, o.smoothing_gate_m);
+    const Eigen::Vector3d truth_m = p0 + v * t;
+    const Eigen::Vector3d out_m = moving.update(truth_m + n, dt, o.smoothing_process_noise,
+                                                o.smoothing_measurement_noise, o.smoothing_gate_m);
+    if (i >= 30) {
+      raw2 += n.squaredNorm();
+      filtered2 += (out - p0).squaredNorm();
+      lag = std::max(lag, (out_m - truth_m).norm());
+    }
+  }
+  EXPECT_LT(std::sqrt(filtered2), 0.6 * std::sqrt(raw2));
+  EXPECT_LT(lag, 0.06);
+  EXPECT_NEAR(moving.v.x(), 1.0, 0.25);
+  // A jump beyond the gate restarts the joint at the measurement.
+  const Eigen::Vector3d jump = still.p + Eigen::Vector3d(0.5, 0, 0);
+  EXPECT_EQ(still.update(jump, 1.0 / 30, o.smoothing_process_noise, o.smoothing_measurement_noise, o.smoothing_gate_m),
+            jump);
+}
+
+TEST(SkeletonEstimator, FacingStageUsesWalkingDirectionWithHysteresis) {
+  const sim::BodyShape shape = sim::BodyShape::standard();
+  // A person facing away from the camera (heading pi: walking along world -x, away from the camera at +x).
+  sim::BodyPose pose = sim::placePose(sim::locomotionPose(shape, sim::Gait::forSpeed(shape, 1.3), 0.2), {0, 0}, M_PI);
+  const Skeleton truth = trueCamera(pose);
+  ASSERT_TRUE(sim::facingAway(truth));
+  const Skeleton kinect_like = mirrorLeftRight(truth);  // sides swapped: it "faces" the camera
+  ASSERT_FALSE(sim::facingAway(kinect_like));
+  const Eigen::Vector3d away_velocity = worldToCamera().linear() * Eigen::Vector3d(-1.3, 0, 0);
+
+  // Right sides, no other cue: kept.
+  detail::FacingFilter a;
+  EXPECT_FALSE(a.decide(truth, nullptr, std::nullopt, 5));
+  // Swapped sides, walking away: the walking direction wins from the first frame.
+  detail::FacingFilter b;
+  EXPECT_TRUE(b.decide(kinect_like, nullptr, away_velocity, 5));
+  EXPECT_TRUE(b.away);
+  // A hypothesis once established switches only after `hysteresis` frames of contrary evidence.
+  detail::FacingFilter c;
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(c.decide(kinect_like, nullptr, -away_velocity, 5));
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(c.decide(kinect_like, nullptr, away_velocity, 5)) << i;
+  EXPECT_TRUE(c.decide(kinect_like, nullptr, away_velocity, 5));
+  // Continuity: a frame whose sides jump against the previous output is mirrored back.
+  detail::FacingFilter d;
+  Skeleton previous = truth;
+  EXPECT_FALSE(d.decide(truth, nullptr, std::nullopt, 5));
+  EXPECT_TRUE(d.decide(kinect_like, &previous, std::nullopt, 5));
+}
+
+}  // namespace
+}  // namespace rgbd_people::pose
