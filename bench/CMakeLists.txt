@@ -29,3 +29,15 @@ rgbdp_warnings(bench_track)
 add_executable(bench_reid_matching bench_reid_matching.cpp)
 target_link_libraries(bench_reid_matching PRIVATE rgbd_people_reid opencv_flann benchmark::benchmark)
 rgbdp_warnings(bench_reid_matching)
+
+# 3D motion flow + SUMFLOW (issue 7, point 8): a ~1000-point person at voxel 0.02 m, >= 30 fps on one core
+# (thesis Table 5.1: 0.246 s per frame).
+add_executable(bench_flow bench_flow.cpp)
+target_link_libraries(bench_flow PRIVATE rgbd_people_action rgbd_people_sim benchmark::benchmark)
+rgbdp_warnings(bench_flow)
+
+# Body-part forest (issue 10): classification of a ~100x200 person crop, < 1 ms at stride 2 with 3 trees of depth 20.
+add_executable(bench_forest bench_forest.cpp)
+target_link_libraries(bench_forest PRIVATE rgbd_people_pose benchmark::benchmark)
+target_include_directories(bench_forest PRIVATE ${PROJECT_SOURCE_DIR}/src)
+rgbdp_warnings(bench_forest)
