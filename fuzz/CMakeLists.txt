@@ -14,3 +14,8 @@ if(TARGET fuzz_reid_gallery)
                  ${PROJECT_SOURCE_DIR}/src/reid/signature.cpp ${PROJECT_SOURCE_DIR}/src/reid/options.cpp)
   target_link_libraries(fuzz_reid_gallery PRIVATE opencv_imgproc)
 endif()
+# The body-part forest reader lives in the pose room, not built here either: compile its one source.
+if(TARGET fuzz_skeleton_model)
+  target_sources(fuzz_skeleton_model PRIVATE ${PROJECT_SOURCE_DIR}/src/pose/forest.cpp)
+  target_include_directories(fuzz_skeleton_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endif()

@@ -56,6 +56,10 @@ class BodyPartForest {
   const std::vector<float>& pushBack() const;
   /// Free-form training record (seed, options, data size, time), JSON text.
   const std::string& metadata() const;
+  /// The same forest with another metadata text (the trees are shared). Throws Error for an empty forest.
+  /// trainForest records timing and the thread count only in the metadata, so
+  /// a.withMetadata("").serialize() is what does not depend on the thread count.
+  BodyPartForest withMetadata(std::string metadata) const;
 
   /// Classifies every stride-th person pixel of the crop with the first `trees` trees (0 = all),
   /// averaging their leaf distributions. Throws Error for an empty forest.
