@@ -374,8 +374,22 @@ int minMaskPixels(double scale) { return std::max(20, int(std::lround(150.0 * (s
 
 }  // namespace
 
+SensorPool::SensorPool(const SkeletonDataOptions& o, const Config& config) : options_(config.sensor), io_(config.io) {
+  if (o.resolution_scale > 0) options_.resolution_scale = o.resolution_scale;
+  seed_ = o.seed;
+}
+
+const sim::KinectSensor& SensorPool::get(std::size_t k) {
+  std::call_once(once_[k], [&] {
+    SensorOptions s = options_;
+    s.seed = int(mix(seed_, 300, k) & 0x7fffffff);
+    sensors_[k].emplace(s, io_);
+  });
+  return *sensors_[k];
+}
+
 void renderSkeletonClip(const SkeletonDataOptions& o, const Config& config, std::size_t index,
-                        std::vector<SkeletonView>& views) {
+                        std::vector<SkeletonView>& views, SensorPool* pool) {
   const SuiteDef& def = suiteDef(o.suite);
   ClipContext cx;
   cx.def = &def;
@@ -399,7 +413,12 @@ void renderSkeletonClip(const SkeletonDataOptions& o, const Config& config, std:
     if (!drawClip(cx, o, config, rng, c) && !last) continue;
 
     const SensorOptions sensor_options = clipSensor(c, o, config, mix(o.seed, 100 + def.stream, c.body_id));
-    sim::KinectSensor sensor(sensor_options, config.io);
+    // A copy of one of a few prepared sensors (building the sensor's noise tables costs more than a
+    // render); the pool depends on the seed alone, the choice on the body. The pool's sensors never
+    // capture, so their image buffers are empty and copies share nothing across threads.
+    std::optional<SensorPool> own_pool;
+    if (!pool) pool = &own_pool.emplace(o, config);
+    sim::KinectSensor sensor = pool->get(std::size_t(mix(o.seed, 400 + def.stream, c.body_id) % kSensorPool));
     const Pose T_world_camera = sim::baseToCamera(sensor_options);
     const Pose T_camera_world = T_world_camera.inverse();
     const sim::Scene scene = clipScene(c);
@@ -487,9 +506,10 @@ void forEachSkeletonClip(const SkeletonDataOptions& o, const Config& config,
   const std::size_t n = skeletonClipCount(o);
   std::mutex m;
   std::size_t done = 0;
+  SensorPool pool(o, config);
   parallelFor(n, o.jobs, [&](std::size_t i) {
     std::vector<SkeletonView> views;
-    renderSkeletonClip(o, config, i, views);
+    renderSkeletonClip(o, config, i, views, &pool);
     sink(i, views);
     if (o.progress) {
       std::lock_guard<std::mutex> lock(m);
