@@ -36,8 +36,9 @@ const std::array<int, kJoints>& parents() {
 
 bool finiteVec(const Vector3d& v) { return v.allFinite(); }
 
-// Slack of a bone check: relative tolerance, but never below the joint noise of a mode (m).
-constexpr double kMinSlack = 0.04;
+// Slack of a bone check: the relative tolerance plus the position noise of two modes (a mode sits a few
+// cm off its joint: the centre of its body region is not the joint), m.
+constexpr double kModeNoise = 0.06;
 
 }  // namespace
 
@@ -115,7 +116,7 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
   body.col(1) = left;
   body.col(2) = up;
 
-  auto slack = [&](double length) { return std::max(in.tolerance * length, kMinSlack); };
+  auto slack = [&](double length) { return in.tolerance * length + kModeNoise; };
 
   // Root.
   {
@@ -160,8 +161,19 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
       }
     }
     if (!r.from_mode[uj]) {
+      // Direction: towards the strongest rejected mode when only its length is off (within half to twice
+      // the expected length), else the previous frame's bone, else the rest pose in the body axes.
       Vector3d dir = body * restDirection(j);
-      if (in.previous) {
+      bool have_dir = false;
+      if (!modes(j).empty()) {
+        const Vector3d d = modes(j).front().position - parent;
+        const double len = d.norm();
+        if (len >= 0.5 * L && len <= 2.0 * L + kModeNoise) {
+          dir = d / len;
+          have_dir = true;
+        }
+      }
+      if (!have_dir && in.previous) {
         const Vector3d d = (*in.previous)[uj].position - (*in.previous)[up_].position;
         if (finiteVec(d) && d.norm() > 1e-6) dir = d.normalized();
       }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 #include "rgbd_people/sim/body.h"
 #include "rgbd_people/sim/motion.h"
 #include "rgbd_people/sim/tracker_skeleton.h"
+#include "rgbd_people/suites/skeleton_data.h"
 
 namespace rgbd_people::pose {
 namespace {
@@ -212,6 +214,141 @@ TEST(SkeletonEstimator, FacingStageUsesWalkingDirectionWithHysteresis) {
   Skeleton previous = truth;
   EXPECT_FALSE(d.decide(truth, nullptr, std::nullopt, 5));
   EXPECT_TRUE(d.decide(kinect_like, &previous, std::nullopt, 5));
+}
+
+}  // namespace
+}  // namespace rgbd_people::pose
+
+// ---- the estimator on generated people (helper E's views) -----------------------------------------
+
+namespace rgbd_people::pose {
+namespace {
+
+std::vector<suites::SkeletonView> views(const std::string& suite, int clips, int frames) {
+  suites::SkeletonDataOptions o;
+  o.suite = suite;
+  o.seed = 5;
+  o.clips = clips;
+  o.frames_per_clip = frames;
+  o.jobs = 1;
+  return suites::generateSkeletonViews(o, Config{});
+}
+
+// One-hot probabilities of the true joint-region labels on every stride-th crop pixel.
+PixelProbabilities oracle(const suites::SkeletonView& v, const PersonCrop& crop, int stride) {
+  const cv::Mat labels = cropLabels(suites::jointRegionLabels(v), crop);
+  PixelProbabilities p;
+  std::vector<int> cls;
+  for (int y = 0; y < labels.rows; y += stride)
+    for (int x = 0; x < labels.cols; x += stride) {
+      const int l = labels.at<std::uint8_t>(y, x);
+      if (l >= kBodyClasses || !crop.mask.at<std::uint8_t>(y, x)) continue;
+      p.pixels.emplace_back(x, y);
+      cls.push_back(l);
+    }
+  p.probs = cv::Mat(static_cast<int>(cls.size()), kBodyClasses, CV_32F, cv::Scalar(0));
+  for (std::size_t i = 0; i < cls.size(); ++i) p.probs.at<float>(static_cast<int>(i), cls[i]) = 1.0f;
+  return p;
+}
+
+// Bounds of the oracle's mean error per joint, from the measured values (frontal / back, seed 5, 6 views
+// each) with margin. The modes are the centres of the joints' body regions: the hip and shoulder regions'
+// centres lie well below / inside their joints (measured 0.06-0.11 m), the others within 0.02-0.10 m.
+double oracleBound(std::size_t j) {
+  switch (static_cast<K>(j)) {
+    case K::HipCenter: case K::Spine: case K::ShoulderCenter: case K::Head: return 0.09;
+    case K::HipLeft: case K::HipRight: case K::ShoulderLeft: case K::ShoulderRight: return 0.14;
+    default: return 0.13;
+  }
+}
+
+TEST(SkeletonEstimator, OracleProbabilitiesGiveTheTrueJoints) {
+  SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
+  for (const std::string suite : {"frontal", "back"}) {
+    const auto vs = views(suite, 3, 2);
+    ASSERT_GE(vs.size(), 5u);
+    std::vector<double> err(20, 0.0);
+    std::size_t n = 0;
+    for (const auto& v : vs) {
+      const PersonCrop crop = makePersonCrop(v.frame.depth, v.mask, v.frame.depth_intrinsics, est.options());
+      const PixelProbabilities p = oracle(v, crop, est.options().stride);
+      EstimateDebug debug;
+      const auto s = est.fromProbabilities(p, crop, v.frame, -1, std::nullopt, v.height, &debug);
+      ASSERT_TRUE(s.has_value());
+      EXPECT_FALSE(debug.flipped) << suite;  // the oracle knows the person's own sides
+      ASSERT_TRUE(s->finite());
+      for (std::size_t j = 0; j < 20; ++j) err[j] += ((*s)[j].position - v.truth[j].position).norm();
+      ++n;
+    }
+    std::string line;
+    for (std::size_t j = 0; j < 20; ++j) {
+      err[j] /= static_cast<double>(n);
+      line += Skeleton::jointName(JointSet::Kinect20, j) + "=" + std::to_string(err[j]).substr(0, 5) + " ";
+      EXPECT_LT(err[j], oracleBound(j)) << suite << " " << Skeleton::jointName(JointSet::Kinect20, j);
+    }
+    RecordProperty("oracle_error_m_" + suite, line);
+    std::printf("oracle %s (%zu views): %s\n", suite.c_str(), n, line.c_str());
+  }
+}
+
+TEST(SkeletonEstimator, EstimateChecksItsInput) {
+  SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
+  Frame f;
+  f.source = "walk_0042.png";
+  EXPECT_THROW(est.estimate(f, cv::Mat(), -1), Error);  // no depth
+  f.depth = cv::Mat(120, 160, CV_32FC1, cv::Scalar(2.0f));
+  f.depth_intrinsics.fx = f.depth_intrinsics.fy = 131.25;
+  f.depth_intrinsics.cx = 79.5;
+  f.depth_intrinsics.cy = 59.5;
+  f.depth_intrinsics.width = 160;
+  f.depth_intrinsics.height = 120;
+  for (const cv::Mat& bad : {cv::Mat(60, 80, CV_8UC1, cv::Scalar(255)), cv::Mat(120, 160, CV_16UC1, cv::Scalar(1))}) {
+    try {
+      est.estimate(f, bad, 3);
+      ADD_FAILURE() << "a bad mask was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("walk_0042.png"), std::string::npos) << e.what();
+    }
+  }
+  // An empty mask or a handful of pixels: no skeleton (and no classification).
+  cv::Mat mask(120, 160, CV_8UC1, cv::Scalar(0));
+  EXPECT_FALSE(est.estimate(f, mask, 3).has_value());
+  mask(cv::Rect(10, 10, 3, 3)).setTo(255);  // 36 crop pixels < 50
+  EXPECT_FALSE(est.estimate(f, mask, 3).has_value());
+}
+
+TEST(SkeletonEstimator, TemporalStateIsDeterministicAndPerPerson) {
+  const auto vs = views("frontal", 1, 4);
+  ASSERT_EQ(vs.size(), 4u);
+  auto run = [&](int person) {
+    SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
+    std::vector<Skeleton> out;
+    for (const auto& v : vs) {
+      const PersonCrop crop = makePersonCrop(v.frame.depth, v.mask, v.frame.depth_intrinsics, est.options());
+      const auto s = est.fromProbabilities(oracle(v, crop, 2), crop, v.frame, person, std::nullopt, v.height);
+      EXPECT_TRUE(s.has_value());
+      if (s) out.push_back(*s);
+    }
+    return out;
+  };
+  const auto a = run(7), b = run(7), stateless = run(-1);
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), 4u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].person_id, 7);
+    EXPECT_EQ(a[i].stamp, vs[i].frame.stamp);
+    EXPECT_EQ(a[i].frame_id, vs[i].frame.frame_id);
+    for (std::size_t j = 0; j < 20; ++j) {
+      EXPECT_EQ(a[i][j].position, b[i][j].position);
+      EXPECT_EQ(a[i][j].state, b[i][j].state);
+      ASSERT_TRUE(a[i][j].orientation.has_value());
+    }
+  }
+  // The first frame of a person equals the stateless estimate; later ones are smoothed (differ).
+  for (std::size_t j = 0; j < 20; ++j) EXPECT_EQ(a[0][j].position, stateless[0][j].position);
+  double diff = 0;
+  for (std::size_t j = 0; j < 20; ++j) diff += (a[3][j].position - stateless[3][j].position).norm();
+  EXPECT_GT(diff, 0.0);
 }
 
 }  // namespace
