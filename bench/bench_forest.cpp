@@ -3,7 +3,7 @@
 //
 // The forest is synthetic and pessimistic: every root-to-leaf path has exactly 20 tests (random
 // splits down to depth 12, then a chain whose tests all evaluate their two probes), ~73k nodes per
-// tree (about 5x a trained tree), so both the work and the cache footprint are upper bounds.
+// tree (a trained tree of 15k leaves has 30k), so both the work and the cache footprint are upper bounds.
 // A second case trains a small forest on hand-made crops to time the trainer per pixel x feature.
 //
 //   build/bench/bench_forest [--benchmark_repetitions=N]
@@ -77,7 +77,7 @@ BodyPartForest syntheticForest(int trees, int depth, int random_depth, std::uint
 }
 
 void BM_ClassifyCrop(benchmark::State& state) {
-  const BodyPartForest forest = syntheticForest(3, 20, 12, 1);
+  const BodyPartForest forest = syntheticForest(3, 20, 11, 1);
   const PersonCrop crop = personCrop();
   const int stride = static_cast<int>(state.range(0));
   PixelProbabilities out;

@@ -1,5 +1,6 @@
 // Body-part forest: features, classification and the model file (include/rgbd_people/pose/forest.h,
 // docs/skeleton-model-format.md).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -95,29 +96,63 @@ void BodyPartForest::classify(const PersonCrop& crop, int stride, int trees, flo
   out.probs.create(static_cast<int>(out.pixels.size()), kBodyClasses, CV_32F);
   const float* leaf_p = im.leaf_p.data();
   const float s = 1.0f / kOffsetScale;
-  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-    const int x = out.pixels[i].x, y = out.pixels[i].y;
-    const float dx = data[static_cast<std::size_t>(y) * step + static_cast<std::size_t>(x)];
-    const float inv = 1.0f / dx;
-    std::array<float, kBodyClasses> acc{};
+  // A dense copy with one extra cell holding the background: probes outside the crop index that
+  // cell without a branch (silhouette pixels would otherwise mispredict).
+  std::vector<float> img(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) + 1);
+  for (int y = 0; y < rows; ++y)
+    std::memcpy(img.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(cols), crop.depth.ptr<float>(y),
+                sizeof(float) * static_cast<std::size_t>(cols));
+  const std::size_t outside = img.size() - 1;
+  img[outside] = background_depth;
+  const float* pix = img.data();
+  const unsigned ucols = static_cast<unsigned>(cols), urows = static_cast<unsigned>(rows);
+  auto at = [&](int px, int py) {
+    const bool in = static_cast<unsigned>(px) < ucols && static_cast<unsigned>(py) < urows;
+    const std::size_t i = static_cast<std::size_t>(static_cast<unsigned>(py) * ucols + static_cast<unsigned>(px));
+    return pix[in ? i : outside];
+  };
+  // Pixels go through each tree in groups of kLanes, one node step per lane in turn: the lanes'
+  // node -> probe -> node chains are independent, so their memory latencies overlap.
+  constexpr int kLanes = 8;
+  const std::size_t np = out.pixels.size();
+  for (std::size_t base = 0; base < np; base += kLanes) {
+    const int lanes = static_cast<int>(std::min<std::size_t>(kLanes, np - base));
+    int lx[kLanes], ly[kLanes];
+    float inv[kLanes];
+    float acc[kLanes][kBodyClasses] = {};
+    const PackedNode* cur[kLanes];
+    for (int j = 0; j < lanes; ++j) {
+      lx[j] = out.pixels[base + static_cast<std::size_t>(j)].x;
+      ly[j] = out.pixels[base + static_cast<std::size_t>(j)].y;
+      inv[j] = s / data[static_cast<std::size_t>(ly[j]) * step + static_cast<std::size_t>(lx[j])];  // units -> px
+    }
     for (int t = 0; t < used; ++t) {
       const PackedNode* nodes = im.trees[static_cast<std::size_t>(t)].data();
-      const PackedNode* n = nodes;
-      while (n->child >= 0) {
-        const float a = probeDepth(data, step, cols, rows, probeCoord(x, n->ux * s, inv), probeCoord(y, n->uy * s, inv),
-                                   background_depth);
-        const float b = probeDepth(data, step, cols, rows, probeCoord(x, n->vx * s, inv), probeCoord(y, n->vy * s, inv),
-                                   background_depth);
-        n = nodes + n->child + ((a - b) < n->threshold ? 0 : 1);
+      for (int j = 0; j < lanes; ++j) cur[j] = nodes;
+      for (bool active = true; active;) {
+        active = false;
+        for (int j = 0; j < lanes; ++j) {
+          const PackedNode* n = cur[j];
+          if (n->child < 0) continue;
+          active = true;
+          const int x = lx[j], y = ly[j];
+          const float f = at(probeCoord(x, n->ux, inv[j]), probeCoord(y, n->uy, inv[j])) -
+                          at(probeCoord(x, n->vx, inv[j]), probeCoord(y, n->vy, inv[j]));
+          cur[j] = nodes + n->child + (f < n->threshold ? 0 : 1);
+        }
       }
-      const float* p = leaf_p + static_cast<std::size_t>(-(n->child + 1)) * kBodyClasses;
-      for (int c = 0; c < kBodyClasses; ++c) acc[static_cast<std::size_t>(c)] += p[c];
+      for (int j = 0; j < lanes; ++j) {
+        const float* p = leaf_p + static_cast<std::size_t>(-(cur[j]->child + 1)) * kBodyClasses;
+        for (int c = 0; c < kBodyClasses; ++c) acc[j][c] += p[c];
+      }
     }
-    float sum = 0;
-    for (float v : acc) sum += v;
-    const float norm = sum > 0 ? 1.0f / sum : 0.0f;
-    float* row = out.probs.ptr<float>(static_cast<int>(i));
-    for (int c = 0; c < kBodyClasses; ++c) row[c] = acc[static_cast<std::size_t>(c)] * norm;
+    for (int j = 0; j < lanes; ++j) {
+      float sum = 0;
+      for (int c = 0; c < kBodyClasses; ++c) sum += acc[j][c];
+      const float norm = sum > 0 ? 1.0f / sum : 0.0f;
+      float* row = out.probs.ptr<float>(static_cast<int>(base) + j);
+      for (int c = 0; c < kBodyClasses; ++c) row[c] = acc[j][c] * norm;
+    }
   }
 }
 

@@ -4,10 +4,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "rgbd_people/pose/forest.h"
+
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#endif
 
 namespace rgbd_people::pose {
 
@@ -45,9 +50,19 @@ inline DepthFeature unpack(const PackedNode& n) {
   return {n.ux * s, n.uy * s, n.vx * s, n.vy * s};
 }
 
-/// Nearest pixel of x + offset / depth: floor(x + o * inv_depth + 0.5) (ties toward +inf).
+/// Nearest pixel of x + offset / depth, rounding half to even (the CPU's default rounding: one
+/// instruction on x86-64). Values beyond the int range (tiny or non-finite depths) give INT_MIN,
+/// which is outside every crop, so the probe reads the background.
+inline int roundToPixel(float v) {
+#if defined(__SSE__) || defined(_M_X64)
+  return _mm_cvtss_si32(_mm_set_ss(v));
+#else
+  if (!(v > -2147483520.0f && v < 2147483520.0f)) return std::numeric_limits<int>::min();
+  return static_cast<int>(std::nearbyint(v));
+#endif
+}
 inline int probeCoord(int x, float offset, float inv_depth) {
-  return static_cast<int>(std::floor(static_cast<float>(x) + offset * inv_depth + 0.5f));
+  return roundToPixel(static_cast<float>(x) + offset * inv_depth);
 }
 
 /// Depth at a probe; outside the crop: background. The crop holds the background depth off the

@@ -40,9 +40,12 @@ TEST(DepthFeature, ExactValuesBackgroundAndDepthScaling) {
   const float bg = 10.0f;
   // u = (4, 0) px m at 2 m -> 2 px: probe (5, 3); v = 0: the pixel itself.
   EXPECT_FLOAT_EQ(evaluateFeature({4, 0, 0, 0}, c.depth, 3, 3, bg), 0.5f);
-  // rounding to the nearest pixel: 3 / 2 = 1.5 px -> +2 (ties up); 2.9 / 2 = 1.45 -> +1.
-  EXPECT_FLOAT_EQ(evaluateFeature({3, 0, 0, 0}, c.depth, 3, 3, bg), 0.5f);
+  // rounding to the nearest pixel: 3 + 3.2 / 2 = 4.6 -> 5; 3 + 2.9 / 2 = 4.45 -> 4; ties to even:
+  // 3 + 3 / 2 = 4.5 -> 4, 3 + 5 / 2 = 5.5 -> 6.
+  EXPECT_FLOAT_EQ(evaluateFeature({3.2f, 0, 0, 0}, c.depth, 3, 3, bg), 0.5f);
   EXPECT_FLOAT_EQ(evaluateFeature({2.9f, 0, 0, 0}, c.depth, 3, 3, bg), 0.25f);
+  EXPECT_FLOAT_EQ(evaluateFeature({3, 0, 0, 0}, c.depth, 3, 3, bg), 0.25f);
+  EXPECT_FLOAT_EQ(evaluateFeature({5, 0, 0, 0}, c.depth, 3, 3, bg), 0.0f);
   // two probes: u -> (5, 3) 2.5, v = (0, 8) / 2 = 4 px down -> (3, 7) 1.5.
   EXPECT_FLOAT_EQ(evaluateFeature({4, 0, 0, 8}, c.depth, 3, 3, bg), 1.0f);
   // the same offset from a pixel at 2.5 m moves 4 / 2.5 = 1.6 -> 2 px: (7, 3) = 2.0.
