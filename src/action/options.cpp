@@ -31,6 +31,8 @@ void ActionOptions::validate() const {
   need(classifier == "nn" || classifier == "svm", "classifier", "must be nn or svm (got '" + classifier + "')");
   need(!method.empty(), "method", "must not be empty");
   need(positive(standard_height), "standard_height", "must be > 0");
+  need(svm_kernel == "linear" || svm_kernel == "rbf", "svm_kernel", "must be linear or rbf (got '" + svm_kernel + "')");
+  need(positive(svm_c), "svm_c", "must be > 0");
   need(positive(window_s), "window_s", "must be > 0");
   need(positive(window_step_s), "window_step_s", "must be > 0");
   need(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score", "must be in [0, 1]");

@@ -28,6 +28,11 @@ struct ClipFeatures {
 /// concatenated into one row (CV_32F, frames x width). Throws Error(clip.name, ...) for an empty clip.
 cv::Mat sequenceDescriptor(const ClipFeatures& clip, int frames);
 
+/// The fewest leading principal components whose eigenvalues (descending, CV_32F column) hold at least
+/// `variance` (0..1] of their sum; all of them when the sum is 0. (cv::PCA's retainedVariance
+/// constructor keeps one fewer, and at least 2.)
+int componentsForVariance(const cv::Mat& eigenvalues, double variance);
+
 /// A trained clip classifier (ActionOptions: frames, pca_variance, classifier).
 class ClipClassifier {
  public:

@@ -693,6 +693,9 @@ struct ActionOptions {
   std::string classifier = "nn";///< nn (Euclidean nearest neighbour, thesis 5.4) | svm
   std::string method = "sumflow";  ///< descriptor used by default (see docs/actions.md)
   double standard_height = 1.75;   ///< skeleton descriptors are scaled to this height (thesis 5.3.1), m
+  bool zscore = false;          ///< z-score each per-frame feature with training-clip statistics (thesis 5.3.1; action eval turns it on for skeleton methods)
+  std::string svm_kernel = "linear";  ///< linear | rbf (project choice)
+  double svm_c = 1.0;           ///< SVM soft-margin C on standardized features (project choice)
   // Online action detection (beyond the thesis)
   double window_s = 2.0;        ///< sliding window length, s
   double window_step_s = 0.25;  ///< window step, s
@@ -718,6 +721,9 @@ struct ActionOptions {
     v("classifier", classifier, "-", "nn | svm", "thesis 5.4 (nearest neighbour)");
     v("method", method, "-", "default descriptor (docs/actions.md)", "thesis 5.5; project choice");
     v("standard_height", standard_height, "m", "skeleton descriptors scaled to this height", "thesis 5.3.1");
+    v("zscore", zscore, "-", "z-score per-frame features with training statistics", "thesis 5.3.1");
+    v("svm_kernel", svm_kernel, "-", "linear | rbf (one-vs-rest SVMs)", "project choice");
+    v("svm_c", svm_c, "-", "SVM soft-margin C on standardized features", "project choice");
     v("window_s", window_s, "s", "online detection: sliding window length", "project choice (beyond the thesis)");
     v("window_step_s", window_step_s, "s", "online detection: window step", "project choice");
     v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice");

@@ -1,0 +1,310 @@
+// Skeleton descriptors (thesis 5.3.1) and the project's "body" clip descriptor. docs/actions.md.
+#include "rgbd_people/action/skeleton_descriptor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::action {
+namespace {
+
+using K = KinectJoint;
+int ki(K j) { return static_cast<int>(j); }
+
+Eigen::Vector3d pos(const Skeleton& s, int j) { return s[static_cast<std::size_t>(j)].position; }
+
+void checkFrames(const std::vector<Skeleton>& frames, const std::string& source) {
+  if (frames.empty()) throw Error(source, "clip has no skeleton frames");
+  const JointSet set = frames.front().jointSet();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].jointSet() != set) throw Error(source, "frame " + std::to_string(i) + ": mixed joint sets");
+    if (!frames[i].finite()) throw Error(source, "frame " + std::to_string(i) + ": non-finite joint position");
+  }
+}
+
+/// Body frame of one skeleton as the columns (right, down, forward) in the skeleton's coordinates.
+/// right = the person's left hip -> right hip (and shoulders) made orthogonal to the spine direction.
+Eigen::Matrix3d bodyAxes(const Skeleton& k20) {
+  Eigen::Vector3d down = pos(k20, ki(K::HipCenter)) - pos(k20, ki(K::ShoulderCenter));
+  if (down.norm() < 1e-9) down = Eigen::Vector3d(0, 1, 0);
+  down.normalize();
+  Eigen::Vector3d right = (pos(k20, ki(K::HipRight)) - pos(k20, ki(K::HipLeft))) +
+                          (pos(k20, ki(K::ShoulderRight)) - pos(k20, ki(K::ShoulderLeft)));
+  right -= right.dot(down) * down;
+  if (right.norm() < 1e-9) right = down.unitOrthogonal();
+  right.normalize();
+  const Eigen::Vector3d forward = right.cross(down);
+  Eigen::Matrix3d axes;
+  axes.col(0) = right;
+  axes.col(1) = down;
+  axes.col(2) = forward;
+  return axes;
+}
+
+Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return q;
+}
+
+// Joints whose pairwise distances enter the body descriptor: head, hands, elbows, feet, knees, hip centre.
+const int kDistanceJoints[] = {ki(K::Head),      ki(K::HandLeft), ki(K::HandRight), ki(K::ElbowLeft),
+                               ki(K::ElbowRight), ki(K::FootLeft), ki(K::FootRight), ki(K::KneeLeft),
+                               ki(K::KneeRight),  ki(K::HipCenter)};
+
+}  // namespace
+
+const std::vector<std::string>& skeletonMethods() {
+  static const std::vector<std::string> names = {"dP", "dO", "dTOT", "body"};
+  return names;
+}
+bool isSkeletonMethod(const std::string& method) {
+  const auto& n = skeletonMethods();
+  return std::find(n.begin(), n.end(), method) != n.end();
+}
+bool isClipLevelMethod(const std::string& method) { return method == "body"; }
+
+int rootJoint(JointSet set) {
+  return set == JointSet::Kinect20 ? ki(K::HipCenter) : static_cast<int>(NiteJoint::Torso);
+}
+
+double skeletonHeight(const Skeleton& skeleton) {
+  if (!skeleton.finite()) return 0;
+  const Skeleton s = skeleton.jointSet() == JointSet::Kinect20 ? skeleton : skeleton.toJointSet(JointSet::Kinect20);
+  auto len = [&](K a, K b) { return (pos(s, ki(a)) - pos(s, ki(b))).norm(); };
+  const double trunk = len(K::Head, K::ShoulderCenter) + len(K::ShoulderCenter, K::Spine) + len(K::Spine, K::HipCenter);
+  const double left = len(K::HipLeft, K::KneeLeft) + len(K::KneeLeft, K::AnkleLeft);
+  const double right = len(K::HipRight, K::KneeRight) + len(K::KneeRight, K::AnkleRight);
+  const double chain = trunk + 0.5 * (left + right);
+  if (!(chain > 0.2) || !std::isfinite(chain)) return 0;
+  // Head top above the head joint and ankle to sole: about 0.1 and 0.08 m for a 1.75 m person.
+  return chain * (1.0 + 0.18 / 1.57);
+}
+
+double clipScale(const std::vector<Skeleton>& frames, double standard_height) {
+  std::vector<double> h;
+  for (const Skeleton& s : frames) {
+    const double v = skeletonHeight(s);
+    if (v > 0) h.push_back(v);
+  }
+  if (h.empty()) return 1.0;
+  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+  return standard_height / h[h.size() / 2];
+}
+
+Eigen::Quaterniond linkOrientation(const Skeleton& skeleton, int joint) {
+  if (joint < 0 || static_cast<std::size_t>(joint) >= skeleton.size())
+    throw Error("action", "joint index " + std::to_string(joint) + " out of range");
+  const Joint& j = skeleton[static_cast<std::size_t>(joint)];
+  if (j.orientation) return canonical(*j.orientation);
+  const JointSet set = skeleton.jointSet();
+  if (joint == rootJoint(set)) {
+    const Skeleton k20 = set == JointSet::Kinect20 ? skeleton : skeleton.toJointSet(JointSet::Kinect20);
+    return canonical(Eigen::Quaterniond(bodyAxes(k20)));
+  }
+  for (const auto& [parent, child] : Skeleton::bones(set)) {
+    if (child != joint) continue;
+    const Eigen::Vector3d bone = pos(skeleton, child) - pos(skeleton, parent);
+    if (bone.norm() < 1e-9) return Eigen::Quaterniond::Identity();
+    return canonical(Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(0, -1, 0), bone));
+  }
+  return Eigen::Quaterniond::Identity();
+}
+
+cv::Mat jointPositionDescriptor(const Skeleton& skeleton, double scale) {
+  const Eigen::Vector3d root = pos(skeleton, rootJoint(skeleton.jointSet()));
+  cv::Mat row(1, static_cast<int>(3 * skeleton.size()), CV_32F);
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    const Eigen::Vector3d p = (skeleton[j].position - root) * scale;
+    for (int a = 0; a < 3; ++a) row.at<float>(0, static_cast<int>(3 * j) + a) = static_cast<float>(p[a]);
+  }
+  return row;
+}
+
+cv::Mat linkOrientationDescriptor(const Skeleton& skeleton) {
+  cv::Mat row(1, static_cast<int>(4 * skeleton.size()), CV_32F);
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    const Eigen::Quaterniond q = linkOrientation(skeleton, static_cast<int>(j));
+    const double v[4] = {q.w(), q.x(), q.y(), q.z()};
+    for (int a = 0; a < 4; ++a) row.at<float>(0, static_cast<int>(4 * j) + a) = static_cast<float>(v[a]);
+  }
+  return row;
+}
+
+cv::Mat combinedDescriptor(const Skeleton& skeleton, double scale) {
+  const cv::Mat p = jointPositionDescriptor(skeleton, scale), o = linkOrientationDescriptor(skeleton);
+  cv::Mat row(1, static_cast<int>(7 * skeleton.size()), CV_32F);
+  for (int j = 0; j < static_cast<int>(skeleton.size()); ++j) {
+    for (int a = 0; a < 3; ++a) row.at<float>(0, 7 * j + a) = p.at<float>(0, 3 * j + a);
+    for (int a = 0; a < 4; ++a) row.at<float>(0, 7 * j + 3 + a) = o.at<float>(0, 4 * j + a);
+  }
+  return row;
+}
+
+cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standard_height) {
+  checkFrames(frames_in, "action");
+  std::vector<Skeleton> frames;
+  frames.reserve(frames_in.size());
+  for (const Skeleton& s : frames_in)
+    frames.push_back(s.jointSet() == JointSet::Kinect20 ? s : s.toJointSet(JointSet::Kinect20));
+  const double scale = clipScale(frames, standard_height);
+  const int n = static_cast<int>(frames.size());
+  const int joints = static_cast<int>(frames.front().size());
+  const int root = ki(K::HipCenter);
+
+  // Clip frame: the body axes averaged over the first quarter of the clip (at least one frame), origin
+  // at the first frame's root. Expressing everything in it removes the camera's viewpoint.
+  Eigen::Vector3d right = Eigen::Vector3d::Zero(), down = Eigen::Vector3d::Zero();
+  const int head_frames = std::max(1, n / 4);
+  for (int i = 0; i < head_frames; ++i) {
+    const Eigen::Matrix3d a = bodyAxes(frames[static_cast<std::size_t>(i)]);
+    right += a.col(0);
+    down += a.col(1);
+  }
+  Eigen::Matrix3d axes = bodyAxes(frames.front());
+  if (down.norm() > 1e-9) {
+    down.normalize();
+    right -= right.dot(down) * down;
+    if (right.norm() > 1e-9) {
+      right.normalize();
+      axes.col(0) = right;
+      axes.col(1) = down;
+      axes.col(2) = right.cross(down);
+    }
+  }
+  const Eigen::Matrix3d to_body = axes.transpose();
+  const Eigen::Vector3d origin = pos(frames.front(), root);
+
+  // Per-frame pose features: joints relative to the current root (joints x 3), root trajectory (3),
+  // pairwise distances of the distance joints.
+  const int n_dist = static_cast<int>(std::size(kDistanceJoints));
+  const int pose_dim = 3 * joints + 3 + n_dist * (n_dist - 1) / 2;
+  cv::Mat pose(n, pose_dim, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    const Skeleton& s = frames[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d r = pos(s, root);
+    int c = 0;
+    for (int j = 0; j < joints; ++j) {
+      const Eigen::Vector3d p = to_body * (pos(s, j) - r) * scale;
+      for (int a = 0; a < 3; ++a) pose.at<float>(i, c++) = static_cast<float>(p[a]);
+    }
+    const Eigen::Vector3d t = to_body * (r - origin) * scale;
+    for (int a = 0; a < 3; ++a) pose.at<float>(i, c++) = static_cast<float>(t[a]);
+    for (int a = 0; a < n_dist; ++a)
+      for (int b = a + 1; b < n_dist; ++b)
+        pose.at<float>(i, c++) = static_cast<float>((pos(s, kDistanceJoints[a]) - pos(s, kDistanceJoints[b])).norm() * scale);
+  }
+  // Velocities: central differences over +-2 frames, in units per frame span of the clip (so that a
+  // slow and a fast execution of an action look alike: divided by the clip length in frames).
+  cv::Mat vel(n, pose_dim, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - 2), b = std::min(n - 1, i + 2);
+    if (b == a) {
+      vel.row(i).setTo(0);
+      continue;
+    }
+    cv::Mat d = (pose.row(b) - pose.row(a)) * (static_cast<double>(n) / (b - a));
+    d.copyTo(vel.row(i));
+  }
+  cv::Mat feat;
+  cv::hconcat(pose, vel, feat);
+  const int dim = feat.cols;
+
+  // Temporal pyramid of means (1, 2, 4 segments) and the standard deviation over the clip.
+  const int segments[] = {1, 2, 4};
+  cv::Mat out(1, dim * (1 + 2 + 4 + 1), CV_32F);
+  int col = 0;
+  for (int levels : segments) {
+    for (int s = 0; s < levels; ++s) {
+      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / levels));
+      int b = static_cast<int>(std::floor(static_cast<double>(s + 1) * n / levels));
+      b = std::max(b, a + 1);
+      a = std::min(a, n - 1);
+      b = std::min(b, n);
+      cv::Mat mean;
+      cv::reduce(feat.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
+      mean.copyTo(out.colRange(col, col + dim));
+      col += dim;
+    }
+  }
+  for (int c = 0; c < dim; ++c) {
+    cv::Scalar mu, sd;
+    cv::meanStdDev(feat.col(c), mu, sd);
+    out.at<float>(0, col++) = static_cast<float>(sd[0]);
+  }
+  return out;
+}
+
+ClipFeatures skeletonClipFeatures(const std::vector<Skeleton>& frames, const std::string& method,
+                                  const ActionOptions& options, const std::string& source) {
+  if (!isSkeletonMethod(method))
+    throw Error(source, "unknown skeleton method '" + method + "' (names: dP, dO, dTOT, body)");
+  checkFrames(frames, source);
+  ClipFeatures clip;
+  clip.name = source;
+  if (method == "body") {
+    clip.frames = bodyClipDescriptor(frames, options.standard_height);
+    return clip;
+  }
+  const double scale = clipScale(frames, options.standard_height);
+  for (const Skeleton& s : frames) {
+    cv::Mat row = method == "dP"   ? jointPositionDescriptor(s, scale)
+                  : method == "dO" ? linkOrientationDescriptor(s)
+                                   : combinedDescriptor(s, scale);
+    clip.frames.push_back(row);
+    clip.stamps.push_back(s.stamp);
+  }
+  return clip;
+}
+
+FeatureScaling fitFeatureScaling(const std::vector<ClipFeatures>& clips) {
+  if (clips.empty()) throw Error("action", "no clips to fit the feature scaling on");
+  const int width = clips.front().frames.cols;
+  std::vector<double> sum(static_cast<std::size_t>(width), 0.0), sq(static_cast<std::size_t>(width), 0.0);
+  double count = 0;
+  for (const ClipFeatures& c : clips) {
+    if (c.frames.cols != width || c.frames.type() != CV_32F)
+      throw Error(c.name.empty() ? "action" : c.name, "frame width differs from the first clip's");
+    for (int r = 0; r < c.frames.rows; ++r) {
+      const float* p = c.frames.ptr<float>(r);
+      for (int k = 0; k < width; ++k) {
+        sum[static_cast<std::size_t>(k)] += p[k];
+        sq[static_cast<std::size_t>(k)] += static_cast<double>(p[k]) * p[k];
+      }
+    }
+    count += c.frames.rows;
+  }
+  if (count < 1) throw Error("action", "no frames to fit the feature scaling on");
+  FeatureScaling f;
+  f.mean.create(1, width, CV_32F);
+  f.inv_std.create(1, width, CV_32F);
+  for (int k = 0; k < width; ++k) {
+    const double m = sum[static_cast<std::size_t>(k)] / count;
+    const double var = std::max(0.0, sq[static_cast<std::size_t>(k)] / count - m * m);
+    const double sd = std::sqrt(var);
+    f.mean.at<float>(0, k) = static_cast<float>(m);
+    f.inv_std.at<float>(0, k) = sd > 1e-6 * std::max(1.0, std::abs(m)) ? static_cast<float>(1.0 / sd) : 1.0f;
+  }
+  return f;
+}
+
+cv::Mat applyFeatureScaling(const FeatureScaling& scaling, const cv::Mat& frames) {
+  if (scaling.empty()) return frames;
+  if (frames.cols != scaling.mean.cols || frames.type() != CV_32F)
+    throw Error("action", "feature scaling fitted on width " + std::to_string(scaling.mean.cols) +
+                              ", applied to width " + std::to_string(frames.cols));
+  cv::Mat out(frames.size(), CV_32F);
+  for (int r = 0; r < frames.rows; ++r) {
+    const float* p = frames.ptr<float>(r);
+    float* o = out.ptr<float>(r);
+    const float* m = scaling.mean.ptr<float>(0);
+    const float* s = scaling.inv_std.ptr<float>(0);
+    for (int k = 0; k < frames.cols; ++k) o[k] = (p[k] - m[k]) * s[k];
+  }
+  return out;
+}
+
+}  // namespace rgbd_people::action

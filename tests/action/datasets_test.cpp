@@ -1,0 +1,128 @@
+// Skeleton datasets as clips and protocol splits on the real files (src/action/datasets.cpp).
+#include "rgbd_people/action/datasets.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "rgbd_people/action/skeleton_descriptor.h"
+#include "rgbd_people/core/error.h"
+#include "support/test_support.h"
+
+namespace rgbd_people::action {
+namespace {
+
+TEST(ActionDatasets, UtkinectClipsAndSplits) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d");
+  const SkeletonDataset d = readUtkinectClips(test::sharedData("utkinect-action3d"));
+  ASSERT_EQ(d.classes.size(), 10u);
+  EXPECT_EQ(d.classes[0], "walk");
+  // 20 sequences x 10 actions, one "carry: NaN NaN" entry.
+  ASSERT_EQ(d.clips.size(), 199u);
+  EXPECT_TRUE(d.warnings.empty());
+  EXPECT_EQ(d.clips[0].name, "s01_e01:walk");
+  EXPECT_EQ(d.clips[0].subject, 1);
+  EXPECT_EQ(d.clips[0].sequence, 1);
+  EXPECT_EQ(d.clips[0].frames.size(), 44u);  // unique frame numbers 252..390 in joints_s01_e01.txt
+  std::map<int, int> per_subject, per_label;
+  for (const SkeletonClip& c : d.clips) {
+    ++per_subject[c.subject];
+    ++per_label[c.label];
+  }
+  EXPECT_EQ(per_subject.size(), 10u);
+  EXPECT_EQ(per_label.size(), 10u);
+  EXPECT_EQ(per_label[4], 19);  // carry
+
+  ActionOptions o;
+  const auto clips = datasetFeatures(d, "dP", o);
+  ASSERT_EQ(clips.size(), 199u);
+  EXPECT_EQ(clips[0].frames.rows, 44);
+  EXPECT_EQ(clips[0].frames.cols, 60);
+  const auto lopo = protocolSplits(clips, "leave-one-person-out");
+  ASSERT_EQ(lopo.size(), 10u);
+  std::size_t tested = 0;
+  for (const Split& s : lopo) {
+    EXPECT_GE(s.test.size(), 19u);
+    EXPECT_LE(s.test.size(), 20u);
+    EXPECT_EQ(s.train.size() + s.test.size(), 199u);
+    std::set<int> train_subjects;
+    for (std::size_t i : s.train) train_subjects.insert(clips[i].subject);
+    for (std::size_t i : s.test) EXPECT_EQ(train_subjects.count(clips[i].subject), 0u);
+    tested += s.test.size();
+  }
+  EXPECT_EQ(tested, 199u);
+  const auto loso = protocolSplits(clips, "leave-one-sequence-out");
+  EXPECT_EQ(loso.size(), 199u);
+  EXPECT_EQ(loso[5].train.size(), 198u);
+}
+
+TEST(ActionDatasets, MsrSampleClipsAndCrossSubject) {
+  RGBDP_REQUIRE_SHARED("msr-action3d-sample");
+  const SkeletonDataset d = readMsrAction3dClips(test::sharedData("msr-action3d-sample"));
+  ASSERT_EQ(d.classes.size(), 20u);
+  ASSERT_EQ(d.clips.size(), 20u);
+  for (std::size_t i = 0; i < d.clips.size(); ++i) {
+    EXPECT_EQ(d.clips[i].label, static_cast<int>(i));
+    EXPECT_EQ(d.clips[i].subject, 1);
+    EXPECT_EQ(d.clips[i].sequence, 1);
+    EXPECT_GE(d.clips[i].frames.size(), 10u);
+  }
+  EXPECT_EQ(d.clips[0].name, "a01_s01_e01");
+  ActionOptions o;
+  const auto clips = datasetFeatures(d, "dTOT", o);
+  const auto cs = protocolSplits(clips, "cross-subject");
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].train.size(), 20u);  // subject 1 is a training subject (Li et al. 2010)
+  EXPECT_EQ(cs[0].test.size(), 0u);
+  // With a copy of one file renamed to subject 2, that clip is the only test clip.
+  const std::string dir = test::tempDir();
+  std::filesystem::copy_file(test::sharedData("msr-action3d-sample/a01_s01_e01_skeleton3D.txt"),
+                             dir + "/a01_s01_e01_skeleton3D.txt");
+  std::filesystem::copy_file(test::sharedData("msr-action3d-sample/a02_s01_e01_skeleton3D.txt"),
+                             dir + "/a02_s01_e01_skeleton3D.txt");
+  std::filesystem::copy_file(test::sharedData("msr-action3d-sample/a01_s01_e01_skeleton3D.txt"),
+                             dir + "/a01_s02_e03_skeleton3D.txt");
+  // The known all-zero sequence is skipped with a warning.
+  {
+    std::ofstream z(dir + "/a13_s09_e02_skeleton3D.txt");
+    for (int f = 0; f < 3; ++f)
+      for (int r = 0; r < 20; ++r) z << "0 0 0 0\n";
+  }
+  const SkeletonDataset m = readMsrAction3dClips(dir);
+  ASSERT_EQ(m.clips.size(), 3u);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_NE(m.warnings[0].find("a13_s09_e02"), std::string::npos);
+  const auto mclips = datasetFeatures(m, "body", o);
+  const auto split = protocolSplits(mclips, "cross-subject");
+  ASSERT_EQ(split[0].test.size(), 1u);
+  EXPECT_EQ(mclips[split[0].test[0]].subject, 2);
+  EXPECT_EQ(mclips[split[0].test[0]].sequence, 3);
+  o.frames = 1;
+  o.zscore = true;
+  const ActionScores s = evaluateProtocol(mclips, 20, "cross-subject", o);
+  EXPECT_EQ(s.tested, 1u);
+  EXPECT_DOUBLE_EQ(s.accuracy, 1.0);  // the same motion as the a01 training clip
+}
+
+TEST(ActionDatasets, MissingFolderAndUnknownFormat) {
+  const std::string missing = test::tempDir() + "/nothing_here";
+  try {
+    readSkeletonDataset(missing, "utkinect");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing_here"), std::string::npos);
+  }
+  EXPECT_THROW(readSkeletonDataset(missing, "msr-action3d"), Error);
+  try {
+    readSkeletonDataset(missing, "kinetics");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("msr-action3d"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace rgbd_people::action
