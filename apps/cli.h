@@ -98,6 +98,8 @@ void addEval(CLI::App& app, Global& global);
 void addTrack(CLI::App& app, Global& global);
 /// `reid` and its subcommands (apps/cmd_reid.cpp).
 void addReid(CLI::App& app, Global& global);
+/// The "skeleton" group (apps/cmd_skeleton.cpp: skeleton train, eval, bench; docs/skeleton.md).
+void addSkeleton(CLI::App& app, Global& global);
 /// `eval mot` (apps/cmd_eval_mot.cpp), registered by addEval on its `eval` subcommand.
 void addEvalMot(CLI::App& eval, Global& global);
 /// `eval tracking` (apps/cmd_eval_tracking.cpp), registered by addEval.
