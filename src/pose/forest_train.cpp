@@ -201,7 +201,7 @@ class Trainer {
     const std::size_t n = job.end - job.begin;
     const int T = opt_.candidate_thresholds;
     const std::size_t m = std::min(n, kThresholdSubsample);
-    std::vector<float> th;
+    std::vector<float> th, padded;
     th.reserve(static_cast<std::size_t>(T));
     for (int fi = first; fi < last; ++fi) {
       const Feature f = drawFeature(job.key, fi, opt_.max_offset);
@@ -221,10 +221,18 @@ class Trainer {
       if (th.empty()) continue;
       const std::size_t bins = th.size() + 1;
       hist.assign(bins * kBodyClasses, 0);
+      // Branchless search: thresholds padded with +inf to 2^k - 1 entries (2^k >= bins); the bin is
+      // the number of thresholds <= r, as std::upper_bound would give.
+      std::size_t pow2 = 1;
+      while (pow2 < bins) pow2 *= 2;
+      padded.assign(pow2 - 1, std::numeric_limits<float>::infinity());
+      std::copy(th.begin(), th.end(), padded.begin());
+      const float* pt = padded.data();
       for (std::size_t j = job.begin; j < job.end; ++j) {
         const Sample& s = samples[order[j]];
         const float r = response(f, s, crops_.data(), background_);
-        const std::size_t b = static_cast<std::size_t>(std::upper_bound(th.begin(), th.end(), r) - th.begin());
+        std::size_t b = 0;
+        for (std::size_t half = pow2 / 2; half >= 1; half /= 2) b += (pt[b + half - 1] <= r) ? half : 0;
         ++hist[b * kBodyClasses + s.label];
       }
       // Threshold k: bins 0..k go left (r < th[k]).
