@@ -261,6 +261,8 @@ std::uint32_t readU32(const std::string& b, std::size_t pos) {
 
 }  // namespace
 
+std::uint32_t forestCrc32(const char* data, std::size_t n) { return crc32(data, n); }
+
 std::string serializeImpl(const BodyPartForest::Impl& im) {
   std::string p;
   putU32(p, static_cast<std::uint32_t>(kBodyClasses));

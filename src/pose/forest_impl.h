@@ -85,5 +85,7 @@ inline float featureResponse(float ux, float uy, float vx, float vy, const float
 
 /// Byte form of a forest (forest.cpp): used by serialize() and by training's metadata.
 std::string serializeImpl(const BodyPartForest::Impl& impl);
+/// The file's CRC32 (IEEE, zlib's), exposed for the fuzz target (which repairs it to reach the checks behind it).
+std::uint32_t forestCrc32(const char* data, std::size_t n);
 
 }  // namespace rgbd_people::pose
