@@ -98,6 +98,9 @@ void addEval(CLI::App& app, Global& global);
 void addTrack(CLI::App& app, Global& global);
 /// `reid` and its subcommands (apps/cmd_reid.cpp).
 void addReid(CLI::App& app, Global& global);
+/// `action bench` (apps/cmd_action_bench.cpp): the synthetic IAS-Lab Action-like suite; creates the
+/// "action" group when absent.
+void addActionBench(CLI::App& app, Global& global);
 /// The "skeleton" group (apps/cmd_skeleton.cpp: skeleton train, eval, bench; docs/skeleton.md).
 void addSkeleton(CLI::App& app, Global& global);
 /// `eval mot` (apps/cmd_eval_mot.cpp), registered by addEval on its `eval` subcommand.
