@@ -134,8 +134,34 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
     }
   }
 
+  // Rigid pelvis: the hip joints sit at fixed offsets from HipCenter (sideways along the hip axis, a
+  // little below). The hip regions' centres lie well below their joints (they take the upper thigh), so
+  // with HipCenter and both hips on proposals the hips are placed at those offsets, the hip proposals
+  // giving only the axis.
+  std::optional<Vector3d> rigid_hip[2];
+  if (r.from_mode[0] && !modes(k(K::HipLeft)).empty() && !modes(k(K::HipRight)).empty()) {
+    Vector3d axis = modes(k(K::HipLeft)).front().position - modes(k(K::HipRight)).front().position;
+    const double L = in.expected[static_cast<std::size_t>(k(K::HipLeft))];
+    const double half = L * 0.5 * 0.55 * 0.191 / std::hypot(0.5 * 0.55 * 0.191, 0.020);
+    const double drop = L * 0.020 / std::hypot(0.5 * 0.55 * 0.191, 0.020);
+    axis -= axis.dot(up) * up;
+    const double sep = axis.norm();
+    if (sep >= 0.5 * half && sep <= 4.0 * half + kModeNoise) {
+      axis /= sep;
+      const Vector3d& hc = s[K::HipCenter].position;
+      rigid_hip[0] = hc + half * axis - drop * up;
+      rigid_hip[1] = hc - half * axis - drop * up;
+    }
+  }
+
   for (const auto& [p, j] : Skeleton::bones(JointSet::Kinect20)) {
     const std::size_t uj = static_cast<std::size_t>(j), up_ = static_cast<std::size_t>(p);
+    if ((j == k(K::HipLeft) || j == k(K::HipRight)) && rigid_hip[j == k(K::HipLeft) ? 0 : 1]) {
+      s[uj].position = *rigid_hip[j == k(K::HipLeft) ? 0 : 1];
+      r.from_mode[uj] = true;
+      r.weight[uj] = modes(j).front().weight;
+      continue;
+    }
     const double L = in.expected[uj];
     const Vector3d& parent = s[static_cast<std::size_t>(p)].position;
     // Nearest ancestor placed on its own proposal, and the chain length to it.

@@ -252,12 +252,14 @@ PixelProbabilities oracle(const suites::SkeletonView& v, const PersonCrop& crop,
 }
 
 // Bounds of the oracle's mean error per joint, from the measured values (frontal / back, seed 5, 6 views
-// each) with margin. The modes are the centres of the joints' body regions: the hip and shoulder regions'
-// centres lie well below / inside their joints (measured 0.06-0.11 m), the others within 0.02-0.10 m.
+// each) with margin. The modes are the centres of the joints' body regions, a few cm from the joints:
+// measured 1.7-7.1 cm on the trunk and head (hips placed from HipCenter), 5.5-9.1 cm on the shoulders,
+// 1.5-9.6 cm on the limbs (ankles the worst).
 double oracleBound(std::size_t j) {
   switch (static_cast<K>(j)) {
-    case K::HipCenter: case K::Spine: case K::ShoulderCenter: case K::Head: return 0.09;
-    case K::HipLeft: case K::HipRight: case K::ShoulderLeft: case K::ShoulderRight: return 0.14;
+    case K::HipCenter: case K::Spine: case K::ShoulderCenter: case K::Head: case K::HipLeft: case K::HipRight:
+      return 0.09;
+    case K::ShoulderLeft: case K::ShoulderRight: return 0.12;
     default: return 0.13;
   }
 }
@@ -265,7 +267,7 @@ double oracleBound(std::size_t j) {
 TEST(SkeletonEstimator, OracleProbabilitiesGiveTheTrueJoints) {
   SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
   for (const std::string suite : {"frontal", "back"}) {
-    const auto vs = views(suite, 3, 2);
+    const auto vs = views(suite, 2, 3);
     ASSERT_GE(vs.size(), 5u);
     std::vector<double> err(20, 0.0);
     std::size_t n = 0;
