@@ -98,6 +98,10 @@ void addEval(CLI::App& app, Global& global);
 void addTrack(CLI::App& app, Global& global);
 /// `reid` and its subcommands (apps/cmd_reid.cpp).
 void addReid(CLI::App& app, Global& global);
+/// The "action" group (apps/cmd_action.cpp: action eval); actionCommand returns it, creating it on first use,
+/// so that files adding more action subcommands can register in any order.
+void addAction(CLI::App& app, Global& global);
+CLI::App* actionCommand(CLI::App& app);
 /// `action bench` (apps/cmd_action_bench.cpp): the synthetic IAS-Lab Action-like suite; creates the
 /// "action" group when absent.
 void addActionBench(CLI::App& app, Global& global);

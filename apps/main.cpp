@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli::addReid(app, global);
   cli::addBench(app, global);
   cli::addEval(app, global);
+  cli::addAction(app, global);
   cli::addActionBench(app, global);       // creates the "action" group when absent
   cli::addSkeleton(app, global);
 

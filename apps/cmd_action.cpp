@@ -1,0 +1,149 @@
+// rgbd-people action ...: action recognition (thesis ch. 5; docs/actions.md).
+//   action eval   clip classification on a skeleton dataset under a protocol (accuracy, confusion)
+// Other subcommands of "action" (bench, recognize) are added from their own files; the group is shared
+// through actionCommand() whichever file registers first.
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli.h"
+#include "rgbd_people/action/datasets.h"
+#include "rgbd_people/action/sequence.h"
+#include "rgbd_people/action/skeleton_descriptor.h"
+#include "rgbd_people/core/error.h"
+
+namespace rgbd_people::cli {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+void addActionEval(CLI::App& action, Global& global) {
+  CLI::App* cmd = action.add_subcommand("eval", "classify the labelled clips of a skeleton dataset under a protocol");
+  struct Args {
+    std::string dataset, format = "utkinect", protocol, method = "body", classifier, confusion;
+    int frames = 0;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--dataset", a->dataset, "dataset folder")->required();
+  cmd->add_option("--format", a->format, "msr-action3d | utkinect")->capture_default_str();
+  cmd->add_option("--protocol", a->protocol,
+                  "leave-one-person-out | leave-one-sequence-out | cross-subject (default: the dataset's own: "
+                  "utkinect leave-one-sequence-out, msr-action3d cross-subject)");
+  cmd->add_option("--method", a->method, "dP | dO | dTOT | body (docs/actions.md)")->capture_default_str();
+  cmd->add_option("--classifier", a->classifier, "nn | svm (default: the config's action.classifier)");
+  cmd->add_option("--frames", a->frames, "frames per sequence descriptor (default: action.frames; body uses 1)");
+  cmd->add_option("--confusion", a->confusion, "write the confusion matrix to PREFIX.csv and PREFIX.png");
+  cmd->add_flag("--json", a->json, "print the result as one JSON object");
+  cmd->callback([&global, a] {
+    resolveConfig(global);
+    ActionOptions o = global.config.action;
+    if (!a->classifier.empty()) o.classifier = a->classifier;
+    if (a->frames < 0) throw Error("action", "--frames must be >= 1 (got " + std::to_string(a->frames) + ")");
+    if (a->frames > 0) o.frames = a->frames;
+    if (a->format == "recording")
+      throw Error("action", "format 'recording' is not supported by action eval yet (names: " +
+                                joined(action::datasetFormats()) + ")");
+    const auto& formats = action::datasetFormats();
+    if (std::find(formats.begin(), formats.end(), a->format) == formats.end())
+      throw Error("action", "unknown format '" + a->format + "' (names: " + joined(formats) + ")");
+    if (!action::isSkeletonMethod(a->method))
+      throw Error("action", "unknown method '" + a->method + "' for skeleton datasets (names: " +
+                                joined(action::skeletonMethods()) + ")");
+    const std::string protocol =
+        !a->protocol.empty() ? a->protocol : (a->format == "msr-action3d" ? "cross-subject" : "leave-one-sequence-out");
+    action::protocolSplits({}, protocol);  // rejects an unknown name before reading anything
+    o.method = a->method;
+    o.zscore = true;  // thesis 5.3.1: skeleton features are z-scored (statistics of the training clips)
+    if (action::isClipLevelMethod(a->method)) o.frames = 1;
+    o.validate();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(a->dataset, ec)) throw Error(a->dataset, "no such dataset folder");
+
+    const action::SkeletonDataset data = action::readSkeletonDataset(a->dataset, a->format, global.config.io);
+    if (!global.quiet)
+      for (const std::string& w : data.warnings) spdlog::warn("{}", w);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<action::ClipFeatures> clips = action::datasetFeatures(data, a->method, o);
+    const auto t1 = std::chrono::steady_clock::now();
+    const int classes = static_cast<int>(data.classes.size());
+    const action::ActionScores s = action::evaluateProtocol(clips, classes, protocol, o);
+    const auto t2 = std::chrono::steady_clock::now();
+    // Classification time per clip: one classifier trained on every clip, each clip classified once.
+    const auto all = action::trainClipClassifier(clips, classes, o);
+    const auto t3 = std::chrono::steady_clock::now();
+    for (const auto& c : clips) all->predict(c);
+    const auto t4 = std::chrono::steady_clock::now();
+    auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+    const double feature_ms = ms(t1 - t0) / static_cast<double>(clips.size());
+    const double classify_ms = ms(t4 - t3) / static_cast<double>(clips.size());
+
+    if (!a->confusion.empty()) {
+      action::writeConfusionCsv(a->confusion + ".csv", s.confusion, data.classes);
+      action::writeConfusionPng(a->confusion + ".png", s.confusion, data.classes);
+    }
+    if (a->json) {
+      json j;
+      j["accuracy"] = s.accuracy;
+      j["mean_split_accuracy"] = s.mean_split_accuracy;
+      json per = json::object();
+      for (int c = 0; c < classes; ++c) per[data.classes[static_cast<std::size_t>(c)]] = s.per_class[static_cast<std::size_t>(c)];
+      j["per_class"] = per;
+      json conf = json::array();
+      for (int r = 0; r < classes; ++r) {
+        json row = json::array();
+        for (int c = 0; c < classes; ++c) row.push_back(s.confusion.at<int>(r, c));
+        conf.push_back(row);
+      }
+      j["confusion"] = conf;
+      j["classes"] = data.classes;
+      j["protocol"] = protocol;
+      j["method"] = a->method;
+      j["classifier"] = o.classifier;
+      j["frames"] = o.frames;
+      j["pca_variance"] = o.pca_variance;
+      j["clips"] = clips.size();
+      j["tested"] = s.tested;
+      j["skipped"] = data.warnings;
+      j["feature_ms_per_clip"] = feature_ms;
+      j["classify_ms_per_clip"] = classify_ms;
+      j["train_ms"] = ms(t3 - t2);
+      std::cout << j.dump() << "\n";
+    } else {
+      std::printf("accuracy %.2f %% (%zu clips tested of %zu; protocol %s, method %s, classifier %s, frames %d)\n",
+                  100.0 * s.accuracy, s.tested, clips.size(), protocol.c_str(), a->method.c_str(),
+                  o.classifier.c_str(), o.frames);
+      std::printf("mean over splits %.2f %%; features %.2f ms per clip, classification %.3f ms per clip\n",
+                  100.0 * s.mean_split_accuracy, feature_ms, classify_ms);
+      for (int c = 0; c < classes; ++c)
+        std::printf("  %-24s %.1f %%\n", data.classes[static_cast<std::size_t>(c)].c_str(),
+                    100.0 * s.per_class[static_cast<std::size_t>(c)]);
+    }
+  });
+}
+
+}  // namespace
+
+CLI::App* actionCommand(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() == "action"; })) return sub;
+  CLI::App* action = app.add_subcommand("action", "action recognition: evaluate clip classification on skeleton datasets");
+  action->require_subcommand(1);
+  return action;
+}
+
+void addAction(CLI::App& app, Global& global) { addActionEval(*actionCommand(app), global); }
+
+}  // namespace rgbd_people::cli
