@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/detect/person_mask.h"
 
 namespace rgbd_people::track {
 
@@ -60,12 +61,22 @@ struct TrackingPipeline::Impl {
   bool anchored = false;
   TrackerOptions resolved;     // world_frame "auto" resolved at the first frame, then kept
   std::function<void(const std::string&)> log;
+  std::unique_ptr<pose::SkeletonEstimator> skeletons;  // null: skeletons off
   Impl(const Config& c)
       : config(c), detector(c.detector, c.ground), tracker(c.tracker, c.color_classifier), resolved(c.tracker) {}
 };
 
 TrackingPipeline::TrackingPipeline(const Config& config) : impl_(std::make_unique<Impl>(config)) {}
 TrackingPipeline::~TrackingPipeline() = default;
+void TrackingPipeline::enableSkeletons(bool on) {
+  if (!on) impl_->skeletons.reset();
+  else if (!impl_->skeletons) impl_->skeletons = std::make_unique<pose::SkeletonEstimator>(impl_->config.skeleton);
+}
+void TrackingPipeline::enableSkeletons(pose::BodyPartForest forest) {
+  impl_->skeletons = std::make_unique<pose::SkeletonEstimator>(impl_->config.skeleton, std::move(forest));
+}
+bool TrackingPipeline::skeletonsEnabled() const { return impl_->skeletons != nullptr; }
+pose::SkeletonEstimator* TrackingPipeline::skeletonEstimator() { return impl_->skeletons.get(); }
 Tracker& TrackingPipeline::tracker() { return impl_->tracker; }
 detect::PeopleDetector& TrackingPipeline::detector() { return impl_->detector; }
 void TrackingPipeline::setLogger(std::function<void(const std::string&)> logger) {
@@ -119,7 +130,32 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   r.tracks = im.tracker.update(in);
   r.input = std::move(in);
   r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (im.skeletons) {
+    t0 = Clock::now();
+    estimateSkeletons(frame, r);
+    r.skeleton_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  }
   return r;
+}
+
+void TrackingPipeline::estimateSkeletons(const Frame& frame, PipelineResult& r) {
+  Impl& im = *impl_;
+  const std::vector<Detection>& dets = r.input->detections.detections;
+  const Eigen::Matrix3d camera_from_world = r.world_from_camera.linear().transpose();
+  for (Track& t : r.tracks.tracks) {
+    if (t.state == TrackState::Deleted) {
+      im.skeletons->forget(t.id);
+      continue;
+    }
+    if (!t.visible || t.detection < 0 || std::size_t(t.detection) >= dets.size() || !r.detection.ground.plane) continue;
+    const Detection& d = dets[std::size_t(t.detection)];
+    const cv::Mat mask = detect::personMask(frame, d, *r.detection.ground.plane, im.config.skeleton);
+    const Eigen::Vector3d velocity = camera_from_world * Eigen::Vector3d(t.velocity.x(), t.velocity.y(), 0.0);
+    std::optional<Eigen::Vector3d> v;
+    if (velocity.allFinite()) v = velocity;
+    t.skeleton = im.skeletons->estimate(frame, mask, t.id, v, d.height);
+    r.skeletons += t.skeleton.has_value();
+  }
 }
 
 }  // namespace rgbd_people::track

@@ -1,17 +1,192 @@
-// Skeletons with tracks: the "skeleton" member of the tracks' JSON Lines (round trip, strict reader),
-// drawing skeletons (viz::drawSkeleton).
+// Skeletons with tracks: TrackingPipeline::enableSkeletons on generated people (a tiny forest trained
+// here; the shipped model when present), the "skeleton" member of the tracks' JSON Lines (round
+// trip, strict reader), drawing skeletons (viz::drawSkeleton).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/jsonl.h"
+#include "rgbd_people/pose/forest.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+#include "rgbd_people/suites/skeleton_data.h"
+#include "rgbd_people/track/pipeline.h"
 #include "rgbd_people/viz/draw.h"
 
 namespace rgbd_people {
 namespace {
+
+// Two people standing 3-4 m from a still camera, a third walking across behind them.
+const char* kPeople = R"(
+name: skeleton-people
+room: lab
+duration: 1.2
+robot: {start: [0.5, 0.0, 0], motion: still}
+people:
+  - id: 1
+    body: 3
+    start: [3.3, -0.6, 180]
+    script:
+      - {stand: 1.2}
+  - id: 2
+    body: 8
+    start: [3.6, 0.7, 0]
+    script:
+      - {stand: 1.2}
+  - id: 3
+    body: 12
+    start: [5.0, 1.8, -90]
+    script:
+      - {walk: [[5.0, -1.8]], speed: 1.2}
+)";
+
+Config smallConfig() {
+  Config c;
+  c.sensor.resolution_scale = 0.5;
+  return c;
+}
+
+// A forest trained in a fraction of a second: poor skeletons, but skeletons.
+const pose::BodyPartForest& tinyForest() {
+  static const pose::BodyPartForest forest = [] {
+    SkeletonTrainOptions o;
+    o.images = 24;
+    o.pixels_per_image = 60;
+    o.trees = 1;
+    o.max_depth = 8;
+    o.candidate_features = 30;
+    o.candidate_thresholds = 8;
+    o.max_offset = 30;
+    o.min_samples_leaf = 5;
+    o.threads = 2;
+    const Config c = smallConfig();
+    return pose::trainForest(suites::generateTrainingSet(o, c, 5), o, c.skeleton, 5);
+  }();
+  return forest;
+}
+
+struct PipelineRun {
+  std::vector<track::PipelineResult> results;
+  std::vector<FrameTruth> truth;
+};
+
+PipelineRun runPipeline(track::TrackingPipeline& pipeline, std::size_t frames) {
+  const Config c = smallConfig();
+  sim::World world(sim::parseScenario(kPeople, "skeleton-people.yaml"), c, 3, frames);
+  sim::WorldFrame wf;
+  PipelineRun run;
+  while (world.next(wf)) {
+    track::PipelineResult r = pipeline.process(wf.sensor.frame);
+    r.detection.candidates.clear();
+    run.results.push_back(std::move(r));
+    run.truth.push_back(wf.truth);
+  }
+  return run;
+}
+
+TEST(PipelineSkeletons, OffByDefaultAndWithoutAModel) {
+  Config c = smallConfig();
+  c.skeleton.model = "/nonexistent/skeleton_forest.rgbf";
+  track::TrackingPipeline pipeline(c);  // no model needed while skeletons are off
+  EXPECT_FALSE(pipeline.skeletonsEnabled());
+  EXPECT_EQ(pipeline.skeletonEstimator(), nullptr);
+  const PipelineRun run = runPipeline(pipeline, 8);
+  for (const auto& r : run.results) {
+    EXPECT_EQ(r.skeleton_ms, 0.0);
+    EXPECT_EQ(r.skeletons, 0);
+    for (const Track& t : r.tracks.tracks) EXPECT_FALSE(t.skeleton);
+  }
+  try {
+    pipeline.enableSkeletons(true);
+    ADD_FAILURE() << "no error for a missing model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/skeleton_forest.rgbf"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(pipeline.skeletonsEnabled());
+}
+
+TEST(PipelineSkeletons, EveryAssociatedTrackGetsItsSkeleton) {
+  track::TrackingPipeline pipeline(smallConfig());
+  pipeline.enableSkeletons(tinyForest());
+  ASSERT_TRUE(pipeline.skeletonsEnabled());
+  const PipelineRun run = runPipeline(pipeline, 16);
+  int associated = 0, with_skeleton = 0, frames_with_skeletons = 0;
+  for (const auto& r : run.results) {
+    int n = 0;
+    for (const Track& t : r.tracks.tracks) {
+      if (!t.visible || t.detection < 0) {
+        EXPECT_FALSE(t.skeleton) << "track " << t.id << " without a detection in frame " << r.tracks.frame;
+        continue;
+      }
+      ++associated;
+      if (!t.skeleton) continue;
+      ++with_skeleton;
+      ++n;
+      const Skeleton& s = *t.skeleton;
+      EXPECT_EQ(s.jointSet(), JointSet::Kinect20);
+      EXPECT_EQ(s.person_id, t.id);
+      EXPECT_DOUBLE_EQ(s.stamp, r.tracks.stamp);
+      // In the camera frame, near the detection the track was associated with.
+      const Detection& d = r.input->detections.detections[std::size_t(t.detection)];
+      const Eigen::Vector3d hip = s[KinectJoint::HipCenter].position;
+      ASSERT_TRUE(hip.allFinite());
+      EXPECT_LT((hip - d.camera_xyz).norm(), d.height) << "frame " << r.tracks.frame;
+    }
+    EXPECT_EQ(r.skeletons, n);
+    if (n > 0) {
+      ++frames_with_skeletons;
+      EXPECT_GT(r.skeleton_ms, 0.0);
+    }
+  }
+  EXPECT_GT(associated, 20);
+  EXPECT_GE(with_skeleton, associated * 9 / 10);
+  EXPECT_GT(frames_with_skeletons, 8);
+  // The tracks' JSON Lines carry them.
+  const std::string line = toJsonLine(run.results.back().tracks);
+  EXPECT_NE(line.find("\"skeleton\":{\"joint_set\":\"kinect20\""), std::string::npos);
+}
+
+// With the shipped model (helper E trains it; absent in a tree without models/), the skeletons of
+// the two people standing in front are close to the truth.
+TEST(PipelineSkeletons, ShippedModelJointErrors) {
+  if (!std::filesystem::exists(pose::defaultModelPath())) GTEST_SKIP() << "no shipped model at " << pose::defaultModelPath();
+  track::TrackingPipeline pipeline(smallConfig());
+  pipeline.enableSkeletons(true);
+  const PipelineRun run = runPipeline(pipeline, 20);
+  double sum = 0;
+  int joints = 0;
+  for (std::size_t k = 0; k < run.results.size(); ++k) {
+    const auto& r = run.results[k];
+    for (const Track& t : r.tracks.tracks) {
+      if (!t.skeleton) continue;
+      // The true person nearest to the track (on the floor).
+      const PersonTruth* best = nullptr;
+      double best_d = 0.4;
+      for (const PersonTruth& p : run.truth[k].persons) {
+        const double dist = (Eigen::Vector3d(r.world_from_camera * p.centroid_camera).head<2>() - t.world_xyz.head<2>()).norm();
+        if (p.skeleton && !p.occluded && dist < best_d) {
+          best_d = dist;
+          best = &p;
+        }
+      }
+      if (!best) continue;
+      for (std::size_t j = 0; j < t.skeleton->size(); ++j) {
+        if ((*t.skeleton)[j].state != JointState::Tracked) continue;
+        sum += ((*t.skeleton)[j].position - (*best->skeleton)[j].position).norm();
+        ++joints;
+      }
+    }
+  }
+  ASSERT_GT(joints, 100);
+  const double mean = sum / joints;
+  std::printf("[ skel    ] shipped model in tracking: %d tracked joints, mean error %.3f m\n", joints, mean);
+  EXPECT_LT(mean, 0.15);
+}
 
 // A standing person 3 m in front of the camera (camera optical frame: y down).
 Skeleton standingSkeleton(JointSet set = JointSet::Kinect20) {

@@ -11,6 +11,7 @@
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/track/tracker.h"
 
 namespace rgbd_people::track {
@@ -42,6 +43,10 @@ struct PipelineResult {
   /// another Tracker reproduces `tracks` without detecting again (parameter studies).
   std::optional<TrackerInput> input;
   double detect_ms = 0, track_ms = 0;
+  /// Time of the skeleton estimation of all tracks of this frame (masks included); 0 when off.
+  double skeleton_ms = 0;
+  /// Tracks given a skeleton in this frame (skeletons enabled).
+  int skeletons = 0;
 };
 
 class TrackingPipeline {
@@ -59,11 +64,25 @@ class TrackingPipeline {
   /// A frame without any valid depth is logged.
   PipelineResult process(const Frame& frame);
 
+  /// Skeletons per track (off by default; docs/skeleton.md, "In tracking"): each track associated
+  /// with a detection in a frame gets Track::skeleton, estimated by pose::SkeletonEstimator
+  /// (config.skeleton) on detect::personMask of its detection, with the track's velocity (camera
+  /// frame) and the detection's height; deleted tracks are forgotten by the estimator. Turning it on
+  /// loads the model (config.skeleton.model, else the shipped one): throws Error when it cannot be
+  /// read. Turning it off drops the estimator and its state.
+  void enableSkeletons(bool on);
+  /// Skeletons on with a forest already in memory (tests, a model trained in the same run).
+  void enableSkeletons(pose::BodyPartForest forest);
+  bool skeletonsEnabled() const;
+  /// The estimator (nullptr while skeletons are off).
+  pose::SkeletonEstimator* skeletonEstimator();
+
   Tracker& tracker();
   detect::PeopleDetector& detector();
   void setLogger(std::function<void(const std::string&)> logger);
 
  private:
+  void estimateSkeletons(const Frame& frame, PipelineResult& result);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
