@@ -1,8 +1,8 @@
 // Joint proposals by weighted mean shift (include/rgbd_people/pose/joint_proposals.h).
 //
 // Per class: the voting pixels (p >= prob_threshold, weight p z^2) are first pooled into a 3D grid of
-// cells half a bandwidth wide (weighted mean point per cell), then every cell seeds a Gaussian mean
-// shift over the cells. Seeds run heaviest first; a converged point within one bandwidth of an
+// cells half a bandwidth wide (weighted mean point per cell); the cells pooled again one bandwidth wide
+// seed a Gaussian mean shift over the cells. Seeds run heaviest first; a converged point within one bandwidth of an
 // existing mode joins it (its cell's weight adds to the mode). Pooling bounds the work by the number
 // of occupied cells (tens per joint), not by the pixels.
 #include "rgbd_people/pose/joint_proposals.h"
@@ -66,7 +66,7 @@ std::vector<std::vector<JointProposal>> jointProposals(const PixelProbabilities&
   const double cell = 0.5 * bw;
   const double inv2s2 = 1.0 / (2.0 * bw * bw);
   const double cutoff2 = 9.0 * bw * bw;  // kernel truncated at 3 bandwidths
-  std::vector<Cell> cells;
+  std::vector<Cell> cells, seeds;
   std::vector<std::pair<std::int64_t, std::size_t>> keyed;
   for (int c = 0; c < kBodyClasses; ++c) {
     keyed.clear();
@@ -84,21 +84,34 @@ std::vector<std::vector<JointProposal>> jointProposals(const PixelProbabilities&
       cells.back().sum += w * points[i];
       cells.back().weight += w;
     }
-    // Cell means, heaviest first (ties by key: deterministic).
     std::vector<Eigen::Vector3d> mean(cells.size());
     for (std::size_t k = 0; k < cells.size(); ++k) mean[k] = cells[k].sum / cells[k].weight;
-    std::vector<std::size_t> order(cells.size());
+    // Seeds: the cells pooled again at one bandwidth (a few per joint region), heaviest first (ties by
+    // key: deterministic).
+    seeds.clear();
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const std::int64_t key = cellKey(mean[k], bw);
+      auto it = std::find_if(seeds.begin(), seeds.end(), [key](const Cell& c) { return c.key == key; });
+      if (it == seeds.end()) {
+        seeds.push_back(Cell{key, {0, 0, 0}, 0.0});
+        it = seeds.end() - 1;
+      }
+      it->sum += cells[k].sum;
+      it->weight += cells[k].weight;
+    }
+    std::vector<std::size_t> order(seeds.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return cells[a].weight > cells[b].weight; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return seeds[a].weight > seeds[b].weight || (seeds[a].weight == seeds[b].weight && seeds[a].key < seeds[b].key);
+    });
 
     std::vector<JointProposal> modes;
     for (const std::size_t s : order) {
-      Eigen::Vector3d x = mean[s];
+      Eigen::Vector3d x = seeds[s].sum / seeds[s].weight;
       int joined = -1;  // a mode this seed's path reached (its climb ends there)
-      for (int it = 0; it < 30 && joined < 0; ++it) {
+      for (int it = 0; it < 12 && joined < 0; ++it) {
         for (std::size_t m = 0; m < modes.size(); ++m)
-          if ((modes[m].position - x).squaredNorm() < 0.0625 * bw * bw) joined = static_cast<int>(m);
+          if ((modes[m].position - x).squaredNorm() < 0.25 * bw * bw) joined = static_cast<int>(m);
         if (joined >= 0) break;
         Eigen::Vector3d num(0, 0, 0);
         double den = 0.0;
@@ -113,21 +126,21 @@ std::vector<std::vector<JointProposal>> jointProposals(const PixelProbabilities&
         const Eigen::Vector3d next = num / den;
         const double step2 = (next - x).squaredNorm();
         x = next;
-        if (step2 < 1e-8 * bw * bw) break;
+        if (step2 < 4e-4 * bw * bw) break;  // steps below 2 % of the bandwidth
       }
       if (joined >= 0) {
-        modes[static_cast<std::size_t>(joined)].weight += cells[s].weight;
+        modes[static_cast<std::size_t>(joined)].weight += seeds[s].weight;
         continue;
       }
       bool merged = false;
       for (auto& m : modes) {
         if ((m.position - x).norm() < bw) {
-          m.weight += cells[s].weight;
+          m.weight += seeds[s].weight;
           merged = true;
           break;
         }
       }
-      if (!merged) modes.push_back(JointProposal{x, cells[s].weight});
+      if (!merged) modes.push_back(JointProposal{x, seeds[s].weight});
     }
     std::stable_sort(modes.begin(), modes.end(),
                      [](const JointProposal& a, const JointProposal& b) { return a.weight > b.weight; });
