@@ -67,10 +67,13 @@ struct TrackRunArgs {
   SourceOptions source_options;
   std::size_t max_frames = static_cast<std::size_t>(-1);
   bool print = false;  ///< no --output: print the JSON Lines on standard output
+  bool skeletons = false;  ///< estimate a skeleton per track (--skeletons; docs/skeleton.md "In tracking")
 };
 struct TrackRunSummary {
   std::size_t frames = 0, detections = 0, tracks = 0, busiest = 0;
   double median_detect_ms = 0, median_track_ms = 0;
+  double median_skeleton_ms = 0;  ///< per frame, all tracks (skeletons on)
+  std::size_t skeletons = 0;      ///< skeletons estimated over the run
   track::TrackerStats stats;
   cv::Mat annotated;  ///< the annotated frame with the most tracks (when args.annotated and video are set)
 };
@@ -107,6 +110,9 @@ CLI::App* actionCommand(CLI::App& app);
 void addActionBench(CLI::App& app, Global& global);
 /// The "skeleton" group (apps/cmd_skeleton.cpp: skeleton train, eval, bench; docs/skeleton.md).
 void addSkeleton(CLI::App& app, Global& global);
+/// `skeleton draw` (apps/cmd_skeleton_draw.cpp): added to the "skeleton" group, which it creates when
+/// absent (call it after addSkeleton, which creates the group with its other subcommands).
+void addSkeletonDraw(CLI::App& app, Global& global);
 /// `eval mot` (apps/cmd_eval_mot.cpp), registered by addEval on its `eval` subcommand.
 void addEvalMot(CLI::App& eval, Global& global);
 /// `eval tracking` (apps/cmd_eval_tracking.cpp), registered by addEval.

@@ -28,6 +28,7 @@ namespace rgbd_people::cli {
 
 TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool quiet) {
   track::TrackingPipeline pipeline(config);
+  if (a.skeletons) pipeline.enableSkeletons(true);
   pipeline.setLogger([](const std::string& m) { spdlog::warn("{}", m); });
   auto source = openFrameSource(a.input, a.source_options);
   TracksJsonlWriter jsonl;
@@ -50,7 +51,7 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   TrackRunSummary s;
   std::vector<TrackFrame> all;
   std::vector<Eigen::Vector2d> robot;
-  std::vector<double> detect_ms, track_ms;
+  std::vector<double> detect_ms, track_ms, skeleton_ms;
   std::set<int> ids;
   Progress progress("tracking", std::min(source->frameCount().value_or(0), a.max_frames), !quiet && !a.output.empty());
   Frame f;
@@ -67,6 +68,8 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
     }
     detect_ms.push_back(r.detect_ms);
     track_ms.push_back(r.track_ms);
+    if (a.skeletons) skeleton_ms.push_back(r.skeleton_ms);
+    s.skeletons += std::size_t(r.skeletons);
     s.detections += r.detection.frame.detections.size();
     if (r.world_known) robot.push_back(r.world_from_camera.translation().head<2>());
     for (const Track& t : r.tracks.tracks)
@@ -84,6 +87,9 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
     if (video || !a.annotated.empty()) {
       cv::Mat canvas = annotationCanvas(f);
       drawTracks(canvas, r.tracks);
+      const Intrinsics& K = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
+      for (const Track& t : r.tracks.tracks)
+        if (t.skeleton && t.state != TrackState::Deleted) drawSkeleton(canvas, *t.skeleton, K, colorForId(t.id));
       if (video) video->write(canvas, f.stamp);
       if (!a.annotated.empty() && (s.annotated.empty() || r.tracks.tracks.size() > s.busiest)) {
         s.annotated = canvas;
@@ -103,6 +109,7 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (video) video->commit();
   s.median_detect_ms = median(detect_ms);
   s.median_track_ms = median(track_ms);
+  s.median_skeleton_ms = median(skeleton_ms);
   s.tracks = ids.size();
   s.stats = pipeline.tracker().stats();
   return s;
@@ -125,6 +132,8 @@ void addTrack(CLI::App& app, Global& global) {
   cmd->add_option("--detections", a->run.detections, "the detections too, as JSON Lines");
   cmd->add_option("--appearance", a->appearance, "tracker appearance term: online | fixed | bhattacharyya | none");
   cmd->add_option("--max-frames", a->run.max_frames, "process at most this many frames");
+  cmd->add_flag("--skeletons", a->run.skeletons,
+                "estimate a skeleton per track and write it with the track (docs/skeleton.md, \"In tracking\")");
   cmd->add_flag("--reid", a->reid, "re-identify new tracks against recently lost ones by colour (reid_track.enabled)");
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
@@ -142,6 +151,8 @@ void addTrack(CLI::App& app, Global& global) {
                  s.stats.late_frames ? ", " + std::to_string(s.stats.late_frames) + " late frames dropped" : std::string(),
                  s.stats.invalid_detections ? ", " + std::to_string(s.stats.invalid_detections) + " invalid detections dropped"
                                             : std::string());
+    if (a->run.skeletons)
+      spdlog::info("{} skeletons, median {:.1f} ms skeleton estimation per frame", s.skeletons, s.median_skeleton_ms);
   });
 }
 

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::addAction(app, global);
   cli::addActionBench(app, global);       // creates the "action" group when absent
   cli::addSkeleton(app, global);
+  cli::addSkeletonDraw(app, global);  // after addSkeleton (the "skeleton" group)
 
   auto logger = spdlog::stderr_color_mt("rgbd-people");
   logger->set_pattern("%^%l%$: %v");

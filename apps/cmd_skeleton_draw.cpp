@@ -1,0 +1,151 @@
+// rgbd-people skeleton draw <input>: detect people, estimate their skeletons, draw them
+// (docs/skeleton.md, "Real data").
+#include <spdlog/spdlog.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/io/jsonl.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
+#include "rgbd_people/sim/body.h"
+#include "rgbd_people/viz/draw.h"
+
+namespace fs = std::filesystem;
+
+namespace rgbd_people::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// Bones of `s` whose length is outside [0.5, 2] x the standard body's of stature `height` (bones
+// with a NotTracked end are not judged): "ElbowLeft-WristLeft 0.61 m (standard 0.25 m)".
+std::vector<std::string> implausibleBones(const Skeleton& s, double height) {
+  std::vector<std::string> out;
+  const sim::BodyShape body = sim::BodyShape::standard(std::clamp(height, 1.0, 2.5));
+  const auto& bones = Skeleton::bones(s.jointSet());
+  for (std::size_t b = 0; b < bones.size(); ++b) {
+    const auto [p, c] = bones[b];
+    const Joint& a = s[std::size_t(p)];
+    const Joint& j = s[std::size_t(c)];
+    if (a.state == JointState::NotTracked || j.state == JointState::NotTracked) continue;
+    const double standard = body.boneLength(s.jointSet(), b);
+    if (!(standard > 0)) continue;
+    const double len = (j.position - a.position).norm();
+    if (std::isfinite(len) && len >= 0.5 * standard && len <= 2.0 * standard) continue;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s-%s %.2f m (standard %.2f m)", Skeleton::jointName(s.jointSet(), std::size_t(p)).c_str(),
+                  Skeleton::jointName(s.jointSet(), std::size_t(c)).c_str(), len, standard);
+    out.push_back(text);
+  }
+  return out;
+}
+
+}  // namespace
+
+void addSkeletonDraw(CLI::App& app, Global& global) {
+  CLI::App* skeleton = nullptr;
+  try {
+    skeleton = app.get_subcommand("skeleton");
+  } catch (const CLI::OptionNotFound&) {
+    skeleton = app.add_subcommand("skeleton", "the project's own skeletal tracker (docs/skeleton.md)");
+    skeleton->require_subcommand(1);
+  }
+  CLI::App* cmd = skeleton->add_subcommand(
+      "draw", "detect people, estimate and draw their skeletons on every frame of an input (docs/skeleton.md)");
+  struct Args {
+    std::string input, images, output, ground;
+    std::size_t max_frames = static_cast<std::size_t>(-1);
+    SourceFlags flags;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("input", a->input, "recording, PCD file/folder, image-pair folder or disparity PGM")->required();
+  cmd->add_option("--images", a->images, "folder for the annotated frames (PNG) and skeletons.jsonl")->required();
+  cmd->add_option("-o,--output", a->output, "skeletons as JSON Lines (default: <images>/skeletons.jsonl)");
+  cmd->add_option("--ground", a->ground, "fixed ground plane a,b,c,d in the camera frame (any sign convention)");
+  cmd->add_option("--max-frames", a->max_frames, "process at most this many frames");
+  a->flags.add(*cmd);
+  cmd->callback([&global, a] {
+    resolveConfig(global);
+    Config c = global.config;
+    if (!a->ground.empty()) {
+      c.ground.mode = "fixed";
+      c.ground.coefficients = a->ground;
+    }
+    auto source = openFrameSource(a->input, a->flags.options(global));
+    detect::PeopleDetector detector(c.detector, c.ground);
+    pose::SkeletonEstimator estimator(c.skeleton);
+    fs::create_directories(a->images);
+    AtomicFile out(a->output.empty() ? (fs::path(a->images) / "skeletons.jsonl").string() : a->output);
+    Progress progress("skeletons", std::min(source->frameCount().value_or(0), a->max_frames), !global.quiet);
+    Frame f;
+    std::size_t frames = 0, people = 0, skeletons = 0, implausible = 0;
+    std::vector<double> ms;
+    while (frames < a->max_frames && source->next(f)) {
+      const detect::DetectionResult r = detector.detect(f);
+      cv::Mat canvas = f.hasColor() ? f.color.clone() : depthToColor(f.depth, 0.5, 8.0);
+      const Intrinsics& K = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
+      drawDetections(canvas, r.frame);
+      Json line;
+      line["frame"] = f.index;
+      line["stamp"] = number(f.stamp);
+      line["source"] = f.source;
+      line["people"] = r.frame.detections.size();
+      Json list = Json::array();
+      std::size_t frame_skeletons = 0;
+      for (std::size_t i = 0; i < r.frame.detections.size() && r.ground.plane; ++i) {
+        const Detection& d = r.frame.detections[i];
+        const auto t0 = std::chrono::steady_clock::now();
+        const cv::Mat mask = detect::personMask(f, d, *r.ground.plane, c.skeleton);
+        const std::optional<Skeleton> s = estimator.estimate(f, mask, -1, std::nullopt, d.height);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        if (!s) continue;
+        ++frame_skeletons;
+        const std::vector<std::string> bad = implausibleBones(*s, d.height);
+        for (const std::string& b : bad) spdlog::warn("{}: person {}: bone length outside [0.5, 2] x standard: {}", f.source, i, b);
+        implausible += !bad.empty();
+        drawSkeleton(canvas, *s, K, colorForId(int(i)));
+        Json o;
+        o["detection"] = i;
+        o["box"] = Json::array({number(d.box.x), number(d.box.y), number(d.box.width), number(d.box.height)});
+        o["height"] = number(d.height);
+        o["tracked_joints"] = s->trackedCount();
+        o["implausible_bones"] = bad;
+        o["skeleton"] = Json::parse(skeletonJsonObject(*s));
+        list.push_back(std::move(o));
+      }
+      line["skeletons"] = std::move(list);
+      out.writeLine(line.dump());
+      people += r.frame.detections.size();
+      skeletons += frame_skeletons;
+      spdlog::info("frame {} ({}): {} people, {} skeletons", f.index, f.source, r.frame.detections.size(), frame_skeletons);
+      char name[32];
+      std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(f.index));
+      writeAnnotatedPng((fs::path(a->images) / name).string(), canvas);
+      progress.update(++frames);
+    }
+    if (frames == 0) throw Error(a->input, "holds no frames");
+    out.commit();
+    spdlog::info("{} frames, {} people, {} skeletons, {} with implausible bone lengths; median {:.1f} ms per skeleton",
+                 frames, people, skeletons, implausible, median(ms));
+  });
+}
+
+}  // namespace rgbd_people::cli
