@@ -105,6 +105,9 @@ void addReid(CLI::App& app, Global& global);
 /// so that files adding more action subcommands can register in any order.
 void addAction(CLI::App& app, Global& global);
 CLI::App* actionCommand(CLI::App& app);
+/// `action recognize` and `action detect-eval` (apps/cmd_action_recognize.cpp): online action detection;
+/// added to the "action" group, which it creates when absent.
+void addActionRecognize(CLI::App& app, Global& global);
 /// `action bench` (apps/cmd_action_bench.cpp): the synthetic IAS-Lab Action-like suite; creates the
 /// "action" group when absent.
 void addActionBench(CLI::App& app, Global& global);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   cli::addBench(app, global);
   cli::addEval(app, global);
   cli::addAction(app, global);
+  cli::addActionRecognize(app, global);  // after addAction (the "action" group)
   cli::addActionBench(app, global);       // creates the "action" group when absent
   cli::addSkeleton(app, global);
   cli::addSkeletonDraw(app, global);  // after addSkeleton (the "skeleton" group)
