@@ -3,6 +3,7 @@
 // trip, strict reader), drawing skeletons (viz::drawSkeleton).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -10,6 +11,11 @@
 #include <string>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/io/frame_source.h"
+#include "rgbd_people/sim/body.h"
+#include "support/test_support.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/sim/scenario.h"
@@ -281,6 +287,41 @@ TEST(TrackSkeletonJson, StrictReader) {
   ASSERT_TRUE(a != std::string::npos && b != std::string::npos);
   no_spine.erase(a, b - a);
   EXPECT_EQ(errorOf(no_spine), "t.jsonl:1: tracks[0].skeleton.joints: missing member \"Spine\"");
+}
+
+// The shipped model on real Kinect frames: one negative (whatever the detector reports, no crash) and
+// the five people seen from the back; every skeleton's bones within [0.5, 2] x the standard body's.
+TEST(PipelineSkeletons, ShippedModelOnRealFramesGivesPlausibleBones) {
+  RGBDP_REQUIRE_SHARED("kinect-negatives");
+  RGBDP_REQUIRE_SHARED("pcl-five-people/five_people.pcd");
+  if (!std::filesystem::exists(pose::defaultModelPath())) GTEST_SKIP() << "no shipped model at " << pose::defaultModelPath();
+  pose::SkeletonEstimator estimator;
+  int skeletons = 0;
+  for (const std::string& input : {test::sharedData("kinect-negatives/frame_20121214T142255.814212.pcd"),
+                                  test::sharedData("pcl-five-people/five_people.pcd")}) {
+    auto source = openFrameSource(input);
+    Frame f;
+    ASSERT_TRUE(source->next(f));
+    detect::PeopleDetector detector;
+    const detect::DetectionResult r = detector.detect(f);
+    if (!r.ground.plane) continue;
+    for (const Detection& d : r.frame.detections) {
+      const cv::Mat mask = detect::personMask(f, d, *r.ground.plane);
+      const std::optional<Skeleton> s = estimator.estimate(f, mask, -1, std::nullopt, d.height);
+      if (!s) continue;
+      ++skeletons;
+      ASSERT_TRUE(s->finite()) << input;
+      const sim::BodyShape body = sim::BodyShape::standard(std::clamp(d.height, 1.0, 2.5));
+      const auto& bones = Skeleton::bones(s->jointSet());
+      for (std::size_t b = 0; b < bones.size(); ++b) {
+        const double standard = body.boneLength(s->jointSet(), b);
+        const double len = ((*s)[std::size_t(bones[b].second)].position - (*s)[std::size_t(bones[b].first)].position).norm();
+        EXPECT_GE(len, 0.5 * standard) << input << " bone " << b;
+        EXPECT_LE(len, 2.0 * standard) << input << " bone " << b;
+      }
+    }
+  }
+  EXPECT_GE(skeletons, 4);  // the five people (PCL's frame)
 }
 
 TEST(DrawSkeleton, BonesAndJointStatesAtTheProjections) {
