@@ -1,0 +1,107 @@
+// End-to-end tests of `rgbd-people action recognize` and `action detect-eval`: one-line errors naming
+// the file, nothing written on failure; segments of a UTKinect sequence as JSON Lines (real data).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_run.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using namespace rgbd_people;
+
+namespace {
+
+using test::CliRun;
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+void expectOneLineError(const std::string& args, const std::string& needle) {
+  const CliRun r = test::runCli(args);
+  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+  EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+}
+
+// Small classifier settings: few training windows, short sequence descriptors, no PCA.
+const char* kFast = "-q --set action.frames=10 --set action.pca_variance=0";
+
+}  // namespace
+
+TEST(ActionRecognizeCli, BadInputGivesOneLineErrors) {
+  const std::string dir = test::tempDir();
+  const std::string missing = dir + "/nowhere";
+  expectOneLineError("action detect-eval --dataset " + missing + " --format utkinect", missing);
+  expectOneLineError("action detect-eval --dataset " + missing + " --format recording", missing);
+  expectOneLineError("action detect-eval --dataset " + dir + " --format msr", "unknown dataset format 'msr'");
+  expectOneLineError("action recognize " + missing + " --train-dataset " + dir, missing);
+  // A folder that is not a recording, and a joints file that is not one.
+  expectOneLineError("action detect-eval --dataset " + dir + " --format recording", "no recording.yaml");
+  const std::string bad = dir + "/joints_s01_e01.txt";
+  std::ofstream(bad) << "12 0.1 0.2\n";
+  expectOneLineError("action recognize " + bad + " --train-dataset " + dir, bad);
+  const std::string good = dir + "/good/joints_s02_e01.txt";
+  fs::create_directories(dir + "/good");
+  {
+    std::ofstream g(good);
+    for (int f = 0; f < 3; ++f) {
+      g << f * 2;
+      for (int j = 0; j < 20; ++j) g << " " << 0.01 * j << " " << 0.05 * j - 0.5 << " " << 2.0 + 0.001 * f;
+      g << "\n";
+    }
+  }
+  expectOneLineError("action recognize " + good + " --train-dataset " + missing + " --train-format utkinect", missing);
+  expectOneLineError("action recognize " + good + " --train-dataset " + dir + " --train-format recording",
+                     "no recording.yaml");
+  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --skeletons guessed", "--skeletons");
+  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --method nope", "unknown skeleton method");
+  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --train-step 0", "--train-step");
+  expectOneLineError("--set action.window_s=0 action recognize " + bad + " --train-dataset " + dir, "window_s");
+  // An empty UTKinect folder.
+  expectOneLineError("action detect-eval --dataset " + dir + " --format utkinect", dir);
+}
+
+TEST(ActionRecognizeCli, UtkinectSequenceGivesJsonLines) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d/actionLabel.txt");
+  const std::string data = test::sharedData("utkinect-action3d");
+  const std::string out = test::tempDir() + "/segments.jsonl";
+  // A broken joints file as input: error naming it, and no output written.
+  const std::string bad = test::tempDir() + "/joints_s09_e09.txt";
+  std::ofstream(bad) << "12 0.1 0.2\n";
+  expectOneLineError(std::string(kFast) + " action recognize " + bad + " --train-dataset " + data +
+                         " --train-format utkinect --train-step 3 -o " + out,
+                     bad);
+  EXPECT_FALSE(fs::exists(out));
+  const std::string args = std::string(kFast) + " action recognize " + data + "/joints_s01_e01.txt --train-dataset " +
+                           data + " --train-format utkinect --train-step 3 -o " + out;
+  const CliRun r = test::runCli(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  std::ifstream in(out);
+  std::string line;
+  int n = 0;
+  std::int64_t previous_end = -1;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* key : {"person", "label", "start_frame", "end_frame", "start", "end", "score"})
+      EXPECT_TRUE(j.contains(key)) << key << " in " << line;
+    EXPECT_EQ(j["person"].get<int>(), 1);
+    EXPECT_NE(j["label"].get<std::string>(), "none");
+    EXPECT_LE(j["start_frame"].get<std::int64_t>(), j["end_frame"].get<std::int64_t>());
+    EXPECT_GT(j["start_frame"].get<std::int64_t>(), previous_end);  // in time order, no overlap
+    EXPECT_GE(j["start_frame"].get<std::int64_t>(), 190);           // the sequence's frame numbers
+    EXPECT_LE(j["end_frame"].get<std::int64_t>(), 2290);
+    previous_end = j["end_frame"].get<std::int64_t>();
+    ++n;
+  }
+  // Trained on this very sequence among others: several of its 10 actions come out (the detector
+  // over-segments, docs/actions.md).
+  EXPECT_GE(n, 3);
+  EXPECT_LE(n, 40);
+}
