@@ -22,6 +22,7 @@
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/reid/signature.h"
 #include "rgbd_people/suites/reid_suite.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
 
 namespace rgbd_people::cli {
 
@@ -114,7 +115,17 @@ void writeCmc(const std::string& path, const std::vector<suites::ReidMethodResul
 // Person views of a recording: every frame's ground-truth persons with a tracker skeleton, their
 // mask from the person-id image. person = sequence = the truth id. `view` sees each one (the images
 // are valid during the call). Throws Error(folder, ...) for a recording without such views.
-std::size_t recordingViews(const std::string& folder, const std::function<void(const reid::PersonView&)>& view) {
+// Skeletons of the views: "tracker" (recorded) or "estimated" (the project's own skeletal tracker on the
+// person's mask; issue 10). Returns the estimator's forest for "estimated", else nothing.
+std::optional<pose::BodyPartForest> skeletonForest(const std::string& skeletons, const Config& config) {
+  if (skeletons == "tracker") return std::nullopt;
+  if (skeletons != "estimated") throw Error("--skeletons", "must be tracker or estimated (got '" + skeletons + "')");
+  config.skeleton.validate();
+  return pose::BodyPartForest::load(config.skeleton.model.empty() ? pose::defaultModelPath() : config.skeleton.model);
+}
+
+std::size_t recordingViews(const std::string& folder, const std::function<void(const reid::PersonView&)>& view,
+                           const Config& config, const std::optional<pose::BodyPartForest>& forest) {
   if (!isRecording(folder)) throw Error(folder, "not a recording folder (no recording.yaml)");
   RecordingSource source(folder);
   if (!source.info().has_groundtruth)
@@ -123,11 +134,14 @@ std::size_t recordingViews(const std::string& folder, const std::function<void(c
   Frame frame;
   std::size_t views = 0, masks = 0, skeletons = 0;
   reid::PersonView v;
+  std::optional<pose::SkeletonEstimator> estimator;
+  if (forest) estimator.emplace(config.skeleton, *forest);
   while (source.next(frame)) {
     const FrameTruth* truth = source.truth(std::size_t(frame.index));
     if (!truth) continue;
     bool any_skeleton = false;
-    for (const PersonTruth& p : truth->persons) any_skeleton = any_skeleton || p.tracker_skeleton.has_value();
+    for (const PersonTruth& p : truth->persons)
+      any_skeleton = any_skeleton || p.tracker_skeleton.has_value() || estimator.has_value();
     skeletons += any_skeleton;
     if (!any_skeleton || truth->person_mask.empty()) continue;
     ++masks;
@@ -135,10 +149,17 @@ std::size_t recordingViews(const std::string& folder, const std::function<void(c
     if (ids.type() != CV_16UC1 || ids.size() != frame.depth.size())
       throw Error(folder + "/" + truth->person_mask, "person mask must be a 16-bit single-channel image of the depth size");
     for (const PersonTruth& p : truth->persons) {
-      if (!p.tracker_skeleton) continue;
+      if (!estimator && !p.tracker_skeleton) continue;
       v.frame = frame;
       cv::compare(ids, cv::Scalar(p.id), v.mask, cv::CMP_EQ);
-      v.skeleton = *p.tracker_skeleton;
+      if (estimator) {
+        std::optional<Skeleton> est = estimator->estimate(frame, v.mask, p.id, std::nullopt, p.height);
+        if (!est) continue;
+        const JointSet set = p.tracker_skeleton ? p.tracker_skeleton->jointSet() : JointSet::Kinect20;
+        v.skeleton = set == JointSet::Kinect20 ? *est : est->toJointSet(set);
+      } else {
+        v.skeleton = *p.tracker_skeleton;
+      }
       v.person = p.id;
       v.sequence = p.id;
       view(v);
@@ -158,7 +179,8 @@ struct RecordingSignatures {
 };
 RecordingSignatures recordingSignatures(const std::string& folder,
                                         const std::vector<std::unique_ptr<reid::Extractor>>& extractors,
-                                        const ReidOptions& filter) {
+                                        const ReidOptions& filter, const Config& config,
+                                        const std::optional<pose::BodyPartForest>& forest) {
   RecordingSignatures out;
   out.sigs.resize(extractors.size());
   out.ms.resize(extractors.size());
@@ -170,7 +192,7 @@ RecordingSignatures recordingSignatures(const std::string& folder,
       out.sigs[m].push_back(extractors[m]->compute(v));
       out.ms[m].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
-  });
+  }, config, forest);
   if (out.usable == 0)
     throw Error(folder, "none of its " + std::to_string(out.views) +
                             " person views is usable (reid.max_range, reid.border_margin, reid.min_tracked_joints)");
@@ -194,6 +216,7 @@ void addReidBench(CLI::App& reid, Global& global) {
   cmd->add_option("--people", a->o.people, "people (0: the suite's, 28 / 11)")->capture_default_str();
   cmd->add_option("--frames", a->o.frames, "frames per sequence (0: the suite's, 40 / 60)")->capture_default_str();
   cmd->add_option("--jobs", a->o.jobs, "threads rendering and extracting")->capture_default_str();
+  cmd->add_option("--skeletons", a->o.skeletons, "skeletons of the views: tracker (recorded in the ground truth) | estimated (the project's own skeletal tracker)")->capture_default_str();
   cmd->add_flag("--json", a->json, "print the results as JSON (one method: flat; several: keyed by method)");
   cmd->add_option("--cmc-plot", a->cmc_plot, "write the CMC curves as a PNG");
   cmd->add_option("--report", a->report, "write the table as a Markdown file");
@@ -224,6 +247,7 @@ void addReidBench(CLI::App& reid, Global& global) {
       json head;
       head["suite"] = r.suite;
       head["seed"] = r.seed;
+      head["skeletons"] = a->o.skeletons;
       head["gallery_views"] = r.gallery_views;
       head["probe_views"] = r.probe_views;
       head["seconds"] = seconds;
@@ -241,8 +265,10 @@ void addReidEval(CLI::App& reid, Global& global) {
     std::string gallery, probe, cmc_plot;
     std::vector<std::string> methods;
     bool json = false;
+    std::string skeletons = "tracker";
   };
   auto a = std::make_shared<Args>();
+  cmd->add_option("--skeletons", a->skeletons, "skeletons of the views: tracker (recorded in the ground truth) | estimated (the project's own skeletal tracker)")->capture_default_str();
   cmd->add_option("--gallery", a->gallery, "gallery recording (training frames)")->required();
   cmd->add_option("--probe", a->probe, "probe recording (test frames; the same person ids)")->required();
   cmd->add_option("--method", a->methods, "method (repeatable) or all; default: the config's reid.method");
@@ -252,8 +278,9 @@ void addReidEval(CLI::App& reid, Global& global) {
     resolveConfig(global);
     const std::vector<std::string> methods = resolveMethods(a->methods, global.config.reid.method);
     const auto extractors = makeExtractors(methods, global.config.reid);
-    RecordingSignatures g = recordingSignatures(a->gallery, extractors, global.config.reid);
-    RecordingSignatures p = recordingSignatures(a->probe, extractors, global.config.reid);
+    const auto forest = skeletonForest(a->skeletons, global.config);
+    RecordingSignatures g = recordingSignatures(a->gallery, extractors, global.config.reid, global.config, forest);
+    RecordingSignatures p = recordingSignatures(a->probe, extractors, global.config.reid, global.config, forest);
     std::vector<suites::ReidMethodResult> results;
     for (std::size_t m = 0; m < methods.size(); ++m) {
       ReidOptions o = global.config.reid;
@@ -284,8 +311,10 @@ void addReidEnroll(CLI::App& reid, Global& global) {
   CLI::App* cmd = reid.add_subcommand("enroll", "build a gallery file from a recording (subjects = ground-truth ids)");
   struct Args {
     std::string recording, output, method;
+    std::string skeletons = "tracker";
   };
   auto a = std::make_shared<Args>();
+  cmd->add_option("--skeletons", a->skeletons, "skeletons of the views: tracker (recorded in the ground truth) | estimated (the project's own skeletal tracker)")->capture_default_str();
   cmd->add_option("recording", a->recording, "recording folder with ground truth (masks, tracker skeletons)")->required();
   cmd->add_option("-o,--output", a->output, "gallery file to write (e.g. people.gal, docs/reid-gallery-format.md)")->required();
   cmd->add_option("--method", a->method, "method (default: the config's reid.method)");
@@ -295,7 +324,8 @@ void addReidEnroll(CLI::App& reid, Global& global) {
     if (!a->method.empty()) o.method = a->method;
     std::vector<std::unique_ptr<reid::Extractor>> ex;
     ex.push_back(reid::makeExtractor(o));
-    RecordingSignatures s = recordingSignatures(a->recording, ex, o);
+    RecordingSignatures s = recordingSignatures(a->recording, ex, o, global.config,
+                                                skeletonForest(a->skeletons, global.config));
     reid::Gallery gallery(o);
     for (reid::Signature& sig : s.sigs[0]) gallery.add(std::move(sig));
     gallery.save(a->output);
@@ -312,8 +342,10 @@ void addReidIdentify(CLI::App& reid, Global& global) {
     std::string recording, gallery, output;
     bool json = false;
     int top = 0;
+    std::string skeletons = "tracker";
   };
   auto a = std::make_shared<Args>();
+  cmd->add_option("--skeletons", a->skeletons, "skeletons of the views: tracker (recorded in the ground truth) | estimated (the project's own skeletal tracker)")->capture_default_str();
   cmd->add_option("recording", a->recording, "recording folder with ground truth (masks, tracker skeletons)")->required();
   cmd->add_option("--gallery", a->gallery, "gallery file written by reid enroll")->required();
   cmd->add_option("-o,--output", a->output, "JSON Lines file to write");
@@ -354,7 +386,7 @@ void addReidIdentify(CLI::App& reid, Global& global) {
       line["ranking"] = ranking;
       lines.push_back(line.dump());
       per_sequence[v.sequence].push_back(std::move(p));
-    });
+    }, global.config, skeletonForest(a->skeletons, global.config));
     if (usable == 0)
       throw Error(a->recording, "none of its " + std::to_string(views) +
                                     " person views is usable (reid.max_range, reid.border_margin, reid.min_tracked_joints)");

@@ -27,6 +27,8 @@ void SkeletonOptions::validate() const {
   require(max_proposals >= 1, s, "max_proposals", "must be >= 1");
   require(std::isfinite(tracked_min_weight) && tracked_min_weight >= 0, s, "tracked_min_weight", "must be >= 0");
   require(positive(bone_tolerance), s, "bone_tolerance", "must be > 0");
+  require(positive(min_bone_ratio) && min_bone_ratio <= 1, s, "min_bone_ratio", "must be in (0, 1]");
+  require(std::isfinite(max_bone_ratio) && max_bone_ratio >= 1, s, "max_bone_ratio", "must be >= 1");
   require(std::isfinite(smoothing_gate_m) && smoothing_gate_m >= 0, s, "smoothing_gate_m", "must be >= 0");
   require(positive(smoothing_process_noise), s, "smoothing_process_noise", "must be > 0");
   require(positive(smoothing_measurement_noise), s, "smoothing_measurement_noise", "must be > 0");

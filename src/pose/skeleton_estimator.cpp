@@ -220,6 +220,33 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
                                                    o.smoothing_measurement_noise * factor, o.smoothing_gate_m);
     }
   }
+  // No impossible pose: bones brought within [min_bone_ratio, max_bone_ratio] x the standard body's
+  // (of the given height, else 1.75 m), the limb below a corrected joint moved with it (bones are
+  // listed parents first).
+  {
+    const detail::JointArray standard = detail::standardBoneLengths(height ? *height : 1.75);
+    std::array<int, kJoints> parent{};
+    parent.fill(-1);
+    for (const auto& [p, j] : Skeleton::bones(JointSet::Kinect20)) parent[static_cast<std::size_t>(j)] = p;
+    for (const auto& [p, j] : Skeleton::bones(JointSet::Kinect20)) {
+      const auto uj = static_cast<std::size_t>(j), up = static_cast<std::size_t>(p);
+      const double expected = standard[uj];
+      if (!(expected > 0)) continue;
+      Eigen::Vector3d bone = s[uj].position - s[up].position;
+      const double length = bone.norm();
+      const double lo = o.min_bone_ratio * expected, hi = o.max_bone_ratio * expected;
+      if (length >= lo && length <= hi) continue;
+      if (!(length > 1e-6)) bone = Eigen::Vector3d(0, 1, 0);  // degenerate: straight down (camera y)
+      const Eigen::Vector3d target = s[up].position + bone.normalized() * std::min(hi, std::max(lo, length));
+      const Eigen::Vector3d delta = target - s[uj].position;
+      for (int k = 0; k < kJoints; ++k) {  // j and every joint below it
+        int a = k;
+        while (a >= 0 && a != j) a = parent[static_cast<std::size_t>(a)];
+        if (a == j) s[static_cast<std::size_t>(k)].position += delta;
+      }
+      if (s[uj].state == JointState::Tracked) s[uj].state = JointState::Inferred;
+    }
+  }
   setLinkOrientations(s);
   s.frame_id = frame.frame_id;
   s.stamp = stamp;

@@ -14,11 +14,13 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
@@ -213,8 +215,12 @@ Resolved resolve(const ReidSuiteOptions& o) {
 
 // Renders one sequence and calls view(v) for each frame where the person has a tracker skeleton.
 // The frame's images are the world's buffers: valid during the call only.
+// With `forest` (ReidSuiteOptions::skeletons "estimated"), the skeleton of each frame where the person is
+// seen is the project's own estimate (pose::SkeletonEstimator on the true person mask, the person's
+// height as the bone-length prior as a detector would measure it) instead of the tracker-like one.
 void renderSequence(const Job& job, std::uint64_t seed, int frames, const Config& config,
-                    const std::function<void(const reid::PersonView&)>& view) {
+                    const std::function<void(const reid::PersonView&)>& view,
+                    const pose::BodyPartForest* forest = nullptr) {
   const sim::Scenario sc = sequenceScenario(job.kind, job.subject, seed, frames);
   const int id = sc.people.front().id;
   // The skeletal tracker's acquisition delay is counted in frames (of 30 Hz video): the same time
@@ -227,18 +233,34 @@ void renderSequence(const Job& job, std::uint64_t seed, int frames, const Config
   sim::World world(sc, c, seed, std::size_t(frames));
   sim::WorldFrame wf;
   reid::PersonView v;
+  std::optional<pose::SkeletonEstimator> estimator;
+  if (forest) estimator.emplace(config.skeleton, *forest);
   while (world.next(wf)) {
     const PersonTruth* truth = nullptr;
     for (const PersonTruth& p : wf.truth.persons)
       if (p.id == id) truth = &p;
-    if (!truth || !truth->tracker_skeleton) continue;
+    if (!truth) continue;
+    if (!estimator && !truth->tracker_skeleton) continue;
     v.frame = wf.sensor.frame;
     cv::compare(wf.sensor.person, cv::Scalar(id), v.mask, cv::CMP_EQ);
-    v.skeleton = *truth->tracker_skeleton;
+    if (estimator) {
+      std::optional<Skeleton> s = estimator->estimate(v.frame, v.mask, id, std::nullopt, truth->height);
+      if (!s) continue;
+      v.skeleton = sc.skeleton == JointSet::Kinect20 ? *s : s->toJointSet(sc.skeleton);
+    } else {
+      v.skeleton = *truth->tracker_skeleton;
+    }
     v.person = job.subject;
     v.sequence = job.subject * 10 + int(job.kind);
     view(v);
   }
+}
+
+// The forest of ReidSuiteOptions::skeletons "estimated" (loaded once, shared by the jobs), else empty.
+std::optional<pose::BodyPartForest> suiteForest(const ReidSuiteOptions& o, const Config& config) {
+  if (o.skeletons != "estimated") return std::nullopt;
+  config.skeleton.validate();
+  return pose::BodyPartForest::load(config.skeleton.model.empty() ? pose::defaultModelPath() : config.skeleton.model);
 }
 
 }  // namespace
@@ -249,6 +271,8 @@ void ReidSuiteOptions::validate() const {
   require(people >= 0 && people <= 200, "people must lie in [0, 200] (0 = the suite's)");
   require(frames >= 0 && frames <= 100000, "frames must lie in [0, 100000] (0 = the suite's)");
   require(jobs >= 1 && jobs <= 64, "jobs must lie in [1, 64]");
+  require(skeletons == "tracker" || skeletons == "estimated",
+          "skeletons must be tracker or estimated (got '" + skeletons + "')");
   std::set<std::string> seen;
   for (const std::string& m : methods) require(seen.insert(m).second, "method '" + m + "' given twice");
 }
@@ -263,6 +287,7 @@ void generateReidViews(const ReidSuiteOptions& options, const Config& config,
                        const std::function<void(const reid::PersonView&, bool is_gallery)>& sink) {
   const Resolved r = resolve(options);
   const std::vector<Job> jobs = jobsOf(*r.def, r.people);
+  const std::optional<pose::BodyPartForest> forest = suiteForest(options, config);
   std::mutex m;
   std::size_t done = 0;
   parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
@@ -273,7 +298,7 @@ void generateReidViews(const ReidSuiteOptions& options, const Config& config,
       if (!v.frame.points.empty()) copy.frame.points = v.frame.points.clone();
       std::lock_guard<std::mutex> lock(m);
       sink(copy, jobs[i].gallery);
-    });
+    }, forest ? &*forest : nullptr);
     std::lock_guard<std::mutex> lock(m);
     ++done;
     if (options.progress) options.progress(done, jobs.size());
@@ -324,6 +349,7 @@ ReidMethodResult scoreSignatures(const ReidOptions& options, const std::vector<r
 ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& config) {
   const Resolved r = resolve(options);
   config.reid.validate();
+  const std::optional<pose::BodyPartForest> forest = suiteForest(options, config);
   const std::size_t nm = options.methods.size();
   std::vector<std::unique_ptr<reid::Extractor>> extractors;
   std::vector<ReidOptions> method_options;
@@ -370,7 +396,7 @@ ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& conf
           out.ms[m].push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
           out.sigs[m].push_back(std::move(s));
         }
-      });
+      }, forest ? &*forest : nullptr);
       std::lock_guard<std::mutex> lock(log_mutex);
       const std::size_t k = ++done;
       if (options.progress) options.progress(k, jobs.size());

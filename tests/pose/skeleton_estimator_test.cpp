@@ -293,6 +293,33 @@ TEST(SkeletonEstimator, OracleProbabilitiesGiveTheTrueJoints) {
   }
 }
 
+TEST(SkeletonEstimator, OutputBonesStayWithinTheirBoundsWhateverTheProposals) {
+  // Every hand and foot vote moved to the far corner of the crop: the assembly can only pick an
+  // impossible mode or fill, and the last stage must bring every bone within the configured bounds.
+  SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
+  const auto vs = views("frontal", 1, 2);
+  ASSERT_FALSE(vs.empty());
+  const auto& v = vs.front();
+  const PersonCrop crop = makePersonCrop(v.frame.depth, v.mask, v.frame.depth_intrinsics, est.options());
+  PixelProbabilities p = oracle(v, crop, est.options().stride);
+  const std::vector<int> extremities{int(K::HandLeft), int(K::HandRight), int(K::FootLeft), int(K::FootRight)};
+  for (int i = 0; i < p.probs.rows; ++i) {
+    // Pixels of the top-left corner region vote for every extremity.
+    if (p.pixels[std::size_t(i)].x < crop.depth.cols / 3 && p.pixels[std::size_t(i)].y < crop.depth.rows / 6) {
+      p.probs.row(i).setTo(0);
+      for (int c : extremities) p.probs.at<float>(i, c) = 0.25f;
+    }
+  }
+  const auto s = est.fromProbabilities(p, crop, v.frame, -1, std::nullopt, v.height);
+  ASSERT_TRUE(s.has_value());
+  const detail::JointArray standard = detail::standardBoneLengths(v.height);
+  for (const auto& [a, b] : Skeleton::bones(JointSet::Kinect20)) {
+    const double length = ((*s)[std::size_t(b)].position - (*s)[std::size_t(a)].position).norm();
+    EXPECT_GE(length, est.options().min_bone_ratio * standard[std::size_t(b)] - 1e-9) << Skeleton::jointName(JointSet::Kinect20, std::size_t(b));
+    EXPECT_LE(length, est.options().max_bone_ratio * standard[std::size_t(b)] + 1e-9) << Skeleton::jointName(JointSet::Kinect20, std::size_t(b));
+  }
+}
+
 TEST(SkeletonEstimator, EstimateChecksItsInput) {
   SkeletonEstimator est(SkeletonOptions{}, BodyPartForest{});
   Frame f;

@@ -597,6 +597,12 @@ struct SkeletonOptions {
   double tracked_min_weight = 0.1;
   /// A bone deviating more than this fraction from the person's expected length rejects the mode.
   double bone_tolerance = 0.3;
+  /// Last stage: a bone shorter / longer than these multiples of its expected length (the person's
+  /// running median or the standard body of the height) is brought to the nearest bound along its
+  /// direction, its end joint (and the limb below it) moved with it and marked Inferred, so that no
+  /// output has an impossible pose.
+  double min_bone_ratio = 0.6;
+  double max_bone_ratio = 1.6;
   /// Temporal smoothing: constant-velocity Kalman filter per joint; innovations farther than the gate
   /// restart the joint, m. 0 disables smoothing.
   double smoothing_gate_m = 0.3;
@@ -623,6 +629,8 @@ struct SkeletonOptions {
     v("max_proposals", max_proposals, "-", "mean-shift modes kept per joint", "project choice");
     v("tracked_min_weight", tracked_min_weight, "-", "joint Tracked when its mode weighs at least this x the median joint weight", "project choice");
     v("bone_tolerance", bone_tolerance, "-", "largest relative bone-length deviation of an accepted mode", "project choice");
+    v("min_bone_ratio", min_bone_ratio, "-", "output bones shorter than this x expected are lengthened (end joint Inferred)", "project choice (issue 10: no impossible poses)");
+    v("max_bone_ratio", max_bone_ratio, "-", "output bones longer than this x expected are shortened (end joint Inferred)", "project choice (issue 10: no impossible poses)");
     v("smoothing_gate_m", smoothing_gate_m, "m", "per-joint Kalman gate (0 = no smoothing)", "project choice");
     v("smoothing_process_noise", smoothing_process_noise, "m/s^2", "per-joint constant-velocity acceleration std", "project choice");
     v("smoothing_measurement_noise", smoothing_measurement_noise, "m", "per-joint measurement std", "project choice");

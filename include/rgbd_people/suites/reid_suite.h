@@ -24,6 +24,10 @@ struct ReidSuiteOptions {
   int people = 0;          ///< 0 = the suite's (28 / 11)
   int frames = 0;          ///< frames per sequence, 0 = the suite's default
   int jobs = 2;            ///< worker threads (rendering and extraction)
+  /// Skeletons of the views: "tracker" (the world's Kinect SDK / NiTE-like tracker, as the thesis's
+  /// datasets) or "estimated" (the project's own skeletal tracker, pose::SkeletonEstimator with
+  /// config.skeleton, on the person's pixels: issue 10).
+  std::string skeletons = "tracker";
   std::function<void(const std::string&)> log;  ///< progress lines; may be empty
   /// Called after each rendered sequence (done, total), from the worker threads one at a time; may
   /// throw to stop the run (the exception is rethrown by runReidSuite / generateReidViews). May be empty.
