@@ -44,6 +44,8 @@ struct SourceFlags {
 struct Interrupted {};
 /// Installs the SIGINT/SIGTERM handlers that Progress::update() checks.
 void installInterruptHandlers();
+/// Throws Interrupted when SIGINT/SIGTERM arrived (for long loops without a progress bar).
+void throwIfInterrupted();
 
 /// A progress bar on stderr, drawn only when stderr is a terminal and --quiet is off. `update()`
 /// also checks for an interrupt (see Interrupted).

@@ -73,6 +73,10 @@ Progress::~Progress() {
   if (enabled_) std::fprintf(stderr, "\n");
 }
 
+void throwIfInterrupted() {
+  if (g_interrupted) throw Interrupted{};
+}
+
 void Progress::update(std::size_t done) {
   if (g_interrupted) throw Interrupted{};
   if (!enabled_) return;

@@ -92,7 +92,9 @@ void addTrain(CLI::App& skeleton, Global& global) {
     if (a->validation < 0 || a->validation > 100000) throw Error("skeleton train", "--validation must lie in [0, 100000]");
     o.validate();
     global.config.skeleton.validate();
+    // Also the training's progress: an interrupt stops it between tree levels (no model is written).
     auto info = [&global](const std::string& m) {
+      throwIfInterrupted();
       if (!global.quiet) spdlog::info("{}", m);
     };
     const auto t0 = Clock::now();
