@@ -103,10 +103,11 @@ void addEval(CLI::App& app, Global& global);
 void addTrack(CLI::App& app, Global& global);
 /// `reid` and its subcommands (apps/cmd_reid.cpp).
 void addReid(CLI::App& app, Global& global);
-/// The "action" group (apps/cmd_action.cpp: action eval); actionCommand returns it, creating it on first use,
-/// so that files adding more action subcommands can register in any order.
+/// The subcommand group `name` of `app` (e.g. "skeleton", "action"), created with `description` and
+/// one required subcommand on first use, so that files adding subcommands to it register in any order.
+CLI::App& commandGroup(CLI::App& app, const std::string& name, const std::string& description);
+/// The "action" group's `action eval` (apps/cmd_action.cpp).
 void addAction(CLI::App& app, Global& global);
-CLI::App* actionCommand(CLI::App& app);
 /// `action recognize` and `action detect-eval` (apps/cmd_action_recognize.cpp): online action detection;
 /// added to the "action" group, which it creates when absent.
 void addActionRecognize(CLI::App& app, Global& global);

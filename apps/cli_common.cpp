@@ -73,6 +73,13 @@ Progress::~Progress() {
   if (enabled_) std::fprintf(stderr, "\n");
 }
 
+CLI::App& commandGroup(CLI::App& app, const std::string& name, const std::string& description) {
+  for (CLI::App* sub : app.get_subcommands([&name](CLI::App* s) { return s->get_name() == name; })) return *sub;
+  CLI::App* group = app.add_subcommand(name, description);
+  group->require_subcommand(1);
+  return *group;
+}
+
 void throwIfInterrupted() {
   if (g_interrupted) throw Interrupted{};
 }

@@ -1,7 +1,7 @@
 // rgbd-people action ...: action recognition (thesis ch. 5; docs/actions.md).
 //   action eval   clip classification on a skeleton dataset under a protocol (accuracy, confusion)
 // Other subcommands of "action" (bench, recognize) are added from their own files; the group is shared
-// through actionCommand() whichever file registers first.
+// through commandGroup() whichever file registers first.
 #include <spdlog/spdlog.h>
 
 #include <nlohmann/json.hpp>
@@ -137,13 +137,8 @@ void addActionEval(CLI::App& action, Global& global) {
 
 }  // namespace
 
-CLI::App* actionCommand(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() == "action"; })) return sub;
-  CLI::App* action = app.add_subcommand("action", "action recognition: evaluate clip classification on skeleton datasets");
-  action->require_subcommand(1);
-  return action;
+void addAction(CLI::App& app, Global& global) {
+  addActionEval(commandGroup(app, "action", "action recognition: evaluate clip classification on skeleton datasets"), global);
 }
-
-void addAction(CLI::App& app, Global& global) { addActionEval(*actionCommand(app), global); }
 
 }  // namespace rgbd_people::cli

@@ -65,17 +65,10 @@ struct Args {
   std::string protocol = "leave-one-person-out";
 };
 
-CLI::App* actionGroup(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() == "action"; })) return sub;
-  CLI::App* action = app.add_subcommand("action", "action recognition: evaluate clip classification on skeleton datasets");
-  action->require_subcommand(1);
-  return action;
-}
-
 }  // namespace
 
 void addActionBench(CLI::App& app, Global& global) {
-  CLI::App* action = actionGroup(app);
+  CLI::App* action = &commandGroup(app, "action", "action recognition: evaluate clip classification on skeleton datasets");
   auto a = std::make_shared<Args>();
   CLI::App* cmd = action->add_subcommand("bench", "action recognition on the synthetic IAS-Lab Action-like suite");
   cmd->add_option("--suite", a->o.suite, "suite: ias-like (15 actions x 12 actors x 3 repetitions)")->capture_default_str();

@@ -285,15 +285,9 @@ void addDetectEval(CLI::App& action, Global& global) {
 }  // namespace
 
 void addActionRecognize(CLI::App& app, Global& global) {
-  CLI::App* action = nullptr;
-  try {
-    action = app.get_subcommand("action");
-  } catch (const CLI::OptionNotFound&) {
-    action = app.add_subcommand("action", "action recognition: clip evaluation and online detection (docs/actions.md)");
-    action->require_subcommand(1);
-  }
-  addRecognize(*action, global);
-  addDetectEval(*action, global);
+  CLI::App& action = commandGroup(app, "action", "action recognition: evaluate clip classification on skeleton datasets");
+  addRecognize(action, global);
+  addDetectEval(action, global);
 }
 
 }  // namespace rgbd_people::cli

@@ -294,13 +294,7 @@ void addSkeletonBench(CLI::App& skeleton, Global& global) {
 }  // namespace
 
 void addSkeleton(CLI::App& app, Global& global) {
-  CLI::App* skeleton = nullptr;
-  try {
-    skeleton = app.get_subcommand("skeleton");
-  } catch (const CLI::OptionNotFound&) {
-    skeleton = app.add_subcommand("skeleton", "the project's own skeletal tracker (docs/skeleton.md)");
-    skeleton->require_subcommand(1);
-  }
+  CLI::App* skeleton = &commandGroup(app, "skeleton", "the project's own skeletal tracker (docs/skeleton.md)");
   addTrain(*skeleton, global);
   addSkeletonEval(*skeleton, global);
   addSkeletonBench(*skeleton, global);

@@ -61,13 +61,7 @@ std::vector<std::string> implausibleBones(const Skeleton& s, double height) {
 }  // namespace
 
 void addSkeletonDraw(CLI::App& app, Global& global) {
-  CLI::App* skeleton = nullptr;
-  try {
-    skeleton = app.get_subcommand("skeleton");
-  } catch (const CLI::OptionNotFound&) {
-    skeleton = app.add_subcommand("skeleton", "the project's own skeletal tracker (docs/skeleton.md)");
-    skeleton->require_subcommand(1);
-  }
+  CLI::App* skeleton = &commandGroup(app, "skeleton", "the project's own skeletal tracker (docs/skeleton.md)");
   CLI::App* cmd = skeleton->add_subcommand(
       "draw", "detect people, estimate and draw their skeletons on every frame of an input (docs/skeleton.md)");
   struct Args {
