@@ -741,6 +741,74 @@ struct ActionOptions {
   void validate() const;
 };
 
+/// Long-term re-identification (thesis 4.2): body segmentation from the skeleton, transformation to
+/// a standard pose, Point Cloud Matching, skeleton descriptor and its classifiers
+/// (docs/reid-longterm.md).
+struct LongTermReidOptions {
+  /// Segmentation (4.2.3): a point farther than this from every body link belongs to no part and is
+  /// dropped, m (project choice: a limb point lies within its radius, < 0.2 m, of its link).
+  double max_link_distance_m = 0.3;
+  /// Standard pose (4.2.3, "a typical frontal pose of a person at rest"): arms hanging, turned out
+  /// from the vertical by this angle, deg (project choice: keeps the arms off the torso).
+  double arm_abduction_deg = 10.0;
+  /// Standard pose: legs turned out from the vertical by this angle, deg (project choice).
+  double leg_abduction_deg = 0.0;
+  /// Standard pose: the ankle-to-foot link points forward and down by this angle, deg (project
+  /// choice: the simulator's average body, 0.7 ankle height down over half a foot length forward).
+  double foot_pitch_deg = 20.0;
+  /// Link orientations Q_c of eq. 4.9: "tracker" (the skeleton's own, computed from the joints when
+  /// a joint has none) or "bones" (always computed from the joint positions: bone direction, twist
+  /// from the torso; project extension for trackers with unreliable orientations).
+  std::string orientations = "tracker";
+  /// "tracker": a joint's own orientation is used only when its y axis is within this angle of the
+  /// bone (parent -> joint), else it is computed from the joints, deg (project choice: NiTE's hand and
+  /// foot orientations are not those of its elbow-hand and knee-foot links).
+  double max_orientation_error_deg = 30.0;
+  /// Voxel grid of a test cloud before matching, m (4.2.3 "voxel grid filter"; size unstated:
+  /// project choice, measured in docs/reid-longterm.md).
+  double test_voxel_m = 0.02;
+  /// Voxel grid of the body models, m (4.2.3; size unstated: project choice).
+  double model_voxel_m = 0.01;
+  /// Cell of the models' nearest-neighbour grid, m (project choice, speed only: results are exact).
+  double grid_cell_m = 0.03;
+  /// ICP refinement (4.2.3, [13]): at most this many iterations ("should converge in few
+  /// iterations if the initial alignment is good enough"; PCL's default is 10).
+  int icp_max_iterations = 10;
+  /// ICP: pairs farther apart than this are not used to estimate the transform, m (project choice).
+  double icp_max_correspondence_m = 0.05;
+  /// ICP stops when an iteration moves every point by less than this, m (project choice).
+  double icp_epsilon_m = 1e-5;
+  /// SVMs of 4.2.6 (RBF kernel on z-scored descriptors; the thesis gives no kernel: project choice):
+  /// soft-margin C.
+  double svm_c = 10.0;
+  /// RBF gamma; 0 = 1 / number of features (project choice).
+  double svm_gamma = 0.0;
+  /// Generic SVM (4.2.6): at most this many positive and as many negative training pairs, drawn
+  /// deterministically (project choice: the kernel matrix grows with the square of the pairs).
+  int generic_max_pairs = 1500;
+
+  template <class V>
+  void visit(V& v) {
+    v("max_link_distance_m", max_link_distance_m, "m", "segmentation: points farther from every body link are dropped", "thesis 4.2.3; value: project choice");
+    v("arm_abduction_deg", arm_abduction_deg, "deg", "standard pose: arms turned out from the vertical", "thesis 4.2.3 (frontal rest pose); value: project choice");
+    v("leg_abduction_deg", leg_abduction_deg, "deg", "standard pose: legs turned out from the vertical", "thesis 4.2.3; value: project choice");
+    v("foot_pitch_deg", foot_pitch_deg, "deg", "standard pose: ankle-to-foot link forward and down by this angle", "project choice (simulator's average body)");
+    v("orientations", orientations, "-", "link orientations Q_c of eq. 4.9: tracker | bones (from joint positions)", "thesis eq. 4.9; bones: project extension");
+    v("max_orientation_error_deg", max_orientation_error_deg, "deg", "tracker orientations farther than this from the bone are computed from the joints", "project choice");
+    v("test_voxel_m", test_voxel_m, "m", "voxel grid of a test cloud before matching", "thesis 4.2.3; size: project choice");
+    v("model_voxel_m", model_voxel_m, "m", "voxel grid of the body models", "thesis 4.2.3; size: project choice");
+    v("grid_cell_m", grid_cell_m, "m", "cell of the models' exact nearest-neighbour grid (speed only)", "project choice");
+    v("icp_max_iterations", icp_max_iterations, "-", "ICP refinement: at most this many iterations", "thesis 4.2.3 [13]; PCL's default");
+    v("icp_max_correspondence_m", icp_max_correspondence_m, "m", "ICP: farther pairs do not vote for the transform", "project choice");
+    v("icp_epsilon_m", icp_epsilon_m, "m", "ICP stops when an iteration moves every point by less", "project choice");
+    v("svm_c", svm_c, "-", "skeleton SVMs (one-vs-all, generic): soft-margin C, RBF on z-scored descriptors", "thesis 4.2.6; value: project choice");
+    v("svm_gamma", svm_gamma, "-", "skeleton SVMs: RBF gamma (0 = 1 / features)", "project choice");
+    v("generic_max_pairs", generic_max_pairs, "pairs", "generic SVM: positive (and as many negative) training pairs at most", "thesis 4.2.6; count: project choice");
+  }
+  /// Throws Error("reid_longterm", "<key>: ...") (defined in src/reid/longterm_options.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -753,6 +821,7 @@ struct Config {
   TrackerOptions tracker;
   ReidOptions reid;
   ReidTrackOptions reid_track;
+  LongTermReidOptions reid_longterm;
   SkeletonOptions skeleton;
   SkeletonTrainOptions skeleton_train;
   ActionOptions action;
@@ -769,6 +838,7 @@ struct Config {
     v.section("tracker", tracker);
     v.section("reid", reid);
     v.section("reid_track", reid_track);
+    v.section("reid_longterm", reid_longterm);
     v.section("skeleton", skeleton);
     v.section("skeleton_train", skeleton_train);
     v.section("action", action);

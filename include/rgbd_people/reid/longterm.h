@@ -1,0 +1,252 @@
+// Long-term re-identification (thesis 4.2, docs/reid-longterm.md): body segmentation from the
+// skeleton, transformation of a person's cloud to a standard pose, Point Cloud Matching (rough
+// alignment, ICP, fitness), the skeleton descriptor of 4.2.4 with its classifiers (nearest neighbour,
+// one-vs-all SVMs, the Generic SVM of 4.2.6) and the combination of eq. 4.11.
+//
+// Clouds are plain lists of points (metres) in the skeleton's frame (the camera optical frame for a
+// tracker's skeleton); the standard pose lives in the person's standard frame (see StandardPose).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "rgbd_people/core/ground_plane.h"
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/core/skeleton.h"
+#include "rgbd_people/reid/signature.h"
+
+namespace rgbd_people::reid {
+
+using Cloud = std::vector<Eigen::Vector3f>;
+
+// ---- body links and segmentation (thesis 4.2.3, Fig. 4.9 a) -------------------------------------
+
+/// One body link: a segment between two joints. Links are Skeleton::bones(set) in their order, then
+/// the two fictitious hip-to-shoulder links of 4.2.3 (left, then right).
+struct BodyLink {
+  int parent = 0;           ///< joint the link starts at (the bone's parent)
+  int child = 0;            ///< joint the link ends at; a bone's orientation is the child joint's
+  bool torso = false;       ///< moves with the root joint (footnote 9: torso links share its orientation)
+  bool fictitious = false;  ///< one of the two hip-to-shoulder links
+};
+
+/// The links of a joint set: 19 bones + 2 fictitious = 21 (Kinect20), 14 + 2 = 16 (Nite15). Torso
+/// links: HipCenter-Spine, Spine-ShoulderCenter, ShoulderCenter-Shoulder, HipCenter-Hip and the
+/// fictitious ones (Kinect20); Torso-Neck, Neck-Shoulder, Torso-Hip and the fictitious ones (Nite15).
+const std::vector<BodyLink>& bodyLinks(JointSet set);
+
+/// The reference joint of the rough alignment and of the torso's orientation is reid::rootJoint
+/// (reid/signature.h): HipCenter (Kinect20), Torso (Nite15).
+
+/// Distance from p to the segment a-b (to a when a == b).
+double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// Body segmentation: the index into bodyLinks(set) of the link nearest to each point
+/// (point-to-segment distance), or -1 for a non-finite point or one farther than
+/// options.max_link_distance_m from every usable link. A link is usable when both its joints are
+/// finite and not NotTracked. Throws Error("reid::segmentBody", ...) for a skeleton with a non-finite
+/// root or no usable link.
+std::vector<int> segmentBody(const Cloud& points, const Skeleton& skeleton, const LongTermReidOptions& options);
+
+// ---- standard pose (thesis 4.2.3, eqs. 4.9-4.10) -------------------------------------------------
+
+/// The skeleton with a link orientation at every joint: with options.orientations == "tracker" the
+/// joints that have one keep it (unless its y axis is more than options.max_orientation_error_deg
+/// off the bone) and the others get one computed from the positions; with "bones"
+/// every joint gets the computed one. Computed orientations follow the trackers' convention
+/// (docs/conventions.md): the root's frame has y up (root -> neck/shoulder centre), x to the
+/// person's left (right hip -> left hip, made orthogonal) and z = x cross y forward; a link's frame
+/// has y along the bone (parent -> joint) and z towards the root's forward (its up for the foot links),
+/// made orthogonal. Throws Error("reid::withLinkOrientations", ...) for a non-finite joint.
+Skeleton withLinkOrientations(const Skeleton& skeleton, const LongTermReidOptions& options);
+
+/// A person's standard pose. The standard frame: origin at the root joint, axes those of the root's
+/// link frame in the standard pose: x to the person's left, y up, z forward. Link orientations
+/// (Q_s of eq. 4.9) are the same for everybody (a frontal rest pose, standardLinkOrientations); link
+/// lengths and the torso's shape are the person's, taken from one valid frame and kept fixed.
+struct StandardPose {
+  JointSet set = JointSet::Kinect20;
+  std::vector<Eigen::Vector3d> joints;     ///< joint positions in the standard frame (root at 0)
+  std::vector<Eigen::Quaterniond> links;   ///< Q_s per joint: orientation of the link ending there
+
+  /// From a valid frame: bone lengths |child - parent| of `reference`, the torso joints (those on
+  /// torso links) placed as they are in the reference's root frame. Throws
+  /// Error("reid::StandardPose", ...) for a non-finite joint or a bone shorter than 1 cm.
+  static StandardPose fromSkeleton(const Skeleton& reference, const LongTermReidOptions& options);
+};
+
+/// Q_s of every joint of a set (identity at the root and the torso/head joints; limbs hang down, arms
+/// turned out by options.arm_abduction_deg, legs by leg_abduction_deg, feet forward and down by
+/// foot_pitch_deg), with the link frame convention of withLinkOrientations.
+std::vector<Eigen::Quaterniond> standardLinkOrientations(JointSet set, const LongTermReidOptions& options);
+
+/// The rigid transform of eq. 4.10 for a link: p' = T_s + R (p - T_c), R = Q_s Q_c^-1 (eq. 4.9), T_c /
+/// T_s the link's parent joint in the current frame / in the standard pose; torso links use the
+/// root's orientation and position. `current` must have orientations (withLinkOrientations).
+Eigen::Isometry3d linkTransform(const Skeleton& current, const StandardPose& standard, std::size_t link);
+
+/// Transformation to the standard pose: every point with a label (segmentBody) moved by its link's
+/// transform; points with label -1 are dropped. `kept_labels`, when given, receives the labels of the
+/// returned points. Throws Error("reid::toStandardPose", ...) when the sizes or joint sets differ.
+Cloud toStandardPose(const Cloud& points, const std::vector<int>& labels, const Skeleton& current,
+                     const StandardPose& standard, const LongTermReidOptions& options,
+                     std::vector<int>* kept_labels = nullptr);
+
+/// The ablation without the standard pose (the rough alignment alone): every finite point moved
+/// rigidly into the root's frame, p' = Q_root^-1 (p - T_root).
+Cloud toRootFrame(const Cloud& points, const Skeleton& current, const LongTermReidOptions& options);
+
+// ---- Point Cloud Matching (thesis 4.2.3, eqs. 4.7-4.8) -------------------------------------------
+
+/// Voxel grid filter: one point per occupied cube of side `voxel` (the centroid of its points), in
+/// the order of the cubes' first points. voxel <= 0 returns the finite points unchanged.
+Cloud voxelGrid(const Cloud& points, double voxel);
+
+/// A model cloud indexed for exact nearest-neighbour queries (a uniform grid of cells).
+class CloudModel {
+ public:
+  CloudModel();
+  /// Throws Error("reid::CloudModel", ...) for an empty cloud, a non-finite point or a cell <= 0.
+  CloudModel(Cloud points, double cell);
+  ~CloudModel();
+  CloudModel(const CloudModel&);
+  CloudModel& operator=(const CloudModel&);
+  CloudModel(CloudModel&&) noexcept;
+  CloudModel& operator=(CloudModel&&) noexcept;
+
+  const Cloud& points() const;
+  bool empty() const;
+  /// Index of the model point nearest to q and its distance (exact).
+  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Fitness of eq. 4.7-4.8 as the thesis's text defines it: the MEAN distance of the points of
+/// `test` to their nearest model point (0 when test is contained in the model). Throws
+/// Error("reid::fitness", ...) for an empty model or test cloud.
+double fitness(const Cloud& test, const CloudModel& model);
+
+struct MatchResult {
+  double fitness = 0;                                      ///< eq. 4.7 after the ICP refinement
+  Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();  ///< applied to the test cloud
+  int iterations = 0;
+  std::size_t points = 0;                                  ///< test points after the voxel grid
+};
+
+/// Point Cloud Matching of a test cloud with a model, both already roughly aligned (both in the
+/// standard frame, or both in the root frame for the ablation): the test cloud is voxel-gridded
+/// (options.test_voxel_m), registered with point-to-point ICP (options.icp_*) and scored by fitness().
+MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options);
+
+/// matchCloud against every model; the fitness per model (classification: the minimum).
+std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models,
+                             const LongTermReidOptions& options);
+
+// ---- skeleton descriptor (thesis 4.2.4) -----------------------------------------------------------
+
+constexpr std::size_t kSkeletonFeatureCount = 13;
+using SkeletonDescriptor = std::array<double, kSkeletonFeatureCount>;
+
+/// The 13 features a-m of 4.2.4, on the skeleton's NiTE joints (a Kinect20 skeleton is converted,
+/// Skeleton::toJointSet): a head height, b neck height, c |neck - left shoulder|, d |neck - right
+/// shoulder|, e |torso - right shoulder|, f right arm |shoulder - elbow| + |elbow - hand|, g left arm,
+/// h right upper leg |hip - knee|, i left upper leg, j torso length |neck - mid-hip| (mid-hip = mean of
+/// the hips), k |right hip - left hip|, l = j / h, m = j / i. Heights are up . p + offset (the ground
+/// plane in the skeleton's frame, |up| = 1). Throws Error("reid::skeletonDescriptor", ...) for a
+/// non-finite joint, a non-unit normal or a zero upper-leg length.
+SkeletonDescriptor skeletonDescriptor(const Skeleton& skeleton, const Eigen::Vector3d& up, double offset);
+SkeletonDescriptor skeletonDescriptor(const Skeleton& skeleton, const GroundPlane& ground);
+
+/// Classifiers of 4.2.6. All give, for a test descriptor, one distance per training subject (in
+/// the ascending order of subjects()); the smallest wins.
+class SkeletonClassifier {
+ public:
+  virtual ~SkeletonClassifier() = default;
+  const std::vector<int>& subjects() const { return subjects_; }
+  virtual std::vector<double> distances(const SkeletonDescriptor& test) const = 0;
+
+ protected:
+  std::vector<int> subjects_;
+};
+
+/// Nearest neighbour on the Euclidean distance: d_skel^i = the smallest distance to a descriptor of
+/// subject i. Throws Error("reid::SkeletonNearestNeighbour", ...) for no data or mismatched sizes.
+class SkeletonNearestNeighbour : public SkeletonClassifier {
+ public:
+  SkeletonNearestNeighbour(std::vector<SkeletonDescriptor> descriptors, std::vector<int> labels);
+  std::vector<double> distances(const SkeletonDescriptor& test) const override;
+
+ private:
+  std::vector<SkeletonDescriptor> x_;
+  std::vector<int> label_index_;
+};
+
+/// A binary soft-margin SVM with an RBF kernel, trained by SMO (the project's: the reid room has no
+/// OpenCV ml). decision(x) > 0 means the positive class.
+class RbfSvm {
+ public:
+  RbfSvm() = default;
+  /// rows: samples (all of one length); y: +1 / -1. Throws Error("reid::RbfSvm", ...) for empty or
+  /// mismatched data, labels other than +-1, one class only, or C, gamma <= 0.
+  void train(const std::vector<std::vector<double>>& rows, const std::vector<int>& y, double c, double gamma);
+  double decision(const std::vector<double>& x) const;
+  std::size_t supportVectors() const { return sv_.size(); }
+
+ private:
+  friend class SkeletonOneVsAllSvm;  // trains its machines on one shared kernel matrix
+  std::vector<std::vector<double>> sv_;
+  std::vector<double> coef_;  // alpha_i y_i
+  double b_ = 0, gamma_ = 1;
+};
+
+/// One-vs-all SVMs (one per subject, its descriptors positive, the others' negative) on z-scored
+/// descriptors: distance = -decision value.
+class SkeletonOneVsAllSvm : public SkeletonClassifier {
+ public:
+  SkeletonOneVsAllSvm(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels,
+                      const LongTermReidOptions& options);
+  std::vector<double> distances(const SkeletonDescriptor& test) const override;
+
+ private:
+  SkeletonDescriptor mean_{}, scale_{};
+  std::vector<RbfSvm> svms_;
+};
+
+/// The Generic SVM (eqs. 4.12-4.13): one SVM that tells whether |d1 - d2| comes from the same person;
+/// a test descriptor takes, per subject, the highest confidence over that subject's descriptors
+/// (distance = -confidence). New people are added without retraining (add()).
+class SkeletonGenericSvm : public SkeletonClassifier {
+ public:
+  /// Trains on pairs of `descriptors` (at least two subjects, one with two descriptors); the
+  /// descriptors also form the gallery.
+  SkeletonGenericSvm(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels,
+                     const LongTermReidOptions& options);
+  /// Adds gallery descriptors (of new or known subjects) without retraining.
+  void add(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels);
+  std::vector<double> distances(const SkeletonDescriptor& test) const override;
+  /// The SVM's confidence that two descriptors are of the same person.
+  double sameness(const SkeletonDescriptor& a, const SkeletonDescriptor& b) const;
+
+ private:
+  SkeletonDescriptor scale_{};
+  RbfSvm svm_;
+  std::vector<SkeletonDescriptor> x_;
+  std::vector<int> label_index_;
+};
+
+/// Eq. 4.11: d^i = f_ICP^i * d_skel^i per training subject. Throws Error("reid::combineDistances",
+/// ...) when the sizes differ.
+std::vector<double> combineDistances(const std::vector<double>& fitness, const std::vector<double>& skeleton);
+
+/// Index of the smallest value (the classification), -1 for an empty list.
+int argmin(const std::vector<double>& values);
+
+}  // namespace rgbd_people::reid

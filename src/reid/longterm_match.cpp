@@ -1,0 +1,284 @@
+// Long-term re-identification, part 2 (thesis 4.2.3, eqs. 4.7-4.8): voxel grid, exact nearest-neighbour
+// grid of a model, point-to-point ICP and the fitness score.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/SVD>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/reid/longterm.h"
+
+namespace rgbd_people::reid {
+namespace {
+
+struct VoxelKey {
+  std::int64_t x, y, z;
+  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct VoxelHash {
+  std::size_t operator()(const VoxelKey& k) const {
+    return static_cast<std::size_t>((k.x * 73856093) ^ (k.y * 19349663) ^ (k.z * 83492791));
+  }
+};
+
+}  // namespace
+
+Cloud voxelGrid(const Cloud& points, double voxel) {
+  Cloud out;
+  if (!(voxel > 0) || !std::isfinite(voxel)) {
+    out.reserve(points.size());
+    for (const auto& p : points) {
+      if (p.allFinite()) out.push_back(p);
+    }
+    return out;
+  }
+  const double inv = 1.0 / voxel;
+  std::unordered_map<VoxelKey, std::size_t, VoxelHash> index;
+  index.reserve(points.size());
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<int> count;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const VoxelKey key{static_cast<std::int64_t>(std::floor(p.x() * inv)), static_cast<std::int64_t>(std::floor(p.y() * inv)),
+                       static_cast<std::int64_t>(std::floor(p.z() * inv))};
+    auto [it, added] = index.emplace(key, sum.size());
+    if (added) {
+      sum.push_back(p.cast<double>());
+      count.push_back(1);
+    } else {
+      sum[it->second] += p.cast<double>();
+      ++count[it->second];
+    }
+  }
+  out.reserve(sum.size());
+  for (std::size_t i = 0; i < sum.size(); ++i) out.push_back((sum[i] / count[i]).cast<float>());
+  return out;
+}
+
+// ---- CloudModel: a uniform grid over the model's bounding box, points sorted by cell ------------
+
+struct CloudModel::Impl {
+  Cloud points;                     // as given
+  std::vector<Eigen::Vector3f> sorted;  // points ordered by cell
+  std::vector<std::uint32_t> original;  // sorted[i] = points[original[i]]
+  std::vector<std::uint32_t> start;     // cells + 1 offsets into sorted
+  Eigen::Vector3f origin{0, 0, 0};
+  float cell = 0.03f, inv_cell = 1.0f / 0.03f;
+  int nx = 0, ny = 0, nz = 0;
+
+  std::size_t cellIndex(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(y)) *
+               static_cast<std::size_t>(nx) +
+           static_cast<std::size_t>(x);
+  }
+
+  void build(double cell_m) {
+    Eigen::Vector3f lo = points.front(), hi = points.front();
+    for (const auto& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    double c = cell_m;
+    // Keep the grid below 2^22 cells: a wider cloud gets wider cells (still exact).
+    for (;;) {
+      const Eigen::Vector3d extent = (hi - lo).cast<double>() / c;
+      const double cells = (std::floor(extent.x()) + 1) * (std::floor(extent.y()) + 1) * (std::floor(extent.z()) + 1);
+      if (cells <= double(1 << 22)) break;
+      c *= 1.5;
+    }
+    cell = static_cast<float>(c);
+    inv_cell = static_cast<float>(1.0 / c);
+    origin = lo;
+    nx = static_cast<int>(std::floor((hi.x() - lo.x()) * inv_cell)) + 1;
+    ny = static_cast<int>(std::floor((hi.y() - lo.y()) * inv_cell)) + 1;
+    nz = static_cast<int>(std::floor((hi.z() - lo.z()) * inv_cell)) + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+    std::vector<std::uint32_t> of(points.size());
+    start.assign(cells + 1, 0);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3f g = (points[i] - origin) * inv_cell;
+      const int x = std::clamp(static_cast<int>(g.x()), 0, nx - 1);
+      const int y = std::clamp(static_cast<int>(g.y()), 0, ny - 1);
+      const int z = std::clamp(static_cast<int>(g.z()), 0, nz - 1);
+      of[i] = static_cast<std::uint32_t>(cellIndex(x, y, z));
+      ++start[of[i] + 1];
+    }
+    for (std::size_t i = 0; i < cells; ++i) start[i + 1] += start[i];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    sorted.resize(points.size());
+    original.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::uint32_t at = fill[of[i]]++;
+      sorted[at] = points[i];
+      original[at] = static_cast<std::uint32_t>(i);
+    }
+  }
+
+  // Exact nearest neighbour: rings of cells around q's cell (Chebyshev distance r), stopping once the
+  // best distance found is within r cells (nothing beyond ring r can be nearer).
+  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q) const {
+    const Eigen::Vector3f g = (q - origin) * inv_cell;
+    const int cx = static_cast<int>(std::floor(g.x())), cy = static_cast<int>(std::floor(g.y())),
+              cz = static_cast<int>(std::floor(g.z()));
+    // First ring that can touch the grid.
+    auto outside = [](int c, int n) { return c < 0 ? -c : (c >= n ? c - n + 1 : 0); };
+    int r = std::max({outside(cx, nx), outside(cy, ny), outside(cz, nz)});
+    float best2 = std::numeric_limits<float>::infinity();
+    std::uint32_t best = 0;
+    const int rmax = std::max({nx, ny, nz}) + r + 1;
+    for (; r <= rmax; ++r) {
+      const int x0 = std::max(cx - r, 0), x1 = std::min(cx + r, nx - 1);
+      const int y0 = std::max(cy - r, 0), y1 = std::min(cy + r, ny - 1);
+      const int z0 = std::max(cz - r, 0), z1 = std::min(cz + r, nz - 1);
+      for (int z = z0; z <= z1; ++z) {
+        const bool zs = (z == cz - r || z == cz + r);
+        for (int y = y0; y <= y1; ++y) {
+          const bool ys = zs || (y == cy - r || y == cy + r);
+          if (ys) {
+            const std::size_t row = cellIndex(0, y, z);
+            const std::uint32_t a = start[row + static_cast<std::size_t>(x0)], b = start[row + static_cast<std::size_t>(x1) + 1];
+            for (std::uint32_t i = a; i < b; ++i) {
+              const float d2 = (sorted[i] - q).squaredNorm();
+              if (d2 < best2) {
+                best2 = d2;
+                best = i;
+              }
+            }
+          } else {
+            // interior rows: only the two shell cells x = cx -+ r
+            for (int x : {cx - r, cx + r}) {
+              if (x < 0 || x >= nx || (r == 0 && x != cx)) continue;
+              const std::size_t ci = cellIndex(x, y, z);
+              for (std::uint32_t i = start[ci]; i < start[ci + 1]; ++i) {
+                const float d2 = (sorted[i] - q).squaredNorm();
+                if (d2 < best2) {
+                  best2 = d2;
+                  best = i;
+                }
+              }
+              if (r == 0) break;
+            }
+          }
+        }
+      }
+      const float reach = static_cast<float>(r) * cell;
+      if (best2 <= reach * reach) break;
+    }
+    return {original[best], std::sqrt(best2)};
+  }
+};
+
+CloudModel::CloudModel() = default;
+CloudModel::~CloudModel() = default;
+CloudModel::CloudModel(const CloudModel& o) : impl_(o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr) {}
+CloudModel& CloudModel::operator=(const CloudModel& o) {
+  if (this != &o) impl_ = o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr;
+  return *this;
+}
+CloudModel::CloudModel(CloudModel&&) noexcept = default;
+CloudModel& CloudModel::operator=(CloudModel&&) noexcept = default;
+
+CloudModel::CloudModel(Cloud points, double cell) {
+  if (points.empty()) throw Error("reid::CloudModel", "the model cloud is empty");
+  if (!(cell > 0) || !std::isfinite(cell)) throw Error("reid::CloudModel", "the grid cell must be > 0");
+  if (points.size() >= (std::size_t(1) << 31)) throw Error("reid::CloudModel", "too many points");
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw Error("reid::CloudModel", "the model cloud has a non-finite point");
+  }
+  impl_ = std::make_unique<Impl>();
+  impl_->points = std::move(points);
+  impl_->build(cell);
+}
+
+const Cloud& CloudModel::points() const {
+  static const Cloud none;
+  return impl_ ? impl_->points : none;
+}
+bool CloudModel::empty() const { return !impl_ || impl_->points.empty(); }
+
+std::pair<std::size_t, float> CloudModel::nearest(const Eigen::Vector3f& q) const {
+  if (empty()) throw Error("reid::CloudModel", "nearest() on an empty model");
+  if (!q.allFinite()) throw Error("reid::CloudModel", "nearest() of a non-finite point");
+  return impl_->nearest(q);
+}
+
+double fitness(const Cloud& test, const CloudModel& model) {
+  if (model.empty()) throw Error("reid::fitness", "the model is empty");
+  double sum = 0;
+  std::size_t count = 0;
+  for (const auto& p : test) {
+    if (!p.allFinite()) continue;
+    sum += model.nearest(p).second;
+    ++count;
+  }
+  if (count == 0) throw Error("reid::fitness", "the test cloud has no finite point");
+  return sum / static_cast<double>(count);
+}
+
+MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options) {
+  options.validate();
+  if (model.empty()) throw Error("reid::matchCloud", "the model is empty");
+  Cloud src = voxelGrid(test, options.test_voxel_m);
+  if (src.empty()) throw Error("reid::matchCloud", "the test cloud has no finite point");
+  MatchResult result;
+  result.points = src.size();
+  const Cloud& dst = model.points();
+  const float max_corr = static_cast<float>(options.icp_max_correspondence_m);
+  Eigen::Matrix3f r_total = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f t_total = Eigen::Vector3f::Zero();
+  Cloud moved = src;
+  for (int it = 0; it < options.icp_max_iterations; ++it) {
+    // Correspondences (nearest model point within max_corr) and their cross-covariance.
+    Eigen::Vector3d sum_s = Eigen::Vector3d::Zero(), sum_d = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_sd = Eigen::Matrix3d::Zero();
+    std::size_t pairs = 0;
+    float reach = 0;
+    for (const auto& p : moved) {
+      const auto [j, d] = model.nearest(p);
+      reach = std::max(reach, p.norm());
+      if (d > max_corr) continue;
+      const Eigen::Vector3d s = p.cast<double>(), m = dst[j].cast<double>();
+      sum_s += s;
+      sum_d += m;
+      sum_sd += s * m.transpose();
+      ++pairs;
+    }
+    if (pairs < 3) break;
+    const double np = static_cast<double>(pairs);
+    const Eigen::Vector3d cs = sum_s / np, cd = sum_d / np;
+    const Eigen::Matrix3d h = sum_sd / np - cs * cd.transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
+    const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
+    const Eigen::Vector3d t = cd - r * cs;
+    ++result.iterations;
+    const Eigen::Matrix3f rf = r.cast<float>();
+    const Eigen::Vector3f tf = t.cast<float>();
+    for (auto& p : moved) p = rf * p + tf;
+    r_total = rf * r_total;
+    t_total = rf * t_total + tf;
+    // Largest displacement of a point of the cloud by this step (bound).
+    const double angle = Eigen::AngleAxisd(r).angle();
+    const double step = t.norm() + angle * (static_cast<double>(reach) + t.norm());
+    if (step < options.icp_epsilon_m) break;
+  }
+  result.transform.linear() = r_total.cast<double>();
+  result.transform.translation() = t_total.cast<double>();
+  result.fitness = fitness(moved, model);
+  return result;
+}
+
+std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models, const LongTermReidOptions& options) {
+  std::vector<double> out;
+  out.reserve(models.size());
+  for (const auto& m : models) out.push_back(matchCloud(test, m, options).fitness);
+  return out;
+}
+
+}  // namespace rgbd_people::reid
