@@ -67,6 +67,7 @@ struct CloudModel::Impl {
   std::vector<Eigen::Vector3f> sorted;  // points ordered by cell
   std::vector<std::uint32_t> original;  // sorted[i] = points[original[i]]
   std::vector<std::uint32_t> start;     // cells + 1 offsets into sorted
+  std::vector<std::uint8_t> empty_rings;  // per cell: Chebyshev cell distance to the nearest occupied cell (<= 255)
   Eigen::Vector3f origin{0, 0, 0};
   float cell = 0.03f, inv_cell = 1.0f / 0.03f;
   int nx = 0, ny = 0, nz = 0;
@@ -117,17 +118,68 @@ struct CloudModel::Impl {
       sorted[at] = points[i];
       original[at] = static_cast<std::uint32_t>(i);
     }
+    // Breadth-first search over the 26-neighbourhood from the occupied cells: Chebyshev distances.
+    empty_rings.assign(cells, 255);
+    std::vector<std::uint32_t> frontier, next;
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (start[c + 1] > start[c]) {
+        empty_rings[c] = 0;
+        frontier.push_back(static_cast<std::uint32_t>(c));
+      }
+    }
+    for (int level = 1; level < 255 && !frontier.empty(); ++level) {
+      next.clear();
+      for (std::uint32_t c : frontier) {
+        const int x = static_cast<int>(c % static_cast<std::uint32_t>(nx));
+        const int y = static_cast<int>((c / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(ny));
+        const int z = static_cast<int>(c / (static_cast<std::uint32_t>(nx) * static_cast<std::uint32_t>(ny)));
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int X = x + dx, Y = y + dy, Z = z + dz;
+              if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
+              const std::size_t ci = cellIndex(X, Y, Z);
+              if (empty_rings[ci] != 255) continue;
+              empty_rings[ci] = static_cast<std::uint8_t>(level);
+              next.push_back(static_cast<std::uint32_t>(ci));
+            }
+          }
+        }
+      }
+      frontier.swap(next);
+    }
   }
 
   // Exact nearest neighbour: rings of cells around q's cell (Chebyshev distance r), stopping once the
   // best distance found is within r cells (nothing beyond ring r can be nearer).
-  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q) const {
+  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q, float max_distance) const {
     const Eigen::Vector3f g = (q - origin) * inv_cell;
-    const int cx = static_cast<int>(std::floor(g.x())), cy = static_cast<int>(std::floor(g.y())),
-              cz = static_cast<int>(std::floor(g.z()));
-    // First ring that can touch the grid.
-    auto outside = [](int c, int n) { return c < 0 ? -c : (c >= n ? c - n + 1 : 0); };
-    int r = std::max({outside(cx, nx), outside(cy, ny), outside(cz, nz)});
+    // floor in double: far queries must not overflow int
+    const double gx = std::floor(static_cast<double>(g.x())), gy = std::floor(static_cast<double>(g.y())),
+                 gz = std::floor(static_cast<double>(g.z()));
+    auto outsideD = [](double c, int n) { return c < 0 ? -c : (c >= n ? c - n + 1 : 0.0); };
+    const double out = std::max({outsideD(gx, nx), outsideD(gy, ny), outsideD(gz, nz)});
+    // Every point is at least (r - 1) cells away when the first occupied ring is r.
+    if ((out - 1.0) * cell >= max_distance) return {CloudModel::kNone, std::numeric_limits<float>::infinity()};
+    if (out > 1e6) {  // absurdly far: plain search over all points
+      float b2 = std::numeric_limits<float>::infinity();
+      std::size_t bi = 0;
+      for (std::size_t i = 0; i < sorted.size(); ++i) {
+        const float d2 = (sorted[i] - q).squaredNorm();
+        if (d2 < b2) b2 = d2, bi = i;
+      }
+      const float d = std::sqrt(b2);
+      if (d > max_distance) return {CloudModel::kNone, std::numeric_limits<float>::infinity()};
+      return {original[bi], d};
+    }
+    const int cx = static_cast<int>(gx), cy = static_cast<int>(gy), cz = static_cast<int>(gz);
+    int r = static_cast<int>(out);
+    if (r == 0) {
+      r = empty_rings[cellIndex(cx, cy, cz)];
+      if (r == 255) r = 0;  // farther than the map knows: search from the start
+      if (static_cast<float>(r - 1) * cell >= max_distance) return {CloudModel::kNone, std::numeric_limits<float>::infinity()};
+    }
+    const float bound2 = max_distance * max_distance;
     float best2 = std::numeric_limits<float>::infinity();
     std::uint32_t best = 0;
     const int rmax = std::max({nx, ny, nz}) + r + 1;
@@ -168,10 +220,36 @@ struct CloudModel::Impl {
       }
       const float reach = static_cast<float>(r) * cell;
       if (best2 <= reach * reach) break;
+      if (reach >= max_distance) break;  // nothing within max_distance beyond this ring
     }
+    if (best2 > bound2 || !std::isfinite(best2)) return {CloudModel::kNone, std::numeric_limits<float>::infinity()};
     return {original[best], std::sqrt(best2)};
   }
 };
+
+void CloudModel::withinRadius(const Eigen::Vector3f& q, float radius, std::vector<std::size_t>& out) const {
+  out.clear();
+  if (empty()) throw Error("reid::CloudModel", "withinRadius() on an empty model");
+  if (!q.allFinite() || !(radius >= 0) || !std::isfinite(radius)) {
+    throw Error("reid::CloudModel", "withinRadius() needs a finite point and radius");
+  }
+  const Impl& m = *impl_;
+  const Eigen::Vector3f lo = (q - m.origin).array() * m.inv_cell - radius * m.inv_cell;
+  const Eigen::Vector3f hi = (q - m.origin).array() * m.inv_cell + radius * m.inv_cell;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::max(lo.x(), -1.0f)))), x1 = std::min(m.nx - 1, static_cast<int>(std::floor(std::min(hi.x(), float(m.nx)))));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::max(lo.y(), -1.0f)))), y1 = std::min(m.ny - 1, static_cast<int>(std::floor(std::min(hi.y(), float(m.ny)))));
+  const int z0 = std::max(0, static_cast<int>(std::floor(std::max(lo.z(), -1.0f)))), z1 = std::min(m.nz - 1, static_cast<int>(std::floor(std::min(hi.z(), float(m.nz)))));
+  const float r2 = radius * radius;
+  for (int z = z0; z <= z1; ++z) {
+    for (int y = y0; y <= y1; ++y) {
+      if (x0 > x1) continue;
+      const std::size_t row = m.cellIndex(0, y, z);
+      for (std::uint32_t i = m.start[row + static_cast<std::size_t>(x0)]; i < m.start[row + static_cast<std::size_t>(x1) + 1]; ++i) {
+        if ((m.sorted[i] - q).squaredNorm() <= r2) out.push_back(m.original[i]);
+      }
+    }
+  }
+}
 
 CloudModel::CloudModel() = default;
 CloudModel::~CloudModel() = default;
@@ -201,19 +279,23 @@ const Cloud& CloudModel::points() const {
 }
 bool CloudModel::empty() const { return !impl_ || impl_->points.empty(); }
 
-std::pair<std::size_t, float> CloudModel::nearest(const Eigen::Vector3f& q) const {
+std::pair<std::size_t, float> CloudModel::nearest(const Eigen::Vector3f& q, float max_distance) const {
   if (empty()) throw Error("reid::CloudModel", "nearest() on an empty model");
   if (!q.allFinite()) throw Error("reid::CloudModel", "nearest() of a non-finite point");
-  return impl_->nearest(q);
+  if (std::isnan(max_distance)) throw Error("reid::CloudModel", "nearest() with a NaN bound");
+  return impl_->nearest(q, max_distance);
 }
 
-double fitness(const Cloud& test, const CloudModel& model) {
+double fitness(const Cloud& test, const CloudModel& model, double max_distance) {
   if (model.empty()) throw Error("reid::fitness", "the model is empty");
+  if (!(max_distance >= 0) || !std::isfinite(max_distance)) throw Error("reid::fitness", "max_distance must be >= 0");
+  const float cap = max_distance > 0 ? static_cast<float>(max_distance) : std::numeric_limits<float>::infinity();
   double sum = 0;
   std::size_t count = 0;
   for (const auto& p : test) {
     if (!p.allFinite()) continue;
-    sum += model.nearest(p).second;
+    const float d = model.nearest(p, cap).second;
+    sum += std::isfinite(d) ? d : cap;
     ++count;
   }
   if (count == 0) throw Error("reid::fitness", "the test cloud has no finite point");
@@ -231,7 +313,11 @@ MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTer
   const float max_corr = static_cast<float>(options.icp_max_correspondence_m);
   Eigen::Matrix3f r_total = Eigen::Matrix3f::Identity();
   Eigen::Vector3f t_total = Eigen::Vector3f::Zero();
-  Cloud moved = src;
+  // The ICP's points: an evenly spaced subset of at most icp_max_points.
+  Cloud moved;
+  const std::size_t step = (src.size() + static_cast<std::size_t>(options.icp_max_points) - 1) /
+                           static_cast<std::size_t>(options.icp_max_points);
+  for (std::size_t i = 0; i < src.size(); i += step) moved.push_back(src[i]);
   for (int it = 0; it < options.icp_max_iterations; ++it) {
     // Correspondences (nearest model point within max_corr) and their cross-covariance.
     Eigen::Vector3d sum_s = Eigen::Vector3d::Zero(), sum_d = Eigen::Vector3d::Zero();
@@ -239,9 +325,9 @@ MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTer
     std::size_t pairs = 0;
     float reach = 0;
     for (const auto& p : moved) {
-      const auto [j, d] = model.nearest(p);
+      const auto [j, d] = model.nearest(p, max_corr);
       reach = std::max(reach, p.norm());
-      if (d > max_corr) continue;
+      if (j == CloudModel::kNone) continue;
       const Eigen::Vector3d s = p.cast<double>(), m = dst[j].cast<double>();
       sum_s += s;
       sum_d += m;
@@ -270,7 +356,8 @@ MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTer
   }
   result.transform.linear() = r_total.cast<double>();
   result.transform.translation() = t_total.cast<double>();
-  result.fitness = fitness(moved, model);
+  for (auto& p : src) p = r_total * p + t_total;
+  result.fitness = fitness(src, model, options.fitness_max_distance_m);
   return result;
 }
 

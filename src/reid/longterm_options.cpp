@@ -33,6 +33,13 @@ void LongTermReidOptions::validate() const {
   check(icp_max_iterations >= 0 && icp_max_iterations <= 1000, "icp_max_iterations", "must be in [0, 1000]");
   check(positive(icp_max_correspondence_m), "icp_max_correspondence_m", "must be > 0");
   check(std::isfinite(icp_epsilon_m) && icp_epsilon_m >= 0, "icp_epsilon_m", "must be >= 0");
+  check(icp_max_points >= 3, "icp_max_points", "must be >= 3");
+  check(std::isfinite(fitness_max_distance_m) && fitness_max_distance_m >= 0, "fitness_max_distance_m",
+        "must be >= 0 (0 = no bound)");
+  check(model_part_icp_iterations >= 0 && model_part_icp_iterations <= 1000, "model_part_icp_iterations",
+        "must be in [0, 1000]");
+  check(model_part_min_points >= 3, "model_part_min_points", "must be >= 3");
+  check(std::isfinite(mls_radius_m) && mls_radius_m >= 0 && mls_radius_m <= 1, "mls_radius_m", "must be in [0, 1] m (0 = none)");
   check(positive(svm_c), "svm_c", "must be > 0");
   check(std::isfinite(svm_gamma) && svm_gamma >= 0, "svm_gamma", "must be >= 0 (0 = 1 / features)");
   check(generic_max_pairs >= 1 && generic_max_pairs <= 20000, "generic_max_pairs", "must be in [1, 20000]");

@@ -51,9 +51,26 @@ TEST(LongTermCloudModel, NearestIsExact) {
       const auto [j, d] = m.nearest(x);
       EXPECT_NEAR(d, best, 1e-6) << "cell " << cell;
       EXPECT_NEAR((model_pts[j] - x).norm(), best, 1e-6);
+      // bounded queries: the same answer within the bound, none beyond it
+      const auto [jb, db] = m.nearest(x, 0.05f);
+      if (best <= 0.05f) {
+        EXPECT_NEAR(db, best, 1e-6);
+      } else {
+        EXPECT_EQ(jb, CloudModel::kNone);
+        EXPECT_TRUE(std::isinf(db));
+      }
       (void)bi;
     }
   }
+  const CloudModel m(model_pts, 0.03);
+  EXPECT_NEAR(m.nearest(Eigen::Vector3f(1e9f, 0, 0)).second, 1e9f - 1.0f, 1e3f);  // far outside the grid
+  EXPECT_EQ(m.nearest(Eigen::Vector3f(1e9f, 0, 0), 1.0f).first, CloudModel::kNone);
+  // The bounded fitness counts far points at the bound; a contained cloud scores 0 either way.
+  const Cloud far = {Eigen::Vector3f(0, 0, 10)};
+  EXPECT_NEAR(fitness(far, m, 0.1), 0.1, 1e-7);
+  EXPECT_GT(fitness(far, m), 9.0);
+  EXPECT_EQ(fitness(model_pts, m, 0.1), 0.0);
+  EXPECT_THROW(fitness(far, m, -1.0), Error);
   EXPECT_THROW(CloudModel(Cloud{}, 0.03), Error);
   EXPECT_THROW(CloudModel(Cloud{{0, 0, std::nanf("")}}, 0.03), Error);
   EXPECT_THROW(CloudModel(model_pts, 0.0), Error);

@@ -766,18 +766,33 @@ struct LongTermReidOptions {
   double max_orientation_error_deg = 30.0;
   /// Voxel grid of a test cloud before matching, m (4.2.3 "voxel grid filter"; size unstated:
   /// project choice, measured in docs/reid-longterm.md).
-  double test_voxel_m = 0.02;
+  double test_voxel_m = 0.03;
   /// Voxel grid of the body models, m (4.2.3; size unstated: project choice).
   double model_voxel_m = 0.01;
   /// Cell of the models' nearest-neighbour grid, m (project choice, speed only: results are exact).
-  double grid_cell_m = 0.03;
+  double grid_cell_m = 0.02;
   /// ICP refinement (4.2.3, [13]): at most this many iterations ("should converge in few
   /// iterations if the initial alignment is good enough"; PCL's default is 10).
   int icp_max_iterations = 10;
   /// ICP: pairs farther apart than this are not used to estimate the transform, m (project choice).
   double icp_max_correspondence_m = 0.05;
   /// ICP stops when an iteration moves every point by less than this, m (project choice).
-  double icp_epsilon_m = 1e-5;
+  double icp_epsilon_m = 1e-4;
+  /// ICP estimates the transform from at most this many test points (evenly spaced in the voxel-
+  /// gridded cloud); the fitness uses them all (project choice: speed).
+  int icp_max_points = 200;
+  /// Fitness (eq. 4.7): a test point farther than this from the model counts this distance, m;
+  /// 0 = no bound (project choice: bounds the cost of the nearest-neighbour search and the weight of
+  /// outliers; a contained cloud still scores 0).
+  double fitness_max_distance_m = 0.1;
+  /// Body models (4.2.3, "Creation of Human Body Models"): each body part of a new frame is registered
+  /// to the model built so far by a local ICP of at most this many iterations; 0 = no local ICP.
+  int model_part_icp_iterations = 5;
+  /// Body models: parts with fewer points than this are merged without the local ICP (project choice).
+  int model_part_min_points = 30;
+  /// Body models: radius of the final Moving Least Squares smoothing (a plane fitted to the
+  /// neighbours, the point projected on it), m; 0 = none (4.2.3; radius unstated: project choice).
+  double mls_radius_m = 0.03;
   /// SVMs of 4.2.6 (RBF kernel on z-scored descriptors; the thesis gives no kernel: project choice):
   /// soft-margin C.
   double svm_c = 10.0;
@@ -801,6 +816,11 @@ struct LongTermReidOptions {
     v("icp_max_iterations", icp_max_iterations, "-", "ICP refinement: at most this many iterations", "thesis 4.2.3 [13]; PCL's default");
     v("icp_max_correspondence_m", icp_max_correspondence_m, "m", "ICP: farther pairs do not vote for the transform", "project choice");
     v("icp_epsilon_m", icp_epsilon_m, "m", "ICP stops when an iteration moves every point by less", "project choice");
+    v("icp_max_points", icp_max_points, "points", "ICP: at most this many test points estimate the transform (fitness: all)", "project choice (speed)");
+    v("fitness_max_distance_m", fitness_max_distance_m, "m", "fitness: a test point counts at most this distance (0 = no bound)", "thesis eq. 4.7; bound: project choice");
+    v("model_part_icp_iterations", model_part_icp_iterations, "-", "body models: local ICP iterations per body part of a new frame (0 = none)", "thesis 4.2.3; count: project choice");
+    v("model_part_min_points", model_part_min_points, "points", "body models: smaller parts are merged without the local ICP", "project choice");
+    v("mls_radius_m", mls_radius_m, "m", "body models: Moving Least Squares (plane) smoothing radius (0 = none)", "thesis 4.2.3; radius: project choice");
     v("svm_c", svm_c, "-", "skeleton SVMs (one-vs-all, generic): soft-margin C, RBF on z-scored descriptors", "thesis 4.2.6; value: project choice");
     v("svm_gamma", svm_gamma, "-", "skeleton SVMs: RBF gamma (0 = 1 / features)", "project choice");
     v("generic_max_pairs", generic_max_pairs, "pairs", "generic SVM: positive (and as many negative) training pairs at most", "thesis 4.2.6; count: project choice");

@@ -11,7 +11,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -121,8 +123,13 @@ class CloudModel {
 
   const Cloud& points() const;
   bool empty() const;
-  /// Index of the model point nearest to q and its distance (exact).
-  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q) const;
+  /// Index of the model point nearest to q and its distance (exact); when no model point lies within
+  /// `max_distance`, {kNone, +inf} (the bound makes far queries O(1)).
+  std::pair<std::size_t, float> nearest(const Eigen::Vector3f& q,
+                                        float max_distance = std::numeric_limits<float>::infinity()) const;
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  /// Indices of the model points within `radius` of q (any order), into `out` (cleared first).
+  void withinRadius(const Eigen::Vector3f& q, float radius, std::vector<std::size_t>& out) const;
 
  private:
   struct Impl;
@@ -130,9 +137,10 @@ class CloudModel {
 };
 
 /// Fitness of eq. 4.7-4.8 as the thesis's text defines it: the MEAN distance of the points of
-/// `test` to their nearest model point (0 when test is contained in the model). Throws
-/// Error("reid::fitness", ...) for an empty model or test cloud.
-double fitness(const Cloud& test, const CloudModel& model);
+/// `test` to their nearest model point (0 when test is contained in the model). With
+/// `max_distance` > 0 a point contributes at most max_distance (options.fitness_max_distance_m in
+/// matchCloud). Throws Error("reid::fitness", ...) for an empty model or test cloud.
+double fitness(const Cloud& test, const CloudModel& model, double max_distance = 0.0);
 
 struct MatchResult {
   double fitness = 0;                                      ///< eq. 4.7 after the ICP refinement
@@ -143,12 +151,57 @@ struct MatchResult {
 
 /// Point Cloud Matching of a test cloud with a model, both already roughly aligned (both in the
 /// standard frame, or both in the root frame for the ablation): the test cloud is voxel-gridded
-/// (options.test_voxel_m), registered with point-to-point ICP (options.icp_*) and scored by fitness().
+/// (options.test_voxel_m), registered with point-to-point ICP (options.icp_*: an evenly spaced
+/// subset of at most icp_max_points points, pairs within icp_max_correspondence_m) and scored by
+/// fitness() of all its points with options.fitness_max_distance_m.
 MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options);
 
 /// matchCloud against every model; the fitness per model (classification: the minimum).
 std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models,
                              const LongTermReidOptions& options);
+
+// ---- body models (thesis 4.2.3, "Creation of Human Body Models") ------------------------------
+
+/// A person's body model built from the frames of a sequence, each already transformed to the
+/// person's standard pose: the first frame is taken as it is; every later frame's body parts (each
+/// limb link; the torso links together as one rigid part) are registered to the same part of the
+/// model built so far by a local point-to-point ICP (options.model_part_icp_iterations; parts with
+/// fewer than model_part_min_points points, and corrections larger than icp_max_correspondence_m
+/// or 20 degrees, are left as the warp placed them), merged, and the union is voxel-gridded
+/// (model_voxel_m; each voxel keeps its points' majority label). finish() smooths the result by MLS
+/// (mls_radius_m). 180-degree models come from frontal frames only (Kinect-like skeletons), 360-degree
+/// ones from all frames (NiTE-like): which frames to add is the caller's choice.
+class BodyModelBuilder {
+ public:
+  /// Throws Error("reid_longterm", ...) for invalid options.
+  BodyModelBuilder(JointSet set, const LongTermReidOptions& options);
+  /// standard_points / labels: toStandardPose's output and kept labels (indices into
+  /// bodyLinks(set); -1 points are skipped). Throws Error("reid::BodyModelBuilder", ...) for
+  /// mismatched sizes or labels out of range.
+  void add(const Cloud& standard_points, const std::vector<int>& labels);
+  std::size_t frames() const { return frames_; }
+  const Cloud& points() const { return points_; }      ///< the merged, voxel-gridded cloud so far
+  const std::vector<int>& labels() const { return labels_; }
+  /// The model: points() smoothed by MLS. Throws when no frame was added.
+  Cloud finish() const;
+
+ private:
+  JointSet set_;
+  LongTermReidOptions options_;
+  Cloud points_;
+  std::vector<int> labels_;
+  std::size_t frames_ = 0;
+};
+
+/// Moving Least Squares smoothing of order 1: every point with at least 5 neighbours within
+/// `radius` is projected onto the least-squares plane of its neighbourhood (radius 0: unchanged).
+/// Throws Error("reid::smoothMls", ...) for a negative or non-finite radius.
+Cloud smoothMls(const Cloud& points, double radius);
+
+/// A model as a PCD file (FIELDS x y z, binary; io/pcd.h) and back (non-finite points dropped).
+/// Throw Error(path, ...) for an empty cloud / unreadable or invalid file.
+void saveCloudPcd(const std::string& path, const Cloud& points);
+Cloud loadCloudPcd(const std::string& path);
 
 // ---- skeleton descriptor (thesis 4.2.4) -----------------------------------------------------------
 
