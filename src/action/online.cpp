@@ -81,8 +81,25 @@ void OnlineActionDetector::decide(double now) {
   d.centre = 0.5 * (row_stamps_.front() + now);
   d.frames = int(rows_.size());
   double score = 0;
-  d.predicted = classifier_->predict(clip, &score);
+  std::vector<double> scores;
+  d.predicted = classifier_->predict(clip, &score, &scores);
   d.score = std::isfinite(score) ? score : 0.0;
+  if (options_.smooth_windows > 1 && !scores.empty()) {
+    for (double& v : scores)
+      if (!std::isfinite(v)) v = 0.0;
+    recent_.emplace_back(scores, d.centre);
+    while (int(recent_.size()) > options_.smooth_windows) recent_.pop_front();
+    std::vector<double> mean(scores.size(), 0.0);
+    double centre = 0;
+    for (const auto& [s, c] : recent_) {
+      for (std::size_t k = 0; k < mean.size() && k < s.size(); ++k) mean[k] += s[k] / double(recent_.size());
+      centre += c / double(recent_.size());
+    }
+    d.predicted = int(std::max_element(mean.begin(), mean.end()) - mean.begin());
+    d.score = mean[std::size_t(d.predicted)];
+    // Decisions keep their time order: the mean centre never goes back before the previous one.
+    d.centre = decisions_.empty() ? centre : std::max(centre, decisions_.back().centre + kEps);
+  }
   d.label = (d.predicted < 0 || d.predicted == no_action_ || d.score < options_.min_score) ? -1 : d.predicted;
   last_decision_stamp_ = now;
   addDecision(d);
@@ -194,6 +211,7 @@ std::vector<DetectedAction> OnlineActionDetector::flush() {
   row_stamps_.clear();
   history_.clear();
   runs_.clear();
+  recent_.clear();
   started_ = false;
   return out;
 }
@@ -388,8 +406,8 @@ class SkeletonWindowClassifier : public ClipClassifier {
 std::shared_ptr<const ClipClassifier> trainSkeletonWindowClassifier(const std::vector<ClipFeatures>& raw_clips,
                                                                     int classes, const std::string& method,
                                                                     const ActionOptions& options) {
-  ActionOptions o = options;
-  o.frames = 1;
+  // The clip-level method's own settings (body_classifier, body_pca_variance, z-scoring, frames 1).
+  const ActionOptions o = skeletonMethodOptions(options, method);
   std::vector<ClipFeatures> described;
   described.reserve(raw_clips.size());
   for (const ClipFeatures& c : raw_clips) described.push_back(SkeletonWindowClassifier::describe(c, method, o));

@@ -33,10 +33,18 @@ void ActionOptions::validate() const {
   need(positive(standard_height), "standard_height", "must be > 0");
   need(svm_kernel == "linear" || svm_kernel == "rbf", "svm_kernel", "must be linear or rbf (got '" + svm_kernel + "')");
   need(positive(svm_c), "svm_c", "must be > 0");
+  need(body_levels >= 1 && body_levels <= 6, "body_levels", "must be in 1..6");
+  need(body_classifier == "nn" || body_classifier == "svm", "body_classifier",
+       "must be nn or svm (got '" + body_classifier + "')");
+  need(std::isfinite(body_pca_variance) && body_pca_variance >= 0 && body_pca_variance <= 1, "body_pca_variance",
+       "must be in [0, 1]");
+  need(!online_method.empty(), "online_method", "must not be empty");
+  need(positive(train_step_s), "train_step_s", "must be > 0");
   need(positive(window_s), "window_s", "must be > 0");
   need(positive(window_step_s), "window_step_s", "must be > 0");
   need(std::isfinite(min_score) && min_score >= 0 && min_score <= 1, "min_score", "must be in [0, 1]");
   need(std::isfinite(min_segment_s) && min_segment_s >= 0, "min_segment_s", "must be >= 0");
+  need(smooth_windows >= 1 && smooth_windows <= 1000, "smooth_windows", "must be in 1..1000");
 }
 
 }  // namespace rgbd_people

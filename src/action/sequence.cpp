@@ -116,7 +116,7 @@ class Pipeline {
 class NearestNeighbour : public ClipClassifier {
  public:
   NearestNeighbour(const std::vector<ClipFeatures>& clips, int classes, const ActionOptions& options)
-      : pipeline_(clips, options), classes_(classes) {
+      : pipeline_(clips, options), classes_(classes), mirror_test_(options.mirror_test) {
     train_ = pipeline_.describeAll(clips);
     for (const ClipFeatures& c : clips) labels_.push_back(c.label);
     // Scale of the score: the median leave-one-out nearest-neighbour distance among the training clips.
@@ -134,6 +134,21 @@ class NearestNeighbour : public ClipClassifier {
     if (!(d_median_ > 0)) d_median_ = 1.0;
   }
   int predict(const ClipFeatures& clip, double* score, std::vector<double>* scores) const override {
+    std::vector<double> s = classScores(clip.frames, clip.name);
+    if (mirror_test_ && !clip.mirrored.empty()) {
+      const std::vector<double> m = classScores(clip.mirrored, clip.name);
+      for (std::size_t c = 0; c < s.size(); ++c) s[c] = 0.5 * (s[c] + m[c]);
+    }
+    const int winner = static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
+    if (score) *score = s[static_cast<std::size_t>(winner)];
+    if (scores) *scores = s;
+    return winner;
+  }
+  /// Per class: 1 / (1 + d / d_median) of the nearest training clip of that class (0 without one).
+  std::vector<double> classScores(const cv::Mat& frames, const std::string& name) const {
+    ClipFeatures clip;
+    clip.frames = frames;
+    clip.name = name;
     const cv::Mat d = pipeline_.describe(clip);
     std::vector<double> best(static_cast<std::size_t>(classes_), std::numeric_limits<double>::infinity());
     for (int i = 0; i < train_.rows; ++i) {
@@ -141,20 +156,17 @@ class NearestNeighbour : public ClipClassifier {
       double& b = best[static_cast<std::size_t>(labels_[static_cast<std::size_t>(i)])];
       b = std::min(b, dist);
     }
-    int winner = static_cast<int>(std::min_element(best.begin(), best.end()) - best.begin());
-    auto toScore = [&](double dist) { return std::isfinite(dist) ? 1.0 / (1.0 + dist / d_median_) : 0.0; };
-    if (score) *score = toScore(best[static_cast<std::size_t>(winner)]);
-    if (scores) {
-      scores->resize(best.size());
-      for (std::size_t c = 0; c < best.size(); ++c) (*scores)[c] = toScore(best[c]);
-    }
-    return winner;
+    std::vector<double> out(best.size());
+    for (std::size_t c = 0; c < best.size(); ++c)
+      out[c] = std::isfinite(best[c]) ? 1.0 / (1.0 + best[c] / d_median_) : 0.0;
+    return out;
   }
   int classes() const override { return classes_; }
 
  private:
   Pipeline pipeline_;
   int classes_;
+  bool mirror_test_ = false;
   cv::Mat train_;
   std::vector<int> labels_;
   double d_median_ = 1.0;
@@ -164,7 +176,7 @@ class NearestNeighbour : public ClipClassifier {
 class OneVsRestSvm : public ClipClassifier {
  public:
   OneVsRestSvm(const std::vector<ClipFeatures>& clips, int classes, const ActionOptions& options)
-      : pipeline_(clips, options), classes_(classes) {
+      : pipeline_(clips, options), classes_(classes), mirror_test_(options.mirror_test) {
     cv::Mat data = pipeline_.describeAll(clips);
     scaler_.fit(data);
     data = scaler_.apply(data);
@@ -202,13 +214,10 @@ class OneVsRestSvm : public ClipClassifier {
     }
   }
   int predict(const ClipFeatures& clip, double* score, std::vector<double>* scores) const override {
-    const cv::Mat d = scaler_.apply(pipeline_.describe(clip));
-    std::vector<double> margin(static_cast<std::size_t>(classes_), -std::numeric_limits<double>::infinity());
-    for (std::size_t k = 0; k < machines_.size(); ++k) {
-      if (!machines_[k]) continue;
-      cv::Mat raw;
-      machines_[k]->predict(d, raw, cv::ml::StatModel::RAW_OUTPUT);
-      margin[k] = signs_[k] * raw.at<float>(0);
+    std::vector<double> margin = margins(clip.frames, clip.name);
+    if (mirror_test_ && !clip.mirrored.empty()) {
+      const std::vector<double> m = margins(clip.mirrored, clip.name);
+      for (std::size_t k = 0; k < margin.size(); ++k) margin[k] = 0.5 * (margin[k] + m[k]);
     }
     const int winner = static_cast<int>(std::max_element(margin.begin(), margin.end()) - margin.begin());
     auto squash = [](double m) { return std::isfinite(m) ? 1.0 / (1.0 + std::exp(-m)) : 0.0; };
@@ -222,8 +231,24 @@ class OneVsRestSvm : public ClipClassifier {
   int classes() const override { return classes_; }
 
  private:
+  /// One-vs-rest margins (-inf for a class without a machine).
+  std::vector<double> margins(const cv::Mat& frames, const std::string& name) const {
+    ClipFeatures clip;
+    clip.frames = frames;
+    clip.name = name;
+    const cv::Mat d = scaler_.apply(pipeline_.describe(clip));
+    std::vector<double> margin(static_cast<std::size_t>(classes_), -std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < machines_.size(); ++k) {
+      if (!machines_[k]) continue;
+      cv::Mat raw;
+      machines_[k]->predict(d, raw, cv::ml::StatModel::RAW_OUTPUT);
+      margin[k] = signs_[k] * raw.at<float>(0);
+    }
+    return margin;
+  }
   Pipeline pipeline_;
   int classes_;
+  bool mirror_test_ = false;
   Standardizer scaler_;
   std::vector<cv::Ptr<cv::ml::SVM>> machines_;
   std::vector<float> signs_;
@@ -291,8 +316,27 @@ std::unique_ptr<ClipClassifier> trainClipClassifier(const std::vector<ClipFeatur
       throw Error(c.name.empty() ? "action" : c.name,
                   "label " + std::to_string(c.label) + " outside 0.." + std::to_string(classes - 1));
   }
-  if (options.classifier == "nn") return std::make_unique<NearestNeighbour>(clips, classes, options);
-  if (options.classifier == "svm") return std::make_unique<OneVsRestSvm>(clips, classes, options);
+  for (const ClipFeatures& c : clips)
+    if (!c.mirrored.empty() && (c.mirrored.cols != width || c.mirrored.type() != CV_32F))
+      throw Error(c.name.empty() ? "action" : c.name, "mirrored rows differ in width or type from the clip's");
+  // Mirrored copies (action.mirror_train): one more training clip of the same label per clip.
+  std::vector<ClipFeatures> expanded;
+  const std::vector<ClipFeatures>* train = &clips;
+  if (options.mirror_train) {
+    expanded = clips;
+    for (const ClipFeatures& c : clips) {
+      if (c.mirrored.empty()) continue;
+      ClipFeatures m = c;
+      m.frames = c.mirrored;
+      m.mirrored = cv::Mat();
+      m.name = c.name + " (mirrored)";
+      checkClip(m);
+      expanded.push_back(std::move(m));
+    }
+    train = &expanded;
+  }
+  if (options.classifier == "nn") return std::make_unique<NearestNeighbour>(*train, classes, options);
+  if (options.classifier == "svm") return std::make_unique<OneVsRestSvm>(*train, classes, options);
   throw Error("action", "unknown classifier '" + options.classifier + "' (names: nn, svm)");
 }
 

@@ -50,6 +50,9 @@ Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
   return q;
 }
 
+// Joint angles per frame in the body descriptor (see bodyClipDescriptor).
+constexpr int kBodyAngles = 9;
+
 // Joints whose pairwise distances enter the body descriptor: head, hands, elbows, feet, knees, hip centre.
 const int kDistanceJoints[] = {ki(K::Head),      ki(K::HandLeft), ki(K::HandRight), ki(K::ElbowLeft),
                                ki(K::ElbowRight), ki(K::FootLeft), ki(K::FootRight), ki(K::KneeLeft),
@@ -114,6 +117,30 @@ Eigen::Quaterniond linkOrientation(const Skeleton& skeleton, int joint) {
   return Eigen::Quaterniond::Identity();
 }
 
+Skeleton mirrorSkeleton(const Skeleton& skeleton) {
+  Skeleton out = skeleton;  // person id, stamp, frame id
+  const JointSet set = skeleton.jointSet();
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    const int twin = Skeleton::mirrorJoint(set, static_cast<int>(j));
+    Joint m = skeleton[static_cast<std::size_t>(twin)];
+    m.position.x() = -m.position.x();
+    if (m.orientation) {
+      // Reflection S = diag(-1, 1, 1) of both the frame and the link: R -> S R S, i.e. (w, x, -y, -z).
+      const Eigen::Quaterniond q = *m.orientation;
+      m.orientation = Eigen::Quaterniond(q.w(), q.x(), -q.y(), -q.z());
+    }
+    out[j] = m;
+  }
+  return out;
+}
+
+std::vector<Skeleton> mirrorClip(const std::vector<Skeleton>& frames) {
+  std::vector<Skeleton> out;
+  out.reserve(frames.size());
+  for (const Skeleton& s : frames) out.push_back(mirrorSkeleton(s));
+  return out;
+}
+
 cv::Mat jointPositionDescriptor(const Skeleton& skeleton, double scale) {
   const Eigen::Vector3d root = pos(skeleton, rootJoint(skeleton.jointSet()));
   cv::Mat row(1, static_cast<int>(3 * skeleton.size()), CV_32F);
@@ -144,8 +171,10 @@ cv::Mat combinedDescriptor(const Skeleton& skeleton, double scale) {
   return row;
 }
 
-cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standard_height) {
+cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standard_height, int levels) {
   checkFrames(frames_in, "action");
+  if (levels < 1 || levels > 6)
+    throw Error("action", "body descriptor pyramid levels must be in 1..6 (got " + std::to_string(levels) + ")");
   std::vector<Skeleton> frames;
   frames.reserve(frames_in.size());
   for (const Skeleton& s : frames_in)
@@ -181,7 +210,7 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
   // Per-frame pose features: joints relative to the current root (joints x 3), root trajectory (3),
   // pairwise distances of the distance joints.
   const int n_dist = static_cast<int>(std::size(kDistanceJoints));
-  const int pose_dim = 3 * joints + 3 + n_dist * (n_dist - 1) / 2;
+  const int pose_dim = 3 * joints + 3 + n_dist * (n_dist - 1) / 2 + kBodyAngles;
   cv::Mat pose(n, pose_dim, CV_32F);
   for (int i = 0; i < n; ++i) {
     const Skeleton& s = frames[static_cast<std::size_t>(i)];
@@ -196,6 +225,32 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
     for (int a = 0; a < n_dist; ++a)
       for (int b = a + 1; b < n_dist; ++b)
         pose.at<float>(i, c++) = static_cast<float>((pos(s, kDistanceJoints[a]) - pos(s, kDistanceJoints[b])).norm() * scale);
+    {
+      // Joint angles (radians): elbows (upper arm vs forearm), upper arms vs the trunk, knees, thighs
+      // vs the trunk, trunk lean from the clip frame's up. Invariant to bone-length noise and scale.
+      auto angle = [&](int centre, int a, int b) {
+        const Eigen::Vector3d u = pos(s, a) - pos(s, centre), v = pos(s, b) - pos(s, centre);
+        if (u.norm() < 1e-9 || v.norm() < 1e-9) return 0.0;
+        return std::atan2(u.cross(v).norm(), u.dot(v));
+      };
+      const Eigen::Vector3d up_body = pos(s, ki(K::ShoulderCenter)) - r;
+      auto bone_vs_trunk = [&](int from, int to) {
+        const Eigen::Vector3d b = pos(s, to) - pos(s, from);
+        if (b.norm() < 1e-9 || up_body.norm() < 1e-9) return 0.0;
+        return std::atan2(b.cross(up_body).norm(), b.dot(up_body));
+      };
+      pose.at<float>(i, c++) = static_cast<float>(angle(ki(K::ElbowLeft), ki(K::ShoulderLeft), ki(K::HandLeft)));
+      pose.at<float>(i, c++) = static_cast<float>(angle(ki(K::ElbowRight), ki(K::ShoulderRight), ki(K::HandRight)));
+      pose.at<float>(i, c++) = static_cast<float>(bone_vs_trunk(ki(K::ShoulderLeft), ki(K::ElbowLeft)));
+      pose.at<float>(i, c++) = static_cast<float>(bone_vs_trunk(ki(K::ShoulderRight), ki(K::ElbowRight)));
+      pose.at<float>(i, c++) = static_cast<float>(angle(ki(K::KneeLeft), ki(K::HipLeft), ki(K::AnkleLeft)));
+      pose.at<float>(i, c++) = static_cast<float>(angle(ki(K::KneeRight), ki(K::HipRight), ki(K::AnkleRight)));
+      pose.at<float>(i, c++) = static_cast<float>(bone_vs_trunk(ki(K::HipLeft), ki(K::KneeLeft)));
+      pose.at<float>(i, c++) = static_cast<float>(bone_vs_trunk(ki(K::HipRight), ki(K::KneeRight)));
+      // Trunk lean: the spine against the clip frame's up (-down axis).
+      const Eigen::Vector3d spine = to_body * up_body;
+      pose.at<float>(i, c++) = static_cast<float>(spine.norm() > 1e-9 ? std::atan2(std::hypot(spine.x(), spine.z()), -spine.y()) : 0.0);
+    }
   }
   // Velocities: central differences over +-2 frames, in units per frame span of the clip (so that a
   // slow and a fast execution of an action look alike: divided by the clip length in frames).
@@ -213,14 +268,15 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
   cv::hconcat(pose, vel, feat);
   const int dim = feat.cols;
 
-  // Temporal pyramid of means (1, 2, 4 segments) and the standard deviation over the clip.
-  const int segments[] = {1, 2, 4};
-  cv::Mat out(1, dim * (1 + 2 + 4 + 1), CV_32F);
+  // Temporal pyramid of means (1, 2, 4, ... segments) and the standard deviation over the clip.
+  const int total_segments = (1 << levels) - 1;
+  cv::Mat out(1, dim * (total_segments + 1), CV_32F);
   int col = 0;
-  for (int levels : segments) {
-    for (int s = 0; s < levels; ++s) {
-      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / levels));
-      int b = static_cast<int>(std::floor(static_cast<double>(s + 1) * n / levels));
+  for (int level = 0; level < levels; ++level) {
+    const int parts = 1 << level;
+    for (int s = 0; s < parts; ++s) {
+      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / parts));
+      int b = static_cast<int>(std::floor(static_cast<double>(s + 1) * n / parts));
       b = std::max(b, a + 1);
       a = std::min(a, n - 1);
       b = std::min(b, n);
@@ -245,19 +301,36 @@ ClipFeatures skeletonClipFeatures(const std::vector<Skeleton>& frames, const std
   checkFrames(frames, source);
   ClipFeatures clip;
   clip.name = source;
+  const bool mirror = options.mirror_train || options.mirror_test;
   if (method == "body") {
-    clip.frames = bodyClipDescriptor(frames, options.standard_height);
+    clip.frames = bodyClipDescriptor(frames, options.standard_height, options.body_levels);
+    if (mirror) clip.mirrored = bodyClipDescriptor(mirrorClip(frames), options.standard_height, options.body_levels);
     return clip;
   }
-  const double scale = clipScale(frames, options.standard_height);
+  const double scale = clipScale(frames, options.standard_height);  // mirroring keeps bone lengths
+  auto row = [&](const Skeleton& s) {
+    return method == "dP"   ? jointPositionDescriptor(s, scale)
+           : method == "dO" ? linkOrientationDescriptor(s)
+                            : combinedDescriptor(s, scale);
+  };
   for (const Skeleton& s : frames) {
-    cv::Mat row = method == "dP"   ? jointPositionDescriptor(s, scale)
-                  : method == "dO" ? linkOrientationDescriptor(s)
-                                   : combinedDescriptor(s, scale);
-    clip.frames.push_back(row);
+    clip.frames.push_back(row(s));
     clip.stamps.push_back(s.stamp);
+    if (mirror) clip.mirrored.push_back(row(mirrorSkeleton(s)));
   }
   return clip;
+}
+
+ActionOptions skeletonMethodOptions(const ActionOptions& base, const std::string& method) {
+  ActionOptions o = base;
+  o.method = method;
+  o.zscore = true;
+  if (isClipLevelMethod(method)) {
+    o.frames = 1;
+    o.classifier = base.body_classifier;
+    o.pca_variance = base.body_pca_variance;
+  }
+  return o;
 }
 
 FeatureScaling fitFeatureScaling(const std::vector<ClipFeatures>& clips) {

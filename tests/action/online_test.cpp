@@ -59,6 +59,7 @@ ActionOptions testOptions() {
   o.window_s = 1.0;
   o.window_step_s = 0.25;
   o.min_segment_s = 0.5;
+  o.smooth_windows = 1;  // the segment logic alone (smoothing: online_smooth_test.cpp)
   return o;
 }
 
@@ -149,6 +150,7 @@ ActionOptions stubOptions(double min_segment) {
   o.window_step_s = 0.1;
   o.min_score = 0.5;
   o.min_segment_s = min_segment;
+  o.smooth_windows = 1;
   return o;
 }
 

@@ -43,7 +43,9 @@ struct WindowDecision {
 /// Sliding-window detector for ONE person's stream (create one per tracked person).
 ///
 /// Every window_step_s (on a fixed grid from the first stamp + window_s) the frames of the last
-/// window_s are classified as one clip. The outcome labels the time around the window's centre
+/// window_s are classified as one clip. With action.smooth_windows N > 1 the per-class scores of
+/// the last N windows are averaged and the decision is the best averaged class, centred at the
+/// mean of their centres (smooths isolated wrong windows; delay grows by (N-1) window_step_s / 2). The outcome labels the time around the window's centre
 /// (a delay of window_s / 2): consecutive windows with the same outcome form a segment whose
 /// boundaries lie half-way between the centres of differing windows; the first segment starts at
 /// the first frame, the last ends at the last frame. A segment shorter than min_segment_s is
@@ -95,6 +97,8 @@ class OnlineActionDetector {
   bool decided_since_last_frame_ = false;
   std::vector<Run> runs_;
   std::vector<WindowDecision> decisions_;
+  // Per-class scores and centres of the last action.smooth_windows windows (score smoothing).
+  std::deque<std::pair<std::vector<double>, double>> recent_;
 };
 
 /// The whole stream through one detector (push every row, then flush): segments in time order.
@@ -149,7 +153,8 @@ std::vector<Skeleton> rowsToSkeletons(const ClipFeatures& clip);
 
 /// A window classifier for a clip-level skeleton method (isClipLevelMethod, e.g. "body"): windows
 /// hold rawJointRows; each window is turned back into skeletons and described by
-/// skeletonClipFeatures(method) before an inner classifier trained with frames = 1. Throws
+/// skeletonClipFeatures(method) before an inner classifier trained with skeletonMethodOptions(options,
+/// method) (frames 1, z-scored, action.body_classifier and action.body_pca_variance). Throws
 /// Error("action", ...) as trainClipClassifier does.
 std::shared_ptr<const ClipClassifier> trainSkeletonWindowClassifier(const std::vector<ClipFeatures>& raw_clips,
                                                                     int classes, const std::string& method,

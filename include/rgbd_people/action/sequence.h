@@ -22,6 +22,12 @@ struct ClipFeatures {
   int subject = -1;        ///< actor / person (leave-one-person-out, cross-subject)
   int sequence = -1;       ///< repetition / sequence (leave-one-sequence-out)
   std::string name;        ///< e.g. the file it came from, for messages
+  /// Rows of the same clip mirrored left/right (the action done with the other side: mirrorClip in
+  /// skeleton_descriptor.h), same width; empty when not computed. trainClipClassifier adds it as one
+  /// more training clip of the same label (action.mirror_train); predict averages the class scores of
+  /// both (action.mirror_test). It travels with its clip, so a protocol never trains on the mirror of
+  /// a test clip.
+  cv::Mat mirrored;
 };
 
 /// Thesis 5.4: `frames` rows of the clip evenly spaced (linear index interpolation, nearest frame)

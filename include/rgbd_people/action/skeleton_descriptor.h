@@ -39,6 +39,13 @@ double clipScale(const std::vector<Skeleton>& frames, double standard_height);
 /// right hip, y = down the spine (optical-like), z = x cross y). Canonical sign: w >= 0.
 Eigen::Quaterniond linkOrientation(const Skeleton& skeleton, int joint);
 
+/// The skeleton mirrored left/right through the plane x = 0 of its frame (the camera's optical frame:
+/// x right): x -> -x, every left joint swapped with its right twin (Skeleton::mirrorJoint), link
+/// orientations reflected ((w, x, y, z) -> (w, x, -y, -z)). The same person doing the same action
+/// with the other hand. mirrorSkeleton(mirrorSkeleton(s)) == s.
+Skeleton mirrorSkeleton(const Skeleton& skeleton);
+std::vector<Skeleton> mirrorClip(const std::vector<Skeleton>& frames);
+
 /// d_P (eq. 5.4): joint positions relative to the root, times `scale`; 3 x joints values (CV_32F row).
 cv::Mat jointPositionDescriptor(const Skeleton& skeleton, double scale);
 /// d_O (eq. 5.5): linkOrientation of every joint as (w, x, y, z); 4 x joints values.
@@ -48,14 +55,22 @@ cv::Mat combinedDescriptor(const Skeleton& skeleton, double scale);
 
 /// Per-frame rows (dP, dO, dTOT) or one clip-level row (body) for a clip of skeletons (all the same
 /// joint set). Throws Error(source, ...) for an empty clip, a non-finite joint, mixed joint sets or
-/// an unknown method (the message lists the names).
+/// an unknown method (the message lists the names). With options.mirror_train or mirror_test the
+/// rows of mirrorClip(frames) are computed too (ClipFeatures::mirrored). body uses
+/// options.body_levels pyramid levels.
 ClipFeatures skeletonClipFeatures(const std::vector<Skeleton>& frames, const std::string& method,
                                   const ActionOptions& options, const std::string& source = "action");
 
 /// The project's "body" descriptor of a clip (see docs/actions.md): body-centred, scale-normalized
 /// joint positions, joint velocities and selected pairwise distances, summarized by a temporal
-/// pyramid of means (1 + 2 + 4 segments) plus per-feature standard deviation over the clip.
-cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames, double standard_height);
+/// pyramid of means (`levels` levels: 1, 2, 4, ... segments; 3 gives 1 + 2 + 4) plus per-feature
+/// standard deviation over the clip. Throws Error("action", ...) for levels outside 1..6.
+cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames, double standard_height, int levels = 3);
+
+/// The options a skeleton method is evaluated with: z-scoring on (thesis 5.3.1); for clip-level
+/// methods (body) frames = 1, classifier = body_classifier and pca_variance = body_pca_variance.
+/// Other fields as in `base`.
+ActionOptions skeletonMethodOptions(const ActionOptions& base, const std::string& method);
 
 /// Per-feature z-scoring (thesis 5.3.1) fitted on training clips' frames only.
 struct FeatureScaling {

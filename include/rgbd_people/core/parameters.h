@@ -704,11 +704,19 @@ struct ActionOptions {
   bool zscore = false;          ///< z-score each per-frame feature with training-clip statistics (thesis 5.3.1; action eval turns it on for skeleton methods)
   std::string svm_kernel = "linear";  ///< linear | rbf (project choice)
   double svm_c = 1.0;           ///< SVM soft-margin C on standardized features (project choice)
+  bool mirror_train = false;    ///< add every training clip mirrored left/right (the other hand) to the training set (project choice)
+  bool mirror_test = false;     ///< average the class scores of a clip and of its mirror (project choice)
+  int body_levels = 3;          ///< temporal pyramid levels of the body descriptor: 1, 2, 4, ... segments (project choice)
+  std::string body_classifier = "svm";  ///< classifier of clip-level skeleton methods (body) in skeletonMethodOptions (project choice)
+  double body_pca_variance = 0.0;       ///< PCA of clip-level skeleton methods in skeletonMethodOptions; 0 = none (project choice)
   // Online action detection (beyond the thesis)
   double window_s = 2.0;        ///< sliding window length, s
   double window_step_s = 0.25;  ///< window step, s
-  double min_score = 0.5;       ///< below this the window is "no action"
-  double min_segment_s = 0.5;   ///< shorter segments are merged into their neighbours, s
+  double min_score = 0.0;       ///< below this the window is "no action" (0: the no-action class decides; 0.5 lost 3 points of F1 on UTKinect)
+  double min_segment_s = 2.0;   ///< shorter segments are merged into their neighbours, s (UTKinect LOPO: 1.5 / 2.5 worse)
+  int smooth_windows = 13;      ///< online detection: per-class scores averaged over this many windows (1 = off; UTKinect LOPO: 9 / 17 worse)
+  std::string online_method = "body"; ///< online detection: default descriptor (joints | dP | dO | dTOT | body)
+  double train_step_s = 2.0;    ///< online detection: training windows end every this many seconds
 
   template <class V>
   void visit(V& v) {
@@ -732,10 +740,18 @@ struct ActionOptions {
     v("zscore", zscore, "-", "z-score per-frame features with training statistics", "thesis 5.3.1");
     v("svm_kernel", svm_kernel, "-", "linear | rbf (one-vs-rest SVMs)", "project choice");
     v("svm_c", svm_c, "-", "SVM soft-margin C on standardized features", "project choice");
+    v("mirror_train", mirror_train, "-", "skeleton methods: train also on every clip mirrored left/right", "project choice");
+    v("mirror_test", mirror_test, "-", "skeleton methods: average the class scores of a clip and its mirror", "project choice");
+    v("body_levels", body_levels, "-", "body descriptor: temporal pyramid levels (1, 2, 4, ... segments)", "project choice");
+    v("body_classifier", body_classifier, "-", "clip-level skeleton methods (body): nn | svm", "project choice");
+    v("body_pca_variance", body_pca_variance, "-", "clip-level skeleton methods (body): PCA variance share (0 = none)", "project choice");
     v("window_s", window_s, "s", "online detection: sliding window length", "project choice (beyond the thesis)");
     v("window_step_s", window_step_s, "s", "online detection: window step", "project choice");
-    v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice");
-    v("min_segment_s", min_segment_s, "s", "online detection: shorter segments are merged away", "project choice");
+    v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice (UTKinect leave-one-person-out, docs/actions.md)");
+    v("min_segment_s", min_segment_s, "s", "online detection: shorter segments are merged away", "project choice (UTKinect leave-one-person-out)");
+    v("smooth_windows", smooth_windows, "-", "online detection: class scores averaged over this many windows (1 = off)", "project choice (UTKinect leave-one-person-out)");
+    v("online_method", online_method, "-", "online detection: default descriptor (joints | dP | dO | dTOT | body)", "project choice (UTKinect leave-one-person-out)");
+    v("train_step_s", train_step_s, "s", "online detection: training windows end every this many seconds", "project choice");
   }
   /// Throws Error("action", "<key>: ...") (defined in src/action/options.cpp).
   void validate() const;
