@@ -33,6 +33,10 @@ void SkeletonOptions::validate() const {
   require(positive(smoothing_process_noise), s, "smoothing_process_noise", "must be > 0");
   require(positive(smoothing_measurement_noise), s, "smoothing_measurement_noise", "must be > 0");
   require(facing_hysteresis >= 0, s, "facing_hysteresis", "must be >= 0");
+  require(positive(heading_scale_m), s, "heading_scale_m", "must be > 0");
+  require(std::isfinite(heading_decay) && heading_decay >= 0 && heading_decay < 1, s, "heading_decay", "must be in [0, 1)");
+  require(std::isfinite(heading_velocity_weight) && heading_velocity_weight >= 0, s, "heading_velocity_weight",
+          "must be >= 0");
   require(positive(forget_after), s, "forget_after", "must be > 0");
   require(positive(mask_radius_m), s, "mask_radius_m", "must be > 0");
   require(std::isfinite(mask_floor_band_m) && mask_floor_band_m >= 0, s, "mask_floor_band_m", "must be >= 0");

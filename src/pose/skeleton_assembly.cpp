@@ -40,6 +40,15 @@ bool finiteVec(const Vector3d& v) { return v.allFinite(); }
 // cm off its joint: the centre of its body region is not the joint), m.
 constexpr double kModeNoise = 0.06;
 
+// Side-agnostic limb pairs (project choices, measured on the frontal / back suites, seed 1): a mode's
+// score loses kDevWeight x its relative bone deviation; the left mode lying farther along the left axis
+// than the right one adds kLateralWeight x tanh(offset / kLateralScale); keeping each side near its
+// previous output adds kContinuityWeight x tanh(gain / 0.1 m).
+constexpr double kDevWeight = 0.5;
+constexpr double kLateralWeight = 0.5;
+constexpr double kLateralScale = 0.05;
+constexpr double kContinuityWeight = 0.3;
+
 }  // namespace
 
 JointArray standardBoneLengths(double h) {
@@ -76,6 +85,55 @@ Eigen::Vector3d restDirection(int joint) {
   }
 }
 
+Eigen::Vector3d headingEvidence(const PixelProbabilities& probs, const PersonCrop& crop, const Eigen::Vector3d& up_in,
+                                double scale) {
+  const Vector3d up = up_in.normalized();
+  const int n = static_cast<int>(probs.pixels.size());
+  if (n == 0 || probs.probs.rows != n || probs.probs.cols != kBodyClasses || !up.allFinite()) return Vector3d::Zero();
+  std::vector<Vector3d> points;
+  std::vector<double> vote;  // (left - right probability) x z^2
+  points.reserve(static_cast<std::size_t>(n));
+  vote.reserve(static_cast<std::size_t>(n));
+  Vector3d centre(0, 0, 0);
+  double area_sum = 0, norm = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = crop.pointAt(probs.pixels[static_cast<std::size_t>(i)].x,
+                                           probs.pixels[static_cast<std::size_t>(i)].y);
+    if (!p.allFinite()) continue;
+    const float* row = probs.probs.ptr<float>(i);
+    double d = 0;
+    for (const auto& [l, r] : Skeleton::symmetricPairs(JointSet::Kinect20)) d += double(row[l]) - double(row[r]);
+    const double area = double(p.z()) * double(p.z());
+    points.push_back(p.cast<double>());
+    vote.push_back(d * area);
+    centre += area * points.back();
+    area_sum += area;
+    norm += std::abs(d) * area;
+  }
+  if (!(area_sum > 0) || !(norm > 0)) return Vector3d::Zero();
+  centre /= area_sum;
+  // Candidate left axes: around `up`, starting from the one of a person facing the camera.
+  Vector3d front0 = -centre;
+  front0 -= front0.dot(up) * up;
+  if (front0.norm() < 1e-9) front0 = up.unitOrthogonal();
+  front0.normalize();
+  const Vector3d left0 = up.cross(front0), left90 = up.cross(left0);
+  std::vector<double> a(points.size()), b(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    a[i] = (points[i] - centre).dot(left0) / scale;
+    b[i] = (points[i] - centre).dot(left90) / scale;
+  }
+  Vector3d sum(0, 0, 0);
+  constexpr int kAngles = 16;
+  for (int t = 0; t < kAngles / 2; ++t) {  // E(l + pi) = -E(l): half the circle suffices
+    const double angle = t * 2.0 * M_PI / kAngles, c = std::cos(angle), sn = std::sin(angle);
+    double e = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) e += vote[i] * std::tanh(c * a[i] + sn * b[i]);
+    sum += 2.0 * (e / norm) * (c * left0 + sn * left90);
+  }
+  return sum / (kAngles / 2);
+}
+
 bool torsoAxes(const Skeleton& s, Eigen::Vector3d& left, Eigen::Vector3d& up) {
   left = (s[K::ShoulderLeft].position - s[K::ShoulderRight].position) +
          (s[K::HipLeft].position - s[K::HipRight].position);
@@ -87,10 +145,10 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
   AssemblyResult r;
   Skeleton& s = r.skeleton;
   const auto& par = parents();
-  auto modes = [&](int j) -> const std::vector<JointProposal>& {
-    static const std::vector<JointProposal> none;
-    return j < static_cast<int>(proposals.size()) ? proposals[static_cast<std::size_t>(j)] : none;
-  };
+  // Working copy: side-agnostic pairs get their per-side lists below.
+  std::vector<std::vector<JointProposal>> props(proposals.begin(), proposals.end());
+  props.resize(kJoints);
+  auto modes = [&](int j) -> const std::vector<JointProposal>& { return props[static_cast<std::size_t>(j)]; };
   auto strongest = [&](int j) -> std::optional<Vector3d> {
     if (modes(j).empty()) return std::nullopt;
     return modes(j).front().position;
@@ -106,8 +164,9 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
     const auto hl = strongest(k(K::HipLeft)), hr = strongest(k(K::HipRight));
     if (sl && sr) l += *sl - *sr;
     if (hl && hr) l += *hl - *hr;
+    if (in.left_axis) l = *in.left_axis;
     l -= l.dot(up) * up;
-    if (l.norm() > 0.05) left = l.normalized();
+    if (l.norm() > 0.05 * (in.left_axis ? 0.0 : 1.0) && l.norm() > 1e-9) left = l.normalized();
     else left = (left - left.dot(up) * up).normalized();
   }
   const Vector3d forward = left.cross(up);
@@ -117,6 +176,40 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
   body.col(2) = up;
 
   auto slack = [&](double length) { return in.tolerance * length + kModeNoise; };
+
+  // Side-agnostic: the shoulders' and hips' merged modes take their sides from the left axis: the two
+  // strongest modes at least 40 % of the expected separation apart, the one farther along the axis on
+  // the left; a lone mode by its side of the centre joint. Weaker modes stay as fallbacks of their side.
+  if (in.left_axis) {
+    const std::pair<K, K> torso_pairs[] = {{K::ShoulderLeft, K::ShoulderRight}, {K::HipLeft, K::HipRight}};
+    for (const auto& [jl, jr] : torso_pairs) {
+      const std::vector<JointProposal> merged = modes(k(jl));
+      auto& pl = props[static_cast<std::size_t>(k(jl))];
+      auto& pr = props[static_cast<std::size_t>(k(jr))];
+      pl.clear();
+      pr.clear();
+      if (merged.empty()) continue;
+      const auto centre_mode = strongest(k(jl == K::ShoulderLeft ? K::ShoulderCenter : K::HipCenter));
+      const Vector3d centre = centre_mode ? *centre_mode : in.fallback_root;
+      const double min_sep = 0.4 * 2.0 * in.expected[static_cast<std::size_t>(k(jl))];
+      std::size_t second = merged.size();
+      for (std::size_t m = 1; m < merged.size() && second == merged.size(); ++m)
+        if ((merged[m].position - merged[0].position).norm() >= min_sep) second = m;
+      std::vector<bool> is_left(merged.size());
+      for (std::size_t m = 0; m < merged.size(); ++m) is_left[m] = (merged[m].position - centre).dot(left) > 0;
+      if (second < merged.size()) {
+        const bool first_left = (merged[0].position - merged[second].position).dot(left) > 0;
+        is_left[0] = first_left;
+        is_left[second] = !first_left;
+        (first_left ? pl : pr).push_back(merged[0]);
+        (first_left ? pr : pl).push_back(merged[second]);
+      }
+      for (std::size_t m = 0; m < merged.size(); ++m) {
+        if (second < merged.size() && (m == 0 || m == second)) continue;
+        (is_left[m] ? pl : pr).push_back(merged[m]);
+      }
+    }
+  }
 
   // Root.
   {
@@ -154,8 +247,114 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
     }
   }
 
-  for (const auto& [p, j] : Skeleton::bones(JointSet::Kinect20)) {
+  // Whether joint j (parent p placed) may sit on mode position m: the bone to an anchored parent within
+  // its slack, else within the chain length of the nearest anchored ancestor; with its bone deviation.
+  auto acceptable = [&](int p, int j, const Vector3d& m, double* deviation) {
+    const double L = in.expected[static_cast<std::size_t>(j)];
+    int anchor = p;
+    double chain = L;
+    while (anchor > 0 && !r.from_mode[static_cast<std::size_t>(anchor)]) {
+      chain += in.expected[static_cast<std::size_t>(anchor)];
+      anchor = par[static_cast<std::size_t>(anchor)];
+    }
+    *deviation = 0;
+    if (r.from_mode[static_cast<std::size_t>(p)]) {
+      *deviation = std::abs((m - s[static_cast<std::size_t>(p)].position).norm() - L) / slack(L);
+      return *deviation <= 1.0;
+    }
+    if (r.from_mode[static_cast<std::size_t>(anchor)])
+      return (m - s[static_cast<std::size_t>(anchor)].position).norm() <= chain + slack(chain);
+    return true;
+  };
+  // Side-agnostic limb pair (both parents placed): the merged modes are shared out between the two sides
+  // (each mode at most once, a side may stay empty) maximizing the summed score of the assigned modes,
+  // weight / strongest weight x (1 - kDevWeight x the relative bone deviation), plus the lateral term
+  // (both sides assigned: left minus right along the left axis; one side: its mode against the parents'
+  // midpoint, half weight) and the continuity term with the previous output. Modes assigned to neither
+  // side stay as (rejected) fallbacks of both.
+  auto assignLimbPair = [&](int pl, int jl, int pr, int jr) {
+    const std::vector<JointProposal> merged = modes(jl);
+    const std::size_t n = merged.size();
+    auto& out_l = props[static_cast<std::size_t>(jl)];
+    auto& out_r = props[static_cast<std::size_t>(jr)];
+    out_l.clear();
+    out_r.clear();
+    if (n == 0) return;
+    const double wmax = std::max(merged.front().weight, 1e-12);
+    std::vector<double> score_l(n, -1), score_r(n, -1);  // -1: not acceptable
+    for (std::size_t m = 0; m < n; ++m) {
+      double dev;
+      if (acceptable(pl, jl, merged[m].position, &dev)) score_l[m] = merged[m].weight / wmax * (1.0 - kDevWeight * dev);
+      if (acceptable(pr, jr, merged[m].position, &dev)) score_r[m] = merged[m].weight / wmax * (1.0 - kDevWeight * dev);
+    }
+    int best_a = -1, best_b = -1;
+    double best = 0;
+    for (int a = -1; a < static_cast<int>(n); ++a) {
+      if (a >= 0 && score_l[static_cast<std::size_t>(a)] < 0) continue;
+      for (int b = -1; b < static_cast<int>(n); ++b) {
+        if (b >= 0 && (b == a || score_r[static_cast<std::size_t>(b)] < 0)) continue;
+        double total = (a >= 0 ? score_l[static_cast<std::size_t>(a)] : 0.0) +
+                       (b >= 0 ? score_r[static_cast<std::size_t>(b)] : 0.0);
+        if (a >= 0 && b >= 0) {
+          total += kLateralWeight * std::tanh((merged[static_cast<std::size_t>(a)].position -
+                                               merged[static_cast<std::size_t>(b)].position).dot(left) / kLateralScale);
+        } else if (a >= 0 || b >= 0) {
+          const Vector3d mid = 0.5 * (s[static_cast<std::size_t>(pl)].position + s[static_cast<std::size_t>(pr)].position);
+          const double off = (merged[static_cast<std::size_t>(a >= 0 ? a : b)].position - mid).dot(left);
+          total += 0.5 * kLateralWeight * std::tanh((a >= 0 ? off : -off) / kLateralScale);
+        }
+        if (in.previous && a >= 0 && b >= 0) {
+          const Skeleton& prev = *in.previous;
+          const Vector3d& ma = merged[static_cast<std::size_t>(a)].position;
+          const Vector3d& mb = merged[static_cast<std::size_t>(b)].position;
+          const double keep = (ma - prev[static_cast<std::size_t>(jl)].position).norm() +
+                              (mb - prev[static_cast<std::size_t>(jr)].position).norm();
+          const double swap = (ma - prev[static_cast<std::size_t>(jr)].position).norm() +
+                              (mb - prev[static_cast<std::size_t>(jl)].position).norm();
+          if (std::isfinite(keep) && std::isfinite(swap)) total += kContinuityWeight * std::tanh((swap - keep) / 0.1);
+        }
+        if (total > best) {
+          best = total;
+          best_a = a;
+          best_b = b;
+        }
+      }
+    }
+    if (best_a >= 0) out_l.push_back(merged[static_cast<std::size_t>(best_a)]);
+    if (best_b >= 0) out_r.push_back(merged[static_cast<std::size_t>(best_b)]);
+    for (int m = 0; m < static_cast<int>(n); ++m) {
+      if (m == best_a || m == best_b) continue;
+      out_l.push_back(merged[static_cast<std::size_t>(m)]);
+      out_r.push_back(merged[static_cast<std::size_t>(m)]);
+    }
+  };
+
+  // Bones parents first, the two sides of each pair next to each other (any such order places the
+  // same joints: a joint depends on its ancestors only).
+  static const std::vector<std::pair<int, int>> order = [] {
+    std::vector<std::pair<int, int>> o = {{k(K::HipCenter), k(K::Spine)}, {k(K::Spine), k(K::ShoulderCenter)},
+                                          {k(K::ShoulderCenter), k(K::Head)}};
+    const K chains[2][4] = {{K::ShoulderLeft, K::ElbowLeft, K::WristLeft, K::HandLeft},
+                            {K::HipLeft, K::KneeLeft, K::AnkleLeft, K::FootLeft}};
+    for (const auto& chain : chains) {
+      for (int i = 0; i < 4; ++i) {
+        for (int side = 0; side < 2; ++side) {
+          const int j = side == 0 ? k(chain[i]) : Skeleton::mirrorJoint(JointSet::Kinect20, k(chain[i]));
+          o.emplace_back(parentOf(j), j);
+        }
+      }
+    }
+    return o;
+  }();
+  const std::vector<int> limb_left = {k(K::ElbowLeft), k(K::WristLeft), k(K::HandLeft),
+                                      k(K::KneeLeft),  k(K::AnkleLeft), k(K::FootLeft)};
+
+  for (const auto& [p, j] : order) {
     const std::size_t uj = static_cast<std::size_t>(j), up_ = static_cast<std::size_t>(p);
+    if (in.left_axis && std::find(limb_left.begin(), limb_left.end(), j) != limb_left.end()) {
+      const int jr = Skeleton::mirrorJoint(JointSet::Kinect20, j);
+      assignLimbPair(p, j, parentOf(jr), jr);
+    }
     if ((j == k(K::HipLeft) || j == k(K::HipRight)) && rigid_hip[j == k(K::HipLeft) ? 0 : 1]) {
       s[uj].position = *rigid_hip[j == k(K::HipLeft) ? 0 : 1];
       r.from_mode[uj] = true;

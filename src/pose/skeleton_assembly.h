@@ -12,6 +12,7 @@
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/joint_proposals.h"
+#include "rgbd_people/pose/person_crop.h"
 
 namespace rgbd_people::pose::detail {
 
@@ -33,6 +34,11 @@ struct AssemblyInput {
   double tracked_min_weight = 0.1;  ///< Tracked: mode weight >= this x the median chosen weight
   const Skeleton* previous = nullptr;  ///< the person's previous output (bone directions), may be null
   Eigen::Vector3d fallback_root{0, 0, 0};  ///< root when no torso joint has a proposal
+  /// Side-agnostic proposals: the person's left axis (unit, camera frame). Each left/right pair's
+  /// proposals are then one merged list (given for both joints of the pair); the shoulders and hips
+  /// take their sides from their offsets along this axis, every further pair the assignment of its
+  /// modes to the two sides that fits the bones to the two parents best.
+  std::optional<Eigen::Vector3d> left_axis;
 };
 
 struct AssemblyResult {
@@ -47,6 +53,14 @@ struct AssemblyResult {
 /// rest direction in the body axes estimated from the torso proposals (Inferred; NotTracked when the
 /// joint had no proposal and there is no previous frame). Orientations are not set.
 AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& proposals, const AssemblyInput& in);
+
+/// Heading evidence of one frame from the forest's left/right probabilities: for 16 candidate left
+/// axes l (perpendicular to `up`), E(l) = sum over pixels of (sum of left-class minus right-class
+/// probabilities) x tanh(((point - centroid) . l) / scale) x z^2, normalized by the sum of |left minus
+/// right| x z^2; returns sum of E(l) l / 8 (a vector along the best left axis, length the confidence,
+/// at most 1). Zero without pixels.
+Eigen::Vector3d headingEvidence(const PixelProbabilities& probs, const PersonCrop& crop, const Eigen::Vector3d& up,
+                                double scale);
 
 /// Torso left-to-right... precisely: the person's left axis (left minus right shoulders plus hips)
 /// and up axis (ShoulderCenter - HipCenter) of a Kinect20 skeleton; false when degenerate.

@@ -55,6 +55,7 @@ struct SkeletonEstimator::Impl {
     std::array<detail::JointFilter, kJoints> filters;
     std::array<std::deque<double>, kJoints> lengths;
     detail::FacingFilter facing;
+    Eigen::Vector3d heading{0, 0, 0};  // accumulated left-axis evidence (side_agnostic)
     std::optional<Skeleton> previous;  // last output
   };
   std::map<int, Person> persons;
@@ -145,7 +146,33 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
   const std::vector<float>& learned = impl_->forest.pushBack();
   const std::vector<float>& push_back =
       learned.size() == static_cast<std::size_t>(kBodyClasses) ? learned : fallbackPushBack();
+  const auto& pairs = Skeleton::symmetricPairs(JointSet::Kinect20);
   d.proposals = jointProposals(probs, crop, push_back, o);
+  if (o.side_agnostic) {
+    // Left/right pairs merged: the modes of both classes pooled into one list (modes closer than one
+    // bandwidth joined: weighted mean position, summed weight), strongest first, given to both joints.
+    // (Pooling the modes instead of the pixels keeps the mean shift's cost: merged pixels would give
+    // each pair twice the cells and the seeds.)
+    const double bw = o.meanshift_bandwidth;
+    for (const auto& [l, r] : pairs) {
+      std::vector<JointProposal> merged = d.proposals[static_cast<std::size_t>(l)];
+      for (const JointProposal& m : d.proposals[static_cast<std::size_t>(r)]) {
+        auto near = std::find_if(merged.begin(), merged.end(),
+                                 [&](const JointProposal& q) { return (q.position - m.position).norm() < bw; });
+        if (near == merged.end()) {
+          merged.push_back(m);
+        } else {
+          const double w = near->weight + m.weight;
+          if (w > 0) near->position = (near->weight * near->position + m.weight * m.position) / w;
+          near->weight = w;
+        }
+      }
+      std::stable_sort(merged.begin(), merged.end(),
+                       [](const JointProposal& x, const JointProposal& y) { return x.weight > y.weight; });
+      d.proposals[static_cast<std::size_t>(l)] = merged;
+      d.proposals[static_cast<std::size_t>(r)] = std::move(merged);
+    }
+  }
   d.proposals_ms = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -180,6 +207,33 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
     }
     if (n > 0) in.fallback_root = c / n;
   }
+  if (o.side_agnostic) {
+    // Heading: this frame's left/right evidence of the forest, the walking direction (people walk
+    // forward: left = up x velocity) and the person's evidence of the previous frames (decayed).
+    Eigen::Vector3d up(0, -1, 0);
+    const auto& sc = d.proposals[static_cast<std::size_t>(KinectJoint::ShoulderCenter)];
+    const auto& hc = d.proposals[static_cast<std::size_t>(KinectJoint::HipCenter)];
+    if (!sc.empty() && !hc.empty() && (sc.front().position - hc.front().position).norm() > 0.1)
+      up = (sc.front().position - hc.front().position).normalized();
+    Eigen::Vector3d evidence = detail::headingEvidence(probs, crop, up, o.heading_scale_m);
+    if (velocity_camera && velocity_camera->allFinite()) {
+      Eigen::Vector3d v = *velocity_camera - velocity_camera->dot(up) * up;
+      if (v.norm() > 0.3) evidence += o.heading_velocity_weight * up.cross(v.normalized());
+    }
+    if (person && !fresh) {
+      const double keep = std::pow(o.heading_decay, std::max(0.0, dt) * 30.0);
+      evidence += keep * person->heading;
+    }
+    evidence -= evidence.dot(up) * up;
+    if (person) person->heading = evidence;
+    if (evidence.norm() > 1e-9) {
+      in.left_axis = evidence.normalized();
+    } else {  // no evidence at all: a person facing the camera
+      Eigen::Vector3d front = -in.fallback_root;
+      front -= front.dot(up) * up;
+      in.left_axis = front.norm() > 1e-9 ? Eigen::Vector3d(up.cross(front).normalized()) : up.unitOrthogonal();
+    }
+  }
   detail::AssemblyResult assembled = detail::assembleSkeleton(d.proposals, in);
   Skeleton s = std::move(assembled.skeleton);
 
@@ -200,7 +254,9 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
   const Skeleton* recent = (person && person->previous && !fresh && dt <= kContinuityMaxGap) ? &*person->previous
                                                                                              : nullptr;
   bool flip;
-  if (person) {
+  if (o.side_agnostic) {
+    flip = false;  // the sides came from the heading
+  } else if (person) {
     flip = person->facing.decide(s, recent, velocity_camera, o.facing_hysteresis);
   } else {
     detail::FacingFilter once;

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -378,6 +381,87 @@ TEST(SkeletonEstimator, TemporalStateIsDeterministicAndPerPerson) {
   double diff = 0;
   for (std::size_t j = 0; j < 20; ++j) diff += (a[3][j].position - stateless[3][j].position).norm();
   EXPECT_GT(diff, 0.0);
+}
+
+// Side-agnostic assembly: each pair's modes come as one merged list (the wrong side strongest); the
+// left axis alone decides the sides of shoulders and hips, the bones those of the limbs.
+TEST(SkeletonEstimator, SideAgnosticAssemblyTakesItsSidesFromTheLeftAxis) {
+  const Skeleton truth = trueCamera(sim::BodyPose{});
+  auto proposals = proposalsAt(truth);
+  for (const auto& [l, r] : Skeleton::symmetricPairs(JointSet::Kinect20)) {
+    const std::vector<JointProposal> merged = {{truth[std::size_t(r)].position, 150.0},
+                                               {truth[std::size_t(l)].position, 100.0}};
+    proposals[std::size_t(l)] = merged;
+    proposals[std::size_t(r)] = merged;
+  }
+  Eigen::Vector3d left, up;
+  ASSERT_TRUE(detail::torsoAxes(truth, left, up));
+  detail::AssemblyInput in = inputFor();
+  in.left_axis = left.normalized();
+  const detail::AssemblyResult r = detail::assembleSkeleton(proposals, in);
+  for (std::size_t j = 0; j < 20; ++j) {
+    EXPECT_LT((r.skeleton[j].position - truth[j].position).norm(), 1e-9) << Skeleton::jointName(JointSet::Kinect20, j);
+    EXPECT_TRUE(r.from_mode[j]);
+  }
+  // The opposite axis (the person taken to face away): every pair swapped, limbs following their parents.
+  in.left_axis = -left.normalized();
+  const detail::AssemblyResult m = detail::assembleSkeleton(proposals, in);
+  for (std::size_t j = 0; j < 20; ++j) {
+    const std::size_t mj = std::size_t(Skeleton::mirrorJoint(JointSet::Kinect20, int(j)));
+    EXPECT_LT((m.skeleton[j].position - truth[mj].position).norm(), 1e-9) << Skeleton::jointName(JointSet::Kinect20, j);
+  }
+  // A limb pair with one mode only (the other arm's hand occluded): it goes to the side whose wrist it
+  // fits, the other hand is filled.
+  const std::vector<JointProposal> lone = {{truth[k(K::HandRight)].position, 100.0}};
+  proposals[k(K::HandLeft)] = lone;
+  proposals[k(K::HandRight)] = lone;
+  in.left_axis = left.normalized();
+  const detail::AssemblyResult o = detail::assembleSkeleton(proposals, in);
+  EXPECT_LT((o.skeleton[K::HandRight].position - truth[k(K::HandRight)].position).norm(), 1e-9);
+  EXPECT_TRUE(o.from_mode[k(K::HandRight)]);
+  EXPECT_FALSE(o.from_mode[k(K::HandLeft)]);
+  EXPECT_LT((o.skeleton[K::HandLeft].position - truth[k(K::HandLeft)].position).norm(), 0.03);
+}
+
+// The heading evidence of the true labels points along the person's true left axis, from the front and
+// from the back; swapping the left and right classes reverses it exactly.
+TEST(SkeletonEstimator, HeadingEvidenceFollowsThePersonsLeftAxis) {
+  const SkeletonOptions o;
+  for (const std::string suite : {"frontal", "back"}) {
+    for (const auto& v : views(suite, 2, 1)) {
+      const PersonCrop crop = makePersonCrop(v.frame.depth, v.mask, v.frame.depth_intrinsics, o);
+      const PixelProbabilities p = oracle(v, crop, 2);
+      Eigen::Vector3d left, up;
+      ASSERT_TRUE(detail::torsoAxes(v.truth, left, up));
+      const Eigen::Vector3d e = detail::headingEvidence(p, crop, up, o.heading_scale_m);
+      ASSERT_GT(e.norm(), 0.05) << suite;
+      EXPECT_GT(e.normalized().dot((left - left.dot(up.normalized()) * up.normalized()).normalized()), 0.8) << suite;
+      EXPECT_LE(e.norm(), 1.0 + 1e-9);
+      PixelProbabilities swapped = p;
+      swapped.probs = p.probs.clone();
+      for (const auto& [l, r] : Skeleton::symmetricPairs(JointSet::Kinect20)) {
+        p.probs.col(l).copyTo(swapped.probs.col(r));
+        p.probs.col(r).copyTo(swapped.probs.col(l));
+      }
+      const Eigen::Vector3d es = detail::headingEvidence(swapped, crop, up, o.heading_scale_m);
+      EXPECT_LT((es + e).norm(), 1e-9 * (1.0 + e.norm())) << suite;
+    }
+  }
+  EXPECT_EQ(detail::headingEvidence(PixelProbabilities{}, PersonCrop{}, Eigen::Vector3d(0, -1, 0), 0.08),
+            Eigen::Vector3d::Zero());
+  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
+           {"heading_scale_m", 0.0}, {"heading_decay", 1.0}, {"heading_velocity_weight", -0.1}}) {
+    SkeletonOptions bad;
+    if (key == "heading_scale_m") bad.heading_scale_m = value;
+    if (key == "heading_decay") bad.heading_decay = value;
+    if (key == "heading_velocity_weight") bad.heading_velocity_weight = value;
+    try {
+      bad.validate();
+      ADD_FAILURE() << key << " = " << value << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -608,8 +608,19 @@ struct SkeletonOptions {
   double smoothing_gate_m = 0.3;
   double smoothing_process_noise = 2.0;   ///< acceleration std, m/s^2
   double smoothing_measurement_noise = 0.03;  ///< joint measurement std, m
-  /// Front/back: frames of consistent evidence needed before the facing hypothesis switches.
+  /// Front/back: frames of consistent evidence needed before the facing hypothesis switches (used only
+  /// without side_agnostic).
   int facing_hysteresis = 5;
+  /// Side-agnostic proposals: each left/right pair of classes is merged (probabilities summed) before the
+  /// mean shift, and the sides are assigned afterwards from the person's heading (the forest's left/right
+  /// evidence over all pixels, the walking direction, the previous frames) and the bone lengths.
+  bool side_agnostic = true;
+  /// Heading evidence: a pixel's left-minus-right probability votes with tanh(lateral offset / this), m.
+  double heading_scale_m = 0.08;
+  /// Heading evidence of the previous frames kept per frame (30 Hz; dt-scaled), in [0, 1).
+  double heading_decay = 0.85;
+  /// Weight of the walking direction (people walk forward; speed > 0.3 m/s) in the heading evidence.
+  double heading_velocity_weight = 0.3;
   /// A person whose tracked state is older than this is forgotten (a new person then), s.
   double forget_after = 1.0;
   /// Person mask from a detection (detect/person_mask.h): depth pixels inside the detection's box whose
@@ -634,7 +645,11 @@ struct SkeletonOptions {
     v("smoothing_gate_m", smoothing_gate_m, "m", "per-joint Kalman gate (0 = no smoothing)", "project choice");
     v("smoothing_process_noise", smoothing_process_noise, "m/s^2", "per-joint constant-velocity acceleration std", "project choice");
     v("smoothing_measurement_noise", smoothing_measurement_noise, "m", "per-joint measurement std", "project choice");
-    v("facing_hysteresis", facing_hysteresis, "frames", "consistent frames before the front/back hypothesis switches", "project choice");
+    v("facing_hysteresis", facing_hysteresis, "frames", "consistent frames before the front/back hypothesis switches (without side_agnostic)", "project choice");
+    v("side_agnostic", side_agnostic, "-", "merge left/right classes before the proposals; sides from the heading and the bones", "project choice (issue 10: forest left/right confusion)");
+    v("heading_scale_m", heading_scale_m, "m", "heading evidence: lateral offset scale of a pixel's left-minus-right vote", "project choice");
+    v("heading_decay", heading_decay, "-", "heading evidence kept from the previous frame (per 1/30 s)", "project choice");
+    v("heading_velocity_weight", heading_velocity_weight, "-", "weight of the walking direction in the heading", "project choice");
     v("forget_after", forget_after, "s", "a person unseen this long starts afresh", "project choice");
     v("mask_radius_m", mask_radius_m, "m", "person mask: horizontal radius around the detection", "project choice");
     v("mask_floor_band_m", mask_floor_band_m, "m", "person mask: points this close to the floor are not the person", "project choice (thesis 3.3.1 ground removal)");
