@@ -14,6 +14,8 @@
 
 #include "cli.h"
 #include "rgbd_people/action/datasets.h"
+#include "rgbd_people/action/flow_methods.h"
+#include "rgbd_people/action/recording_clips.h"
 #include "rgbd_people/action/sequence.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"
@@ -39,45 +41,61 @@ void addActionEval(CLI::App& action, Global& global) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "dataset folder")->required();
-  cmd->add_option("--format", a->format, "msr-action3d | utkinect")->capture_default_str();
+  cmd->add_option("--format", a->format,
+                  "msr-action3d | utkinect | recording (a recording with actions.jsonl, or a folder of them)")
+      ->capture_default_str();
   cmd->add_option("--protocol", a->protocol,
                   "leave-one-person-out | leave-one-sequence-out | cross-subject (default: the dataset's own: "
-                  "utkinect leave-one-sequence-out, msr-action3d cross-subject)");
-  cmd->add_option("--method", a->method, "dP | dO | dTOT | body (docs/actions.md)")->capture_default_str();
-  cmd->add_option("--classifier", a->classifier, "nn | svm (default: the config's action.classifier)");
+                  "utkinect leave-one-sequence-out, msr-action3d cross-subject, recording leave-one-person-out)");
+  cmd->add_option("--method", a->method,
+                  "dP | dO | dTOT | body; with format recording also sumflow | sumflow-raw | meanflow (docs/actions.md)")
+      ->capture_default_str();
+  cmd->add_option("--classifier", a->classifier,
+                  "nn | svm (default: action.classifier; for body action.body_classifier, svm)");
   cmd->add_option("--frames", a->frames, "frames per sequence descriptor (default: action.frames; body uses 1)");
   cmd->add_option("--confusion", a->confusion, "write the confusion matrix to PREFIX.csv and PREFIX.png");
   cmd->add_flag("--json", a->json, "print the result as one JSON object");
   cmd->callback([&global, a] {
     resolveConfig(global);
-    ActionOptions o = global.config.action;
-    if (!a->classifier.empty()) o.classifier = a->classifier;
     if (a->frames < 0) throw Error("action", "--frames must be >= 1 (got " + std::to_string(a->frames) + ")");
-    if (a->frames > 0) o.frames = a->frames;
-    if (a->format == "recording")
-      throw Error("action", "format 'recording' is not supported by action eval yet (names: " +
-                                joined(action::datasetFormats()) + ")");
     const auto& formats = action::datasetFormats();
     if (std::find(formats.begin(), formats.end(), a->format) == formats.end())
       throw Error("action", "unknown format '" + a->format + "' (names: " + joined(formats) + ")");
-    if (!action::isSkeletonMethod(a->method))
-      throw Error("action", "unknown method '" + a->method + "' for skeleton datasets (names: " +
-                                joined(action::skeletonMethods()) + ")");
-    const std::string protocol =
-        !a->protocol.empty() ? a->protocol : (a->format == "msr-action3d" ? "cross-subject" : "leave-one-sequence-out");
+    const bool flow = action::isFlowMethod(a->method);
+    if (flow && a->format != "recording")
+      throw Error("action", "method '" + a->method + "' needs depth and colour frames: only format recording has them");
+    if (!flow && !action::isSkeletonMethod(a->method))
+      throw Error("action", "unknown method '" + a->method + "' (skeleton methods: " +
+                                joined(action::skeletonMethods()) + "; with format recording also " +
+                                joined(action::flowMethods()) + ")");
+    const std::string protocol = !a->protocol.empty()          ? a->protocol
+                                 : a->format == "msr-action3d" ? "cross-subject"
+                                 : a->format == "recording"    ? "leave-one-person-out"
+                                                               : "leave-one-sequence-out";
     action::protocolSplits({}, protocol);  // rejects an unknown name before reading anything
+    // Skeleton methods: z-scored (thesis 5.3.1, statistics of the training clips); the clip-level body
+    // method with its own classifier and PCA (action.body_classifier, body_pca_variance). Flow as is.
+    ActionOptions o = flow ? global.config.action : action::skeletonMethodOptions(global.config.action, a->method);
     o.method = a->method;
-    o.zscore = true;  // thesis 5.3.1: skeleton features are z-scored (statistics of the training clips)
-    if (action::isClipLevelMethod(a->method)) o.frames = 1;
+    if (flow) o.zscore = false;
+    if (!a->classifier.empty()) o.classifier = a->classifier;
+    if (a->frames > 0 && !action::isClipLevelMethod(a->method)) o.frames = a->frames;
     o.validate();
     std::error_code ec;
     if (!std::filesystem::is_directory(a->dataset, ec)) throw Error(a->dataset, "no such dataset folder");
 
-    const action::SkeletonDataset data = action::readSkeletonDataset(a->dataset, a->format, global.config.io);
+    action::SkeletonDataset data;
+    std::vector<action::ClipFeatures> clips;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (flow) {
+      data.format = a->format;
+      clips = action::recordingFlowClips(a->dataset, a->method, o.frames, o, data.classes, &data.warnings);
+    } else {
+      data = action::readSkeletonDataset(a->dataset, a->format, global.config.io);
+    }
     if (!global.quiet)
       for (const std::string& w : data.warnings) spdlog::warn("{}", w);
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<action::ClipFeatures> clips = action::datasetFeatures(data, a->method, o);
+    if (!flow) clips = action::datasetFeatures(data, a->method, o);
     const auto t1 = std::chrono::steady_clock::now();
     const int classes = static_cast<int>(data.classes.size());
     const action::ActionScores s = action::evaluateProtocol(clips, classes, protocol, o);

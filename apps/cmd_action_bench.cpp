@@ -23,18 +23,27 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
+// The skeletons of a clip from one source: "tracker" (the world's tracker-like ones), "estimated"
+// (the project's skeletal tracker) or "true".
+std::vector<std::optional<Skeleton>> clipSkeletons(const suites::ActionClipData& c, const std::string& source) {
+  if (source == "tracker") return c.skeletons;
+  if (source == "estimated") return c.estimated_skeletons;
+  return {c.true_skeletons.begin(), c.true_skeletons.end()};
+}
+
 // The clips' skeletons of one skeleton method. Frames where the tracker has no skeleton take the
 // nearest earlier one (the first ones the first available); a clip without any is left out.
 std::vector<action::ClipFeatures> skeletonFeatures(const std::vector<suites::ActionClipData>& clips,
-                                                   const std::string& method, const ActionOptions& o,
-                                                   std::size_t& left_out) {
+                                                   const std::string& method, const std::string& source,
+                                                   const ActionOptions& o, std::size_t& left_out) {
   std::vector<action::ClipFeatures> out;
   left_out = 0;
   for (const suites::ActionClipData& c : clips) {
+    const std::vector<std::optional<Skeleton>> skeletons = clipSkeletons(c, source);
     std::vector<Skeleton> frames;
     const Skeleton* last = nullptr;
-    for (const auto& s : c.skeletons)
-      if (s) {
+    for (const auto& s : skeletons)
+      if (s && s->finite()) {
         last = &*s;
         break;
       }
@@ -42,7 +51,7 @@ std::vector<action::ClipFeatures> skeletonFeatures(const std::vector<suites::Act
       ++left_out;
       continue;
     }
-    for (const auto& s : c.skeletons) {
+    for (const auto& s : skeletons) {
       if (s && s->finite()) last = &*s;
       frames.push_back(*last);
     }
@@ -60,7 +69,9 @@ std::vector<action::ClipFeatures> skeletonFeatures(const std::vector<suites::Act
 struct Args {
   suites::ActionSuiteOptions o;
   std::vector<std::string> methods;
+  std::vector<std::string> skeletons;
   std::vector<int> frames;
+  std::string confusion;
   bool pca = false, compare_pca = false, json = false;
   std::string protocol = "leave-one-person-out";
 };
@@ -88,6 +99,11 @@ void addActionBench(CLI::App& app, Global& global) {
       ->capture_default_str();
   cmd->add_option("--flow-frames", a->o.flow_frames, "frames per clip with a flow, evenly spaced (0: all)")
       ->capture_default_str();
+  cmd->add_option("--skeletons", a->skeletons,
+                  "skeletons of the skeleton methods: tracker (the world's Kinect-like tracker, default) | estimated "
+                  "(the project's own skeletal tracker) | true (repeatable)");
+  cmd->add_option("--confusion", a->confusion,
+                  "write PREFIX<method>[-<skeletons>]-f<frames>[-pca].csv and .png confusion matrices");
   cmd->add_flag("--json", a->json, "print the results as JSON");
   cmd->callback([&global, a] {
     resolveConfig(global);
@@ -111,6 +127,13 @@ void addActionBench(CLI::App& app, Global& global) {
     const std::vector<int> frame_counts = a->frames.empty() ? std::vector<int>{config.action.frames} : a->frames;
     for (int f : frame_counts)
       if (f < 1 || f > 1000) throw Error("action bench", "--frames must lie in [1, 1000]");
+    std::vector<std::string> sources;
+    for (const std::string& s : a->skeletons.empty() ? std::vector<std::string>{"tracker"} : a->skeletons) {
+      if (s != "tracker" && s != "estimated" && s != "true")
+        throw Error("action bench", "--skeletons must be tracker, estimated or true (got '" + s + "')");
+      if (std::find(sources.begin(), sources.end(), s) == sources.end()) sources.push_back(s);
+    }
+    a->o.estimated_skeletons = std::find(sources.begin(), sources.end(), "estimated") != sources.end();
     std::vector<bool> pcas;
     if (a->compare_pca) pcas = {false, true};
     else pcas = {a->pca};
@@ -134,13 +157,20 @@ void addActionBench(CLI::App& app, Global& global) {
       std::printf("suite %s: %zu clips, %zu frames, generated in %.1f s; flow + descriptors %.2f ms/frame (median, "
                   "%.0f points)\n",
                   a->o.suite.c_str(), clips.size(), frames_total, gen_s, flow_ms, points);
+    std::vector<std::pair<std::string, std::string>> runs;  // (method, skeleton source or "")
     for (const std::string& m : methods) {
+      const auto& fm = suites::flowSuiteMethods();
+      if (std::find(fm.begin(), fm.end(), m) != fm.end()) runs.emplace_back(m, "");
+      else
+        for (const std::string& s : sources) runs.emplace_back(m, s);
+    }
+    for (const auto& [m, source] : runs) {
       std::size_t left_out = 0;
-      const bool flow = std::find(suites::flowSuiteMethods().begin(), suites::flowSuiteMethods().end(), m) !=
-                        suites::flowSuiteMethods().end();
+      const bool flow = source.empty();
+      const std::string label = flow || source == "tracker" ? m : m + "[" + source + "]";
       const std::vector<action::ClipFeatures> feats =
-          flow ? suites::flowClipFeatures(clips, m) : skeletonFeatures(clips, m, config.action, left_out);
-      if (left_out) spdlog::warn("{}: {} clips without any skeleton left out", m, left_out);
+          flow ? suites::flowClipFeatures(clips, m) : skeletonFeatures(clips, m, source, config.action, left_out);
+      if (left_out) spdlog::warn("{}: {} clips without any skeleton left out", label, left_out);
       const std::vector<int> counts = action::isClipLevelMethod(m) ? std::vector<int>{1} : frame_counts;
       for (bool pca : pcas)
         for (int f : counts) {
@@ -153,9 +183,17 @@ void addActionBench(CLI::App& app, Global& global) {
           const action::ActionScores s = action::evaluateProtocol(feats, classes, a->protocol, o);
           const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           const double per_clip_ms = s.tested ? 1000.0 * eval_s / double(s.tested) : 0.0;
+          if (!a->confusion.empty()) {
+            const std::string stem = a->confusion + m + (flow ? "" : "-" + source) + "-f" + std::to_string(o.frames) +
+                                     (pca ? "-pca" : "");
+            std::vector<std::string> names(sim::actionNames().begin(), sim::actionNames().begin() + classes);
+            action::writeConfusionCsv(stem + ".csv", s.confusion, names);
+            action::writeConfusionPng(stem + ".png", s.confusion, names);
+          }
           if (a->json) {
             json j;
             j["method"] = m;
+            if (!flow) j["skeletons"] = source;
             j["frames"] = o.frames;
             j["pca"] = pca;
             j["accuracy"] = s.accuracy;
@@ -172,9 +210,9 @@ void addActionBench(CLI::App& app, Global& global) {
             j["train_and_classify_ms_per_clip"] = per_clip_ms;
             results.push_back(j);
           } else {
-            std::printf("%-12s frames %2d  pca %-3s  accuracy %5.1f %%  (mean over folds %5.1f %%, %zu clips, %.2f ms "
+            std::printf("%-18s frames %2d  pca %-3s  accuracy %5.1f %%  (mean over folds %5.1f %%, %zu clips, %.2f ms "
                         "per clip incl. training)\n",
-                        m.c_str(), o.frames, pca ? "on" : "off", 100 * s.accuracy, 100 * s.mean_split_accuracy, s.tested,
+                        label.c_str(), o.frames, pca ? "on" : "off", 100 * s.accuracy, 100 * s.mean_split_accuracy, s.tested,
                         per_clip_ms);
           }
         }

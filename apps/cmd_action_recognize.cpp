@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "rgbd_people/io/atomic_file.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/io/skeleton_io.h"
+#include "rgbd_people/track/pipeline.h"
 
 namespace rgbd_people::cli {
 namespace {
@@ -95,42 +97,102 @@ void checkStep(double step) {
   if (!std::isfinite(step) || step <= 0) throw Error("action", "--train-step must be > 0");
 }
 
+// Per-track skeleton streams of any frame input: detection, tracking and the project's skeletal
+// tracker (TrackingPipeline with skeletons on); a track's stream holds the frames where it was given a
+// new skeleton. Tracks with fewer than 2 such frames are left out.
+std::vector<action::ActionStream> estimatedStreams(const std::string& input, const Config& config,
+                                                   const action::SkeletonDescriber& describe, bool quiet) {
+  track::TrackingPipeline pipeline(config);
+  pipeline.enableSkeletons(true);
+  pipeline.setLogger([](const std::string& m) { spdlog::warn("{}", m); });
+  SourceOptions so;
+  so.io = config.io;
+  auto source = openFrameSource(input, so);
+  struct Person {
+    std::vector<Skeleton> skeletons;
+    std::vector<double> stamps;
+    std::vector<std::int64_t> frames;
+  };
+  std::map<int, Person> persons;
+  Frame f;
+  std::size_t n = 0;
+  while (source->next(f)) {
+    ++n;
+    const track::PipelineResult r = pipeline.process(f);
+    for (const Track& t : r.tracks.tracks) {
+      if (t.state != TrackState::Validated || !t.skeleton || t.skeleton->stamp != f.stamp) continue;
+      Person& p = persons[t.id];
+      if (!p.stamps.empty() && !(f.stamp > p.stamps.back())) continue;
+      p.skeletons.push_back(*t.skeleton);
+      p.stamps.push_back(f.stamp);
+      p.frames.push_back(f.index);
+    }
+  }
+  if (n == 0) throw Error(input, "holds no frames");
+  std::vector<action::ActionStream> out;
+  for (auto& [id, p] : persons) {
+    if (p.skeletons.size() < 2) continue;
+    action::ActionStream s;
+    s.name = input + " track " + std::to_string(id);
+    s.subject = id;
+    s.frames = describe(p.skeletons);
+    if (s.frames.rows != int(p.skeletons.size()))
+      throw Error(input, "the descriptor gave " + std::to_string(s.frames.rows) + " rows for " +
+                             std::to_string(p.skeletons.size()) + " skeletons");
+    s.stamps = std::move(p.stamps);
+    s.frame_numbers = std::move(p.frames);
+    out.push_back(std::move(s));
+  }
+  if (!quiet)
+    spdlog::info("{}: {} frames, {} track(s) with estimated skeletons", input, n, out.size());
+  if (out.empty()) throw Error(input, "no tracked person was given skeletons");
+  return out;
+}
+
 void addRecognize(CLI::App& action, Global& global) {
   CLI::App* cmd = action.add_subcommand(
       "recognize", "online action detection: action segments per tracked person as JSON Lines (docs/actions.md)");
   struct Args {
     std::string input, output, train_dataset, train_format = "recording", label_file = "actionLabel.txt";
-    std::string skeletons = "recorded", method = "joints";
-    double train_step = 0.5;
+    std::string skeletons = "recorded", method;  // method empty: action.online_method
+    double train_step = 0;                        // not given: action.train_step_s
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("input", a->input, "recording folder (skeletons in its ground truth) or a UTKinect joints_sNN_eMM.txt")
+  cmd->add_option("input", a->input,
+                  "recording folder (skeletons in its ground truth) or a UTKinect joints_sNN_eMM.txt; with "
+                  "--skeletons estimated any input of `track` (recording, ONI, image pairs, ...)")
       ->required();
   cmd->add_option("--train-dataset", a->train_dataset, "labelled continuous data to train the classifier on")->required();
   cmd->add_option("--train-format", a->train_format, "utkinect | recording (default recording)");
   cmd->add_option("--label-file", a->label_file, "UTKinect label file, relative to the dataset (default actionLabel.txt)");
-  cmd->add_option("--skeletons", a->skeletons, "recorded (the recording's tracker skeletons) | estimated");
-  cmd->add_option("--method", a->method, "per-frame skeleton descriptor (default joints)");
-  cmd->add_option("--train-step", a->train_step, "training windows end every this many seconds (default 0.5)");
+  cmd->add_option("--skeletons", a->skeletons,
+                  "recorded (the recording's tracker skeletons) | estimated (detection + tracking + the project's own "
+                  "skeletal tracker on every frame; person = track id)");
+  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body (default: action.online_method)");
+  CLI::Option* step = cmd->add_option("--train-step", a->train_step,
+                                      "training windows end every this many seconds (default: action.train_step_s)");
   cmd->add_option("-o,--output", a->output, "segments file (JSON Lines); default: standard output");
-  cmd->callback([&global, a] {
+  cmd->callback([&global, a, step] {
     resolveConfig(global);
     const ActionOptions& o = global.config.action;
     o.validate();
+    if (step->count() == 0) a->train_step = o.train_step_s;
+    if (a->method.empty()) a->method = o.online_method;
     checkStep(a->train_step);
-    if (a->skeletons == "estimated")
-      throw Error("action recognize", "--skeletons estimated: the skeletal tracker (issue 10) is not in the tracking "
-                                      "pipeline yet; use a recording with skeletons (--skeletons recorded)");
-    if (a->skeletons != "recorded")
+    const bool estimated = a->skeletons == "estimated";
+    if (!estimated && a->skeletons != "recorded")
       throw Error("action recognize", "--skeletons must be recorded or estimated (got '" + a->skeletons + "')");
     // Input first: a missing input fails before any training.
     const bool is_recording = isRecording(a->input);
-    if (!is_recording && !fs::is_regular_file(a->input))
+    if (!estimated && !is_recording && !fs::is_regular_file(a->input))
       throw Error(a->input, "neither a recording folder nor a UTKinect joints file");
+    if (estimated && !fs::exists(a->input)) throw Error(a->input, "no such input");
     const Method method = methodFor(a->method, o);
     const action::SkeletonDescriber& describe = method.describe;
     std::vector<action::ActionStream> streams;
-    if (is_recording) {
+    if (estimated) {
+      streams = estimatedStreams(a->input, global.config, describe, global.quiet);
+    } else if (is_recording) {
       RecordingSource rec(a->input);
       streams = action::recordingStreams(rec, {}, describe, true, false);
     } else {
@@ -181,23 +243,26 @@ void addDetectEval(CLI::App& action, Global& global) {
   CLI::App* cmd = action.add_subcommand(
       "detect-eval", "online action detection scored leave-one-person-out: frame accuracy and segment F1");
   struct Args {
-    std::string dataset, format, label_file = "actionLabel.txt", method = "joints", segments;
-    double train_step = 0.5, min_iou = 0.5;
+    std::string dataset, format, label_file = "actionLabel.txt", method, segments;  // method empty: action.online_method
+    double train_step = 0, min_iou = 0.5;  // train_step not given: action.train_step_s
     bool json = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "UTKinect-Action3D folder or a recording with actions")->required();
   cmd->add_option("--format", a->format, "utkinect | recording")->required();
   cmd->add_option("--label-file", a->label_file, "UTKinect label file, relative to the dataset (default actionLabel.txt)");
-  cmd->add_option("--method", a->method, "per-frame skeleton descriptor (default joints)");
-  cmd->add_option("--train-step", a->train_step, "training windows end every this many seconds (default 0.5)");
+  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body (default: action.online_method)");
+  CLI::Option* step = cmd->add_option("--train-step", a->train_step,
+                                      "training windows end every this many seconds (default: action.train_step_s)");
   cmd->add_option("--min-iou", a->min_iou, "temporal IoU a detected segment needs to match a true one (default 0.5)");
   cmd->add_option("--segments", a->segments, "also write the detected segments (JSON Lines, with the stream name)");
   cmd->add_flag("--json", a->json, "print the scores as JSON");
-  cmd->callback([&global, a] {
+  cmd->callback([&global, a, step] {
     resolveConfig(global);
     const ActionOptions& o = global.config.action;
     o.validate();
+    if (step->count() == 0) a->train_step = o.train_step_s;
+    if (a->method.empty()) a->method = o.online_method;
     checkStep(a->train_step);
     const Method method = methodFor(a->method, o);
     const Dataset d = loadDataset(a->dataset, a->format, a->label_file, method.describe, global.config.io);

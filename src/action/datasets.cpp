@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "rgbd_people/action/recording_clips.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/skeleton_io.h"
@@ -19,7 +20,7 @@ bool allZero(const Skeleton& s) {
 }  // namespace
 
 const std::vector<std::string>& datasetFormats() {
-  static const std::vector<std::string> names = {"utkinect", "msr-action3d"};
+  static const std::vector<std::string> names = {"utkinect", "msr-action3d", "recording"};
   return names;
 }
 
@@ -90,7 +91,8 @@ SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions&
 SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io) {
   if (format == "utkinect") return readUtkinectClips(folder, "actionLabel.txt", io);
   if (format == "msr-action3d") return readMsrAction3dClips(folder, io);
-  throw Error("action", "unknown dataset format '" + format + "' (names: utkinect, msr-action3d)");
+  if (format == "recording") return readRecordingClips(folder);
+  throw Error("action", "unknown dataset format '" + format + "' (names: utkinect, msr-action3d, recording)");
 }
 
 std::vector<ClipFeatures> datasetFeatures(const SkeletonDataset& dataset, const std::string& method,

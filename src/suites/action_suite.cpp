@@ -12,9 +12,10 @@
 #include <random>
 
 #include "rgbd_people/action/cloud.h"
-#include "rgbd_people/action/flow_descriptor.h"
-#include "rgbd_people/action/motion_flow.h"
+#include "rgbd_people/action/flow_methods.h"
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/pose/forest.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/sim/motion.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
@@ -66,7 +67,9 @@ sim::Scenario clipScenario(const Job& job, std::uint64_t seed) {
   return s;
 }
 
-ActionClipData renderClip(const Job& job, std::uint64_t seed, const Config& base, double scale, int flow_frames) {
+// `forest`: run the project's skeletal tracker on every frame (ActionSuiteOptions::estimated_skeletons).
+ActionClipData renderClip(const Job& job, std::uint64_t seed, const Config& base, double scale, int flow_frames,
+                          const pose::BodyPartForest* forest) {
   Config config = base;
   config.sensor.resolution_scale = scale;
   const sim::Scenario sc = clipScenario(job, seed);
@@ -93,20 +96,29 @@ ActionClipData renderClip(const Job& job, std::uint64_t seed, const Config& base
   clip.name = sim::actionNames()[std::size_t(job.action)] + "/actor" + std::to_string(job.actor) + "/rep" +
               std::to_string(job.repetition);
   const ActionOptions& ao = config.action;
-  const action::FlowSteps full{true, true, true}, raw{true, false, false}, mean{true, true, false};
   std::vector<cv::Mat> sum_rows, raw_rows, mean_rows;
   sim::WorldFrame wf;
   action::ColoredCloud previous;
   bool have_previous = false;
   cv::Mat mask;
+  std::optional<pose::SkeletonEstimator> estimator;
+  if (forest) estimator.emplace(config.skeleton, *forest);
+  std::optional<Skeleton> estimate;
   while (world.next(wf)) {
     const std::int64_t k = wf.sensor.frame.index;
     if (k > end) break;
-    if (k < start - 1) continue;
     const bool is_flow = k >= start && wanted[std::size_t(k)];
-    const bool is_source = k + 1 <= end && wanted[std::size_t(k + 1)];
-    if (!is_flow && !is_source) continue;
+    const bool is_source = k >= start - 1 && k + 1 <= end && wanted[std::size_t(k + 1)];
+    if (!estimator && !is_flow && !is_source) continue;
     cv::compare(wf.sensor.person, cv::Scalar(id), mask, cv::CMP_EQ);
+    if (estimator) {  // every frame, as a live tracker would see them
+      const PersonTruth* t = nullptr;
+      for (const PersonTruth& p : wf.truth.persons)
+        if (p.id == id) t = &p;
+      estimate = estimator->estimate(wf.sensor.frame, mask, id, std::nullopt,
+                                     t ? std::optional<double>(t->height) : std::nullopt);
+      if (!is_flow && !is_source) continue;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     action::ColoredCloud cloud = action::voxelize(action::personCloud(wf.sensor.frame, mask), ao.voxel_size);
     if (!is_flow) {  // only the source of the next frame's flow
@@ -119,18 +131,16 @@ ActionClipData renderClip(const Job& job, std::uint64_t seed, const Config& base
     for (const PersonTruth& p : wf.truth.persons)
       if (p.id == id) truth = &p;
     const double height = truth ? truth->height : world.people().front().shape.height;
-    const Eigen::Vector3f centre = cloud.empty() ? Eigen::Vector3f(0, 0, 3) : action::cloudCentroid(cloud);
-    const action::MotionFlow f_raw = action::computeMotionFlow(previous, cloud, ao, raw);
-    const action::MotionFlow f_full = action::rejectOutliers(f_raw, ao, full);
-    const action::MotionFlow f_mean = action::rejectOutliers(f_raw, ao, mean);
-    sum_rows.push_back(action::flowDescriptor(f_full, centre, height, action::FlowDescriptorKind::SumFlow, ao));
-    raw_rows.push_back(action::flowDescriptor(f_raw, centre, height, action::FlowDescriptorKind::SumFlow, ao));
-    mean_rows.push_back(action::flowDescriptor(f_mean, centre, height, action::FlowDescriptorKind::MeanFlow, ao));
+    const action::FlowRows rows = action::flowRows(previous, cloud, height, ao);
+    sum_rows.push_back(rows.sumflow);
+    raw_rows.push_back(rows.sumflow_raw);
+    mean_rows.push_back(rows.meanflow);
     const auto t1 = std::chrono::steady_clock::now();
     clip.flow_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     clip.stamps.push_back(wf.sensor.frame.stamp);
     clip.heights.push_back(height);
     clip.points.push_back(int(cloud.size()));
+    if (estimator) clip.estimated_skeletons.push_back(estimate);
     if (truth) {
       clip.skeletons.push_back(truth->tracker_skeleton);
       clip.true_skeletons.push_back(truth->skeleton ? *truth->skeleton : Skeleton(JointSet::Kinect20));
@@ -166,10 +176,7 @@ std::vector<std::pair<std::string, std::string>> actionSuites() {
            "Kinect (QVGA), facing it; Kinect 20-joint tracker-like skeletons"}};
 }
 
-const std::vector<std::string>& flowSuiteMethods() {
-  static const std::vector<std::string> m{"sumflow", "sumflow-raw", "meanflow"};
-  return m;
-}
+const std::vector<std::string>& flowSuiteMethods() { return action::flowMethods(); }
 
 std::vector<ActionClipData> generateActionClips(const ActionSuiteOptions& options, const Config& config) {
   options.validate();
@@ -185,11 +192,17 @@ std::vector<ActionClipData> generateActionClips(const ActionSuiteOptions& option
     options.log("action suite " + options.suite + ": " + std::to_string(actions) + " actions x " +
                 std::to_string(actors) + " actors x " + std::to_string(reps) + " repetitions, " +
                 std::to_string(options.jobs) + " jobs");
+  std::optional<pose::BodyPartForest> forest;  // loaded once, shared by the jobs (read-only)
+  if (options.estimated_skeletons) {
+    config.skeleton.validate();
+    forest = pose::BodyPartForest::load(config.skeleton.model.empty() ? pose::defaultModelPath() : config.skeleton.model);
+  }
   std::vector<ActionClipData> out(jobs.size());
   std::mutex m;
   std::size_t done = 0;
   parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
-    out[i] = renderClip(jobs[i], options.seed, config, options.resolution_scale, options.flow_frames);
+    out[i] = renderClip(jobs[i], options.seed, config, options.resolution_scale, options.flow_frames,
+                        forest ? &*forest : nullptr);
     std::lock_guard<std::mutex> lock(m);
     ++done;
     if (options.progress) options.progress(done, jobs.size());
@@ -200,15 +213,12 @@ std::vector<ActionClipData> generateActionClips(const ActionSuiteOptions& option
 }
 
 std::vector<action::ClipFeatures> flowClipFeatures(const std::vector<ActionClipData>& clips, const std::string& method) {
-  int which = -1;
-  for (std::size_t i = 0; i < flowSuiteMethods().size(); ++i)
-    if (flowSuiteMethods()[i] == method) which = int(i);
-  need(which >= 0, "unknown flow method '" + method + "' (methods: sumflow, sumflow-raw, meanflow)");
+  need(action::isFlowMethod(method), "unknown flow method '" + method + "' (methods: sumflow, sumflow-raw, meanflow)");
   std::vector<action::ClipFeatures> out;
   out.reserve(clips.size());
   for (const ActionClipData& c : clips) {
     action::ClipFeatures f;
-    f.frames = which == 0 ? c.sumflow : which == 1 ? c.sumflow_raw : c.meanflow;
+    f.frames = method == "sumflow" ? c.sumflow : method == "sumflow-raw" ? c.sumflow_raw : c.meanflow;
     f.stamps = c.stamps;
     f.label = c.action;
     f.subject = c.actor;

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "cli/cli_run.h"
 #include "support/test_support.h"
@@ -54,6 +56,67 @@ TEST(ActionEvalCli, BadInputGivesOneLineErrors) {
   const test::CliRun f = test::runCli("action eval --dataset " + missing + " --format kinetics");
   EXPECT_EQ(f.status, 1);
   EXPECT_NE(f.err.find("msr-action3d"), std::string::npos) << f.err;
+}
+
+// Two actors doing their first few IAS-Lab actions (simulator scenario `actions`), QVGA at 10 Hz,
+// written once for the tests below.
+const std::string& actionsRecording() {
+  static const std::string dir = [] {
+    const std::string out = test::tempDir() + "/actions_rec";
+    const test::CliRun r = test::runCli("-q --set sensor.resolution_scale=0.5 --set sensor.frame_rate=10 simulate "
+                                        "--scenario actions --people 2 --seed 3 --frames 130 -o " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return out;
+  }();
+  return dir;
+}
+
+TEST(ActionEvalCli, RecordingWithFlowAndSkeletonMethods) {
+  const std::string rec = actionsRecording();
+  for (const std::string method : {"sumflow", "dP"}) {
+    const test::CliRun r =
+        test::runCli("-q action eval --dataset " + rec + " --format recording --method " + method +
+                     " --frames 5 --classifier nn --json");
+    ASSERT_EQ(r.status, 0) << method << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["protocol"], "leave-one-person-out");
+    EXPECT_EQ(j["method"], method);
+    // 13 s hold a few actions of each actor; those not begun by the last frame are skipped.
+    EXPECT_GE(j["clips"].get<int>(), 4) << r.out;
+    EXPECT_EQ(j["tested"], j["clips"]);
+    EXPECT_GE(j["classes"].size(), 2u);
+    const double acc = j["accuracy"].get<double>();
+    EXPECT_GE(acc, 0.0);
+    EXPECT_LE(acc, 1.0);
+  }
+  const test::CliRun u = test::runCli("action eval --dataset " + rec + " --format utkinect --method sumflow");
+  EXPECT_EQ(u.status, 1);
+  EXPECT_NE(u.err.find("only format recording"), std::string::npos) << u.err;
+}
+
+TEST(ActionRecognizeCli, EstimatedSkeletonsFromTheTrackingPipeline) {
+  const std::string rec = actionsRecording();
+  const std::string out = test::tempDir() + "/estimated_segments.jsonl";
+  const test::CliRun r =
+      test::runCli("-q --set action.frames=10 --set action.pca_variance=0 action recognize " + rec +
+                   " --skeletons estimated --train-dataset " + rec + " --train-format recording --train-step 1 -o " +
+                   out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out);
+  std::string line;
+  std::set<int> tracks;
+  int n = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    tracks.insert(j["person"].get<int>());
+    EXPECT_LE(j["start_frame"].get<std::int64_t>(), j["end_frame"].get<std::int64_t>());
+    EXPECT_LT(j["end_frame"].get<std::int64_t>(), 130);
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+  // Two actors, each followed by its own track (ids are the tracker's).
+  EXPECT_GE(tracks.size(), 1u);
+  EXPECT_LE(tracks.size(), 4u);
 }
 
 }  // namespace

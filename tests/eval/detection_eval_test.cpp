@@ -40,14 +40,7 @@ Detection det(double confidence, cv::Rect2d box, Eigen::Vector3d world = {0, 0, 
   return d;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 MatchOptions opts3d(PositionFrame frame = PositionFrame::World) {
   MatchOptions o;

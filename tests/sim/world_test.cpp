@@ -21,14 +21,7 @@
 namespace rgbd_people::sim {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 Config smallConfig() {
   Config c;

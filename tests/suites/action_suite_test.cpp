@@ -75,6 +75,34 @@ TEST(ActionSuite, ClipsCarryFlowDescriptorsAndSkeletons) {
   }
 }
 
+TEST(ActionSuite, EstimatedSkeletonsFollowTheActor) {
+  ActionSuiteOptions o = small(1);
+  o.actors = 1;
+  o.resolution_scale = 0.5;  // the estimator's crops are made for QVGA-like focal lengths
+  o.estimated_skeletons = true;
+  const std::vector<ActionClipData> a = generateActionClips(o, tenHertz());
+  ASSERT_EQ(a.size(), 1u);
+  const ActionClipData& c = a[0];
+  ASSERT_EQ(c.estimated_skeletons.size(), c.stamps.size());
+  int with = 0;
+  double err = 0;
+  int joints = 0;
+  for (std::size_t k = 0; k < c.stamps.size(); ++k) {
+    if (!c.estimated_skeletons[k]) continue;
+    ++with;
+    EXPECT_EQ(c.estimated_skeletons[k]->stamp, c.stamps[k]);
+    for (std::size_t j = 0; j < c.true_skeletons[k].joints().size(); ++j) {
+      err += (c.estimated_skeletons[k]->joints()[j].position - c.true_skeletons[k].joints()[j].position).norm();
+      ++joints;
+    }
+  }
+  EXPECT_EQ(with, int(c.stamps.size()));  // a frontal actor at 3 m: a skeleton in every frame
+  ASSERT_GT(joints, 0);
+  EXPECT_LT(err / joints, 0.25) << "mean joint error, m";  // issue 10 measures ~0.15-0.2 m on such views
+  // Off by default: nothing estimated.
+  EXPECT_TRUE(generateActionClips(small(1), tenHertz())[0].estimated_skeletons.empty());
+}
+
 TEST(ActionSuite, BadOptionsThrow) {
   ActionSuiteOptions o;
   o.suite = "msr-like";

@@ -1,5 +1,7 @@
 #include "support/test_support.h"
 
+#include "rgbd_people/core/error.h"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -24,6 +26,15 @@ std::string tempDir() {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace rgbd_people::test

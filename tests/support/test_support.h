@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
 
 namespace rgbd_people::test {
@@ -15,6 +16,8 @@ bool haveSharedData(const std::string& relative);
 std::string tempDir();
 /// Path of a file in the source tree.
 std::string sourcePath(const std::string& relative);
+/// The message of the rgbd_people::Error that `f` throws, or "" when it throws none.
+std::string errorOf(const std::function<void()>& f);
 
 }  // namespace rgbd_people::test
 

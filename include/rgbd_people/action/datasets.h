@@ -21,7 +21,7 @@ struct SkeletonClip {
 };
 
 struct SkeletonDataset {
-  std::string format;                ///< "utkinect" | "msr-action3d"
+  std::string format;                ///< "utkinect" | "msr-action3d" | "recording"
   std::vector<std::string> classes;  ///< action names, label = index
   std::vector<SkeletonClip> clips;
   std::vector<std::string> warnings; ///< skipped sequences / segments, one line each
@@ -43,7 +43,8 @@ SkeletonDataset readUtkinectClips(const std::string& folder, const std::string& 
 /// Throws Error(folder, ...) when the folder is missing or no clip is left.
 SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions& io = {});
 
-/// Reads `folder` in `format` (datasetFormats()). Throws Error("action", ...) listing the names for an
+/// Reads `folder` in `format` (datasetFormats(); "recording": readRecordingClips in
+/// action/recording_clips.h, tracker-like skeletons). Throws Error("action", ...) listing the names for an
 /// unknown format.
 SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io = {});
 

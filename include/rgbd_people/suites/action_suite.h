@@ -30,6 +30,11 @@ struct ActionSuiteOptions {
   /// Frames of a clip whose flow is computed (each from the frame just before it), evenly spaced over
   /// the action (the sequence descriptor samples at most 30 of them anyway); 0 = every frame.
   int flow_frames = 30;
+  /// Also run the project's own skeletal tracker (pose::SkeletonEstimator, config.skeleton) on every
+  /// frame of the clip, lead-in included (its temporal state carries over as a live tracker's would),
+  /// on the true person mask with the actor's stature as the bone-length prior; fills
+  /// ActionClipData::estimated_skeletons. About 5-10 ms per frame.
+  bool estimated_skeletons = false;
   std::function<void(const std::string&)> log;  ///< progress lines; may be empty
   /// Called after each clip (done, total), one call at a time; may throw to stop. May be empty.
   std::function<void(std::size_t, std::size_t)> progress;
@@ -54,6 +59,9 @@ struct ActionClipData {
   /// optical frame) per frame; nullopt while the tracker has none.
   std::vector<std::optional<Skeleton>> skeletons;
   std::vector<Skeleton> true_skeletons;  ///< the exact skeleton per frame (camera optical frame)
+  /// The project's own estimate per frame (ActionSuiteOptions::estimated_skeletons; empty otherwise);
+  /// nullopt where the estimator returned none.
+  std::vector<std::optional<Skeleton>> estimated_skeletons;
   std::vector<double> heights;           ///< person's stature per frame, m (the grid's scale)
   std::vector<int> points;               ///< voxelized person-cloud size per frame
   std::vector<double> flow_ms;           ///< flow + the three descriptors per frame, ms
