@@ -95,8 +95,9 @@ TEST(ActionEvalCli, RecordingWithFlowAndSkeletonMethods) {
 }
 
 TEST(ActionRecognizeCli, EstimatedSkeletonsFromTheTrackingPipeline) {
-  const std::string rec = actionsRecording();
+  // tempDir() empties this test's folder: take it before the recording is written into it.
   const std::string out = test::tempDir() + "/estimated_segments.jsonl";
+  const std::string rec = actionsRecording();
   const test::CliRun r =
       test::runCli("-q --set action.frames=10 --set action.pca_variance=0 action recognize " + rec +
                    " --skeletons estimated --train-dataset " + rec + " --train-format recording --train-step 1 -o " +
