@@ -860,6 +860,71 @@ struct LongTermReidOptions {
   void validate() const;
 };
 
+/// ROS 1 adapters (ros/, docs/ros.md): tf frames, topic synchronisation, markers and the bag reader's
+/// topics. Only the ROS nodes and the bag reader use them; the algorithms never see ROS.
+struct RosOptions {
+  /// World frame of tracks and markers (REP-105: a fixed frame such as "world", "map" or "odom").
+  std::string world_frame = "world";
+  /// Robot frames for the bag writer's odometry (REP-105).
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  /// Tracker node: without a tf from the detection's camera frame to world_frame, use the detector's
+  /// ground plane as the world (a static camera; thesis 3.3.2), as tracker.world_frame "ground" does.
+  bool fallback_to_ground = true;
+  /// Longest wait for a transform at a message's stamp, s.
+  double tf_timeout = 0.1;
+  /// Detector node: input "images" (registered depth + colour + camera info, approximate-time
+  /// synchronised) or "cloud" (an organized XYZRGB PointCloud2).
+  std::string input = "images";
+  /// Approximate-time synchroniser queue (messages per topic) and largest stamp spread of a set, s.
+  int sync_queue = 10;
+  double sync_max_interval = 0.05;
+  /// Subscriber / publisher queue sizes (messages).
+  int queue_size = 5;
+  /// Detector node: also publish the colour image with the detections drawn (debug_image).
+  bool debug_image = false;
+  /// Tracker node: rviz markers (boxes, ids, trajectories) and how many positions a trajectory keeps.
+  bool markers = true;
+  int trajectory_length = 100;
+  /// Bag reader (`rgbd-people track x.bag`) and writer (`simulate --format bag`): topics, KTP-era
+  /// openni_launch names (thesis B.1.2 KTP bags: RGB, registered depth, odometry, tf).
+  std::string bag_depth_topic = "/camera/depth_registered/image_raw";
+  std::string bag_color_topic = "/camera/rgb/image_color";
+  std::string bag_camera_info_topic = "/camera/rgb/camera_info";
+  /// An organized sensor_msgs/PointCloud2 topic read instead of depth + colour when not empty.
+  std::string bag_points_topic = "";
+  std::string bag_odometry_topic = "/odom";
+  std::string bag_truth_topic = "/rgbd_people/ground_truth";
+  /// Largest stamp difference between a depth image and the colour image paired with it, s.
+  double bag_max_pair_interval = 0.02;
+
+  template <class V>
+  void visit(V& v) {
+    v("world_frame", world_frame, "-", "tf frame of tracks and markers", "REP-105 (fixed frame)");
+    v("odom_frame", odom_frame, "-", "odometry frame written into bags", "REP-105");
+    v("base_frame", base_frame, "-", "robot base frame written into bags", "REP-105");
+    v("fallback_to_ground", fallback_to_ground, "-", "without a tf to world_frame, use the detector's ground plane", "thesis 3.3.2 (static camera)");
+    v("tf_timeout", tf_timeout, "s", "longest wait for a transform at a message's stamp", "project choice");
+    v("input", input, "-", "detector node input: images (depth + colour + camera info) or cloud (PointCloud2)", "thesis 3.8 (any driver)");
+    v("sync_queue", sync_queue, "msgs", "approximate-time synchroniser queue per topic", "project choice (message_filters default scale)");
+    v("sync_max_interval", sync_max_interval, "s", "largest stamp spread of a synchronised set", "project choice (Kinect registration: < 1 frame)");
+    v("queue_size", queue_size, "msgs", "subscriber and publisher queue sizes", "project choice");
+    v("debug_image", debug_image, "-", "detector node publishes the colour image with its detections", "project choice");
+    v("markers", markers, "-", "tracker node publishes rviz markers", "project choice");
+    v("trajectory_length", trajectory_length, "positions", "positions kept per track trajectory marker", "project choice");
+    v("bag_depth_topic", bag_depth_topic, "-", "depth image topic read from / written to bags", "KTP-era openni_launch names (thesis B.1.2)");
+    v("bag_color_topic", bag_color_topic, "-", "colour image topic in bags", "KTP-era openni_launch names (thesis B.1.2)");
+    v("bag_camera_info_topic", bag_camera_info_topic, "-", "camera info topic in bags", "KTP-era openni_launch names (thesis B.1.2)");
+    v("bag_points_topic", bag_points_topic, "-", "organized PointCloud2 topic read instead of images when set", "project choice");
+    v("bag_odometry_topic", bag_odometry_topic, "-", "nav_msgs/Odometry topic in bags", "thesis B.1.2 (KTP robot odometry)");
+    v("bag_truth_topic", bag_truth_topic, "-", "ground-truth topic written by the simulator", "project choice");
+    v("bag_max_pair_interval", bag_max_pair_interval, "s", "largest depth-colour stamp difference when pairing bag images", "project choice (< 1 frame at 30 Hz)");
+  }
+
+  /// Throws Error("ros", "<key>: ...") for an invalid value (defined in src/io/ros_options.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -876,6 +941,7 @@ struct Config {
   SkeletonOptions skeleton;
   SkeletonTrainOptions skeleton_train;
   ActionOptions action;
+  RosOptions ros;
 
   template <class V>
   void visit(V& v) {
@@ -893,6 +959,7 @@ struct Config {
     v.section("skeleton", skeleton);
     v.section("skeleton_train", skeleton_train);
     v.section("action", action);
+    v.section("ros", ros);
   }
 };
 
