@@ -18,6 +18,7 @@ set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "
 
 option(RGBDP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RGBDP_BUILD_BENCH "Build the benchmarks" ON)
+option(RGBDP_BUILD_ROS "Build the ROS 1 nodes, nodelets and bag support when ROS 1 is installed (docs/ros.md)" ON)
 option(RGBDP_BUILD_FUZZ "Build the libFuzzer targets with clang in a sub-build and run them briefly as tests" ON)
 # Set by the fuzz sub-build itself: only the parsing rooms (core, io, sim) and the fuzz targets.
 option(RGBDP_FUZZ_ONLY "Internal: build only core, io, sim, detect and the fuzz targets (clang, libFuzzer)" OFF)
@@ -125,6 +126,15 @@ target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}
 rgbdp_warnings(rgbd-people)
 if(TARGET rgbd_people_baseline)  # PCL's people detector for `rgbd-people bench detect --baseline pcl`
   target_link_libraries(rgbd-people PRIVATE rgbd_people_baseline)
+endif()
+
+# ---- ROS 1 adapters (ros/, docs/ros.md): only where Debian's ROS 1 is installed ------------------
+set(RGBDP_ROS_FOUND FALSE)
+if(RGBDP_BUILD_ROS)
+  add_subdirectory(ros)
+endif()
+if(TARGET rgbd_people_bag)  # `rgbd-people track x.bag`, `simulate --format bag`
+  target_link_libraries(rgbd-people PRIVATE rgbd_people_bag)
 endif()
 
 if(RGBDP_BUILD_TESTS)

@@ -40,6 +40,30 @@ if(TARGET test_cli)
   add_dependencies(test_cli rgbd-people)
 endif()
 
+# ROS 1 (docs/ros.md): bag support and the nodes, tested with a real rosmaster the tests start
+# themselves. Without ROS one test says so and is skipped.
+if(TARGET rgbd_people_bag)
+  set(ros_test_libs rgbd_people_bag)
+  if(TARGET rgbd_people_ros)
+    list(APPEND ros_test_libs rgbd_people_ros)
+  endif()
+  rgbdp_room_tests(ros ${ros_test_libs} rgbd_people_ros_deps)
+  if(TARGET test_ros)
+    target_include_directories(test_ros PRIVATE ${PROJECT_SOURCE_DIR}/ros/include)
+    target_compile_definitions(test_ros PRIVATE RGBDP_ROS_BIN_DIR="${PROJECT_BINARY_DIR}/ros"
+                               RGBDP_ROS_SHARE_DIR="${PROJECT_BINARY_DIR}/ros/share")
+    foreach(node rgbd_people_detector rgbd_people_tracker rgbd_people_nodelets)
+      if(TARGET ${node})
+        add_dependencies(test_ros ${node})
+      endif()
+    endforeach()
+  endif()
+else()
+  add_test(NAME ros.not_installed
+           COMMAND ${CMAKE_COMMAND} -E echo "ROS 1 is not installed: the ROS tests are skipped (scripts/setup.sh installs it; docs/ros.md)")
+  set_tests_properties(ros.not_installed PROPERTIES SKIP_REGULAR_EXPRESSION "ROS 1 is not installed")
+endif()
+
 # Cross-checks against PCL's own implementation (the baseline). PCL stays out of the library.
 find_package(PCL 1.13 QUIET COMPONENTS common io people)
 if(PCL_FOUND)

@@ -42,7 +42,14 @@ bool folderHasImages(const fs::path& dir) {
   return false;
 }
 
+BagOpener& bagOpener() {
+  static BagOpener opener = nullptr;
+  return opener;
+}
+
 }  // namespace
+
+void setBagOpener(BagOpener opener) { bagOpener() = opener; }
 
 std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options) {
   std::error_code ec;
@@ -52,8 +59,13 @@ std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const Sour
     const std::string e = lowerExtension(p);
     if (e == ".pcd") return std::make_unique<PcdSource>(path, options);
     if (e == ".pgm") return std::make_unique<DisparityPgmSource>(path, options);
+    if (e == ".bag") {
+      if (!bagOpener())
+        throw Error(path, "ROS bag support is not built (install ROS 1 with scripts/setup.sh and rebuild; docs/ros.md)");
+      return bagOpener()(path, options);
+    }
     if (p.filename() == "recording.yaml") return std::make_unique<RecordingSource>(p.parent_path().string());
-    throw Error(path, "unknown input kind (expected a .pcd or .pgm file, a recording folder or an image-pair folder)");
+    throw Error(path, "unknown input kind (expected a .pcd, .pgm or .bag file, a recording folder or an image-pair folder)");
   }
   if (!fs::is_directory(p, ec)) throw Error(path, "neither a file nor a folder");
   if (isRecording(path)) return std::make_unique<RecordingSource>(path);

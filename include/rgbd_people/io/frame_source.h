@@ -36,10 +36,16 @@ struct SourceOptions {
   std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats-images.md)
   std::string associations_file;     ///< TUM RGB-D associations file for image pairs
   bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
+  RosOptions ros;                    ///< ROS bags: topics and frames (io/bag.h)
 };
 
+/// Opener of .bag files, installed by registerBagSupport() (io/bag.h) where ROS is built.
+using BagOpener = std::unique_ptr<FrameSource> (*)(const std::string& path, const SourceOptions& options);
+void setBagOpener(BagOpener opener);
+
 /// Opens whatever `path` names: a .pcd file or a folder of them, a folder of depth/colour image
-/// pairs, a disparity .pgm or a folder of them, a recording folder (recording.yaml). Throws Error
+/// pairs, a disparity .pgm or a folder of them, a recording folder (recording.yaml), a ROS .bag
+/// (when the bag support is built and registered; else an Error says so). Throws Error
 /// naming the path when it is missing, empty or of no known kind.
 std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options = {});
 

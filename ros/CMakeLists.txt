@@ -1,0 +1,106 @@
+# ROS 1 adapters (docs/ros.md): messages, the detector and tracker nodes and nodelets, the bag reader
+# and writer. Built only when Debian's ROS 1 packages are installed (scripts/setup.sh installs them);
+# the library never depends on anything here. Plain CMake, no catkin workspace (../shared/ROS-NOTES.md).
+
+# Debian's ROS CMake configs run Python generators: use Debian's interpreter, not a pyenv one.
+set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's ROS modules")
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's ROS modules")
+
+set(rgbdp_ros_packages roscpp rosbag tf2_ros tf2 message_filters sensor_msgs nav_msgs geometry_msgs std_msgs
+    tf2_msgs visualization_msgs nodelet)
+set(RGBDP_ROS_FOUND TRUE)
+foreach(pkg ${rgbdp_ros_packages})
+  find_package(${pkg} QUIET)
+  if(NOT ${pkg}_FOUND)
+    set(RGBDP_ROS_FOUND FALSE)
+    set(RGBDP_ROS_MISSING "${RGBDP_ROS_MISSING} ${pkg}")
+  endif()
+endforeach()
+find_program(RGBDP_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH)
+if(NOT RGBDP_GENCPP)
+  set(RGBDP_ROS_FOUND FALSE)
+  set(RGBDP_ROS_MISSING "${RGBDP_ROS_MISSING} gencpp")
+endif()
+set(RGBDP_ROS_FOUND ${RGBDP_ROS_FOUND} PARENT_SCOPE)
+if(NOT RGBDP_ROS_FOUND)
+  message(STATUS "ROS 1 not found (missing:${RGBDP_ROS_MISSING}): no ROS nodes, no bag support")
+  return()
+endif()
+message(STATUS "ROS 1 found: building the ROS nodes and bag support (docs/ros.md)")
+
+# ---- messages: gencpp called directly, one call per .msg ------------------------------------------
+set(msg_dir ${CMAKE_CURRENT_SOURCE_DIR}/rgbd_people_msgs/msg)
+set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(GLOB msg_files CONFIGURE_DEPENDS ${msg_dir}/*.msg)
+set(msg_headers)
+foreach(msg ${msg_files})
+  get_filename_component(name ${msg} NAME_WE)
+  set(header ${gen_root}/rgbd_people_msgs/${name}.h)
+  add_custom_command(OUTPUT ${header}
+    COMMAND /usr/bin/python3 ${RGBDP_GENCPP} ${msg} -p rgbd_people_msgs -o ${gen_root}/rgbd_people_msgs
+            -e /usr/share/gencpp -I rgbd_people_msgs:${msg_dir} -I std_msgs:/usr/share/std_msgs/msg
+            -I geometry_msgs:/usr/share/geometry_msgs/msg
+    DEPENDS ${msg_files} COMMENT "gencpp ${name}.msg" VERBATIM)
+  list(APPEND msg_headers ${header})
+endforeach()
+add_custom_target(rgbd_people_msgs_gen DEPENDS ${msg_headers})
+
+# The ROS packages' include folders and libraries as one INTERFACE target (their configs export no
+# imported targets).
+set(ros_includes)
+set(ros_libs)
+foreach(pkg ${rgbdp_ros_packages})
+  list(APPEND ros_includes ${${pkg}_INCLUDE_DIRS})
+  list(APPEND ros_libs ${${pkg}_LIBRARIES})
+endforeach()
+list(REMOVE_DUPLICATES ros_includes)
+add_library(rgbd_people_ros_deps INTERFACE)
+target_include_directories(rgbd_people_ros_deps SYSTEM INTERFACE ${gen_root} ${ros_includes})
+target_link_libraries(rgbd_people_ros_deps INTERFACE ${ros_libs})
+add_dependencies(rgbd_people_ros_deps rgbd_people_msgs_gen)
+
+# ---- bag reader and writer (include/rgbd_people/io/bag.h: no ROS in the header) -------------------
+file(GLOB bag_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/bag/*.cpp)
+if(bag_srcs)
+  add_library(rgbd_people_bag STATIC ${bag_srcs})
+  target_link_libraries(rgbd_people_bag PUBLIC rgbd_people_io rgbd_people_core PRIVATE rgbd_people_ros_deps opencv_imgproc)
+  target_compile_definitions(rgbd_people_bag PUBLIC RGBDP_HAVE_ROSBAG=1)
+  target_include_directories(rgbd_people_bag PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(rgbd_people_bag PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  rgbdp_warnings(rgbd_people_bag)
+endif()
+
+# ---- the adapters: conversions, parameters, detector and tracker cores ----------------------------
+file(GLOB ros_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(ros_srcs)
+  add_library(rgbd_people_ros STATIC ${ros_srcs})
+  target_include_directories(rgbd_people_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(rgbd_people_ros PUBLIC rgbd_people rgbd_people_ros_deps)
+  set_target_properties(rgbd_people_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  rgbdp_warnings(rgbd_people_ros)
+
+  # Nodes: rgbd_people_detector, rgbd_people_tracker, ... (ros/nodes/<name>.cpp).
+  file(GLOB node_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*.cpp)
+  foreach(src ${node_srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE rgbd_people_ros)
+    rgbdp_warnings(${name})
+  endforeach()
+
+  # Nodelets: one plugin library, declared in nodelet_plugins.xml (ros/package.xml exports it).
+  file(GLOB nodelet_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nodelets/*.cpp)
+  if(nodelet_srcs)
+    add_library(rgbd_people_nodelets SHARED ${nodelet_srcs})
+    target_link_libraries(rgbd_people_nodelets PRIVATE rgbd_people_ros)
+    rgbdp_warnings(rgbd_people_nodelets)
+  endif()
+  # A ROS package folder in the build tree (package.xml, plugin description, launch, rviz) so that
+  # ROS_PACKAGE_PATH=<build>/ros/share finds package rgbd_people and its nodelets.
+  set(pkg_share ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/package.xml ${pkg_share}/package.xml COPYONLY)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in AND TARGET rgbd_people_nodelets)
+    file(GENERATE OUTPUT ${pkg_share}/nodelet_plugins.xml
+         INPUT ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in)
+  endif()
+endif()
