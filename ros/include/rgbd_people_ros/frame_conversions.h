@@ -1,0 +1,102 @@
+// Conversions between ROS 1 messages and rgbd_people types (docs/ros-bags.md, "Encodings"): images,
+// camera info, organized point clouds, transforms and poses. Message types only, no node handles, so
+// the bag reader/writer (ros/src/bag) and the nodes share them. Every conversion of bad input throws
+// rgbd_people::Error("<topic>: <problem>") with one line naming the topic and the problem.
+#pragma once
+
+#include <geometry_msgs/Pose.h>
+#include <geometry_msgs/Transform.h>
+#include <ros/time.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
+
+#include <optional>
+#include <string>
+
+#include "rgbd_people/core/frame.h"
+#include "rgbd_people/core/intrinsics.h"
+
+namespace rgbd_people::ros_adapter {
+
+// ---- time -------------------------------------------------------------------------------------------
+
+/// Seconds of a ROS time (sec + nsec * 1e-9).
+double toSeconds(const ros::Time& time);
+/// ROS time of `seconds` (rounded to the nanosecond). Throws Error(source, ...) for a negative,
+/// non-finite or out-of-range (beyond 2^32 s) time.
+ros::Time toRosTime(double seconds, const std::string& source = "stamp");
+/// Header of a frame's messages: stamp = Frame::stamp, frame_id = Frame::frame_id, seq = index.
+std_msgs::Header headerOf(const Frame& frame);
+
+// ---- messages -> frames -----------------------------------------------------------------------------
+
+/// Pinhole intrinsics from a CameraInfo's K matrix (fx = K[0], cx = K[2], fy = K[4], cy = K[5]).
+/// When image_width/height are given (> 0) the result is for that image: a camera info with size 0
+/// takes the image's size, one of another size with the same aspect ratio is rescaled (a registered
+/// depth image at a lower resolution than the colour camera's info); a different aspect ratio is an
+/// error. Throws Error(topic, ...) for zero, negative or non-finite intrinsics.
+Intrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info, const std::string& topic,
+                                    int image_width = 0, int image_height = 0);
+
+/// Depth image in metres (CV_32FC1, NaN where missing) from encoding 16UC1 / mono16 (millimetres,
+/// 0 = missing) or 32FC1 (metres; 0, negative, NaN and +-Inf = missing). Byte order from
+/// is_bigendian. Throws Error(topic, ...) for another encoding, a zero size, a step shorter than a
+/// row or data shorter than step x height (truncated).
+cv::Mat depthFromImage(const sensor_msgs::Image& image, const std::string& topic);
+/// Colour image as CV_8UC3 BGR from bgr8, rgb8, bgra8, rgba8 or mono8. Errors as depthFromImage.
+cv::Mat colorFromImage(const sensor_msgs::Image& image, const std::string& topic);
+
+/// Topic names used in the error messages of frameFromImages().
+struct ImageTopics {
+  std::string depth = "depth";
+  std::string depth_info = "depth camera_info";
+  std::string color = "color";
+  std::string color_info = "color camera_info";
+};
+
+/// One frame from a depth image and its camera info, optionally with a colour image (registered to
+/// the depth image, any resolution of the same aspect ratio) and its camera info. Without a colour
+/// camera info the colour intrinsics are the depth intrinsics rescaled to the colour size. Frame::stamp
+/// and frame_id come from the depth header (frame_id kept at its default when the header's is empty);
+/// Frame::source is the depth topic; index, sensor_pose and odometry stay unset. The result passes
+/// Frame::validate().
+Frame frameFromImages(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& depth_info,
+                      const sensor_msgs::Image* color = nullptr, const sensor_msgs::CameraInfo* color_info = nullptr,
+                      const ImageTopics& topics = {});
+
+/// One frame from an organized PointCloud2 (height > 1) with float32 fields x, y, z and optionally rgb
+/// or rgba (PCL packing: the 32-bit value 0xAARRGGBB). Frame::points holds x, y, z (NaN where any
+/// is non-finite), Frame::depth the z channel (NaN where z <= 0), Frame::color the colours (when
+/// present), both intrinsics estimated from the points (estimateIntrinsicsFromPoints); when fewer than
+/// 100 points are valid or no pinhole fits, `fallback` (rescaled to the cloud size) is used, or
+/// without one an Error is thrown. Throws Error(topic, ...) for an unorganized cloud, missing or
+/// non-float32 x/y/z, fields outside point_step, or data shorter than row_step x height.
+Frame frameFromCloud(const sensor_msgs::PointCloud2& cloud, const std::string& topic,
+                     const std::optional<Intrinsics>& fallback = std::nullopt);
+
+// ---- frames -> messages -----------------------------------------------------------------------------
+
+/// 32FC1 image (metres, NaN kept) from a CV_32FC1 depth image; little-endian, step = 4 x width.
+sensor_msgs::Image depthToImage(const cv::Mat& depth, const std_msgs::Header& header);
+/// bgr8 image from a CV_8UC3 BGR image; step = 3 x width.
+sensor_msgs::Image colorToImage(const cv::Mat& bgr, const std_msgs::Header& header);
+/// CameraInfo with K and P from the intrinsics, R = identity, plumb_bob with D = 0 (no distortion).
+sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const Intrinsics& k, const std_msgs::Header& header);
+/// Organized PointCloud2 (x, y, z, rgb float32, point_step 16, is_dense false) of a frame: from
+/// Frame::points, else back-projected from Frame::depth. Colour from Frame::color, resized (area
+/// interpolation) to the cloud's size when it differs; rgb = 0 without colour. Throws Error(source)
+/// for a frame with neither points nor depth.
+sensor_msgs::PointCloud2 cloudFromFrame(const Frame& frame, const std_msgs::Header& header);
+
+// ---- transforms ---------------------------------------------------------------------------------------
+
+geometry_msgs::Transform transformFromPose(const Pose& pose);
+geometry_msgs::Pose poseMsgFromPose(const Pose& pose);
+/// The rigid transform of a message; the quaternion is normalised. Throws Error(source, ...) for
+/// non-finite values or a zero quaternion.
+Pose poseFromTransform(const geometry_msgs::Transform& transform, const std::string& source = "transform");
+Pose poseFromPoseMsg(const geometry_msgs::Pose& pose, const std::string& source = "pose");
+
+}  // namespace rgbd_people::ros_adapter
