@@ -19,6 +19,11 @@ packages=(
   libeigen3-dev libopencv-dev libpcl-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  # ROS 1 (docs/ros.md): the nodes, nodelets, bags and the tests' rosmaster; iproute2 for the
+  # tests' emulated hosts (network namespaces).
+  ros-core-dev librosbag-dev libtf2-ros-dev libmessage-filters-dev libsensor-msgs-dev libnav-msgs-dev
+  libvisualization-msgs-dev libtf2-msgs-dev libnodeletlib-dev libnodelet-dev libbondcpp-dev libnodeletlib-tools
+  ros-message-generation python3-rosmaster python3-roslaunch iproute2
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -18,6 +18,7 @@ void RosOptions::validate() const {
   need(!odom_frame.empty() && odom_frame != world_frame, "odom_frame", "must be set and differ from world_frame");
   need(!base_frame.empty() && base_frame != odom_frame, "base_frame", "must be set and differ from odom_frame");
   need(std::isfinite(tf_timeout) && tf_timeout >= 0, "tf_timeout", "must be >= 0");
+  need(std::isfinite(idle_flush) && idle_flush > 0, "idle_flush", "must be positive");
   need(input == "images" || input == "cloud", "input", "must be images or cloud, not '" + input + "'");
   need(sync_queue >= 1, "sync_queue", "must be at least 1");
   need(std::isfinite(sync_max_interval) && sync_max_interval > 0, "sync_max_interval", "must be positive");

@@ -488,6 +488,15 @@ struct ReidOptions {
   /// describing, so patches over the silhouette do not describe the background (project extension;
   /// docs/reid-descriptors.md).
   bool mask_background = true;
+  /// Which joint of a left/right pair a descriptor belongs to. "viewer": a skeleton whose torso front
+  /// (shoulder + hip left axis x up) faces away from the camera is mirrored left/right before the
+  /// descriptors are computed, so that "left" is always the joint a person facing the camera has on
+  /// the left, as the Kinect SDK / NiTE trackers of the thesis's datasets label them (thesis
+  /// Appendix A); descriptors of the same image side then pair up between front and back views.
+  /// "skeleton": the skeleton's own sides as given. Project choice: with the project's
+  /// side-agnostic estimator (the person's true sides) "skeleton" pairs a back view's left shoulder
+  /// with a frontal gallery's left shoulder, patches of mirrored layout (docs/results.md).
+  std::string sides = "viewer";
   /// Frames used: those with at least this many tracked joints (Table 4.1 BIWI: all frames, 10-20 tracked;
   /// IAS-Lab: all 15 tracked). 0 = every frame with a skeleton.
   int min_tracked_joints = 0;
@@ -516,6 +525,7 @@ struct ReidOptions {
     v("matching", matching, "-", "tj (tracked joints of the probe) | aj (all joints, untracked replaced by the tracked mirror)", "thesis 4.1.5");
     v("no_hands_feet", no_hands_feet, "-", "leave wrists, hands, ankles and feet out (NHF)", "thesis 4.1.9");
     v("mask_background", mask_background, "-", "2D descriptors: pixels off the person's mask take the person's mean grey", "project extension (docs/reid-descriptors.md)");
+    v("sides", sides, "-", "viewer (skeletons facing away mirrored: the trackers' image-side labels) | skeleton (sides as given)", "thesis Appendix A (trackers' convention); project choice (measured, docs/results.md)");
     v("min_tracked_joints", min_tracked_joints, "joints", "frames with fewer tracked joints are not used (0 = all)", "thesis 4.1.9, Fig. 4.3");
     v("max_range", max_range, "m", "frames with the person farther than this are not used", "thesis 4.1.9, footnote 5");
     v("border_margin", border_margin, "px", "frames with the person's mask this close to the left/right border are not used", "thesis 4.1.9, footnote 5");
@@ -873,6 +883,9 @@ struct RosOptions {
   bool fallback_to_ground = true;
   /// Longest wait for a transform at a message's stamp, s.
   double tf_timeout = 0.1;
+  /// Tracker node: detection arrays held for time-stamp ordering (tracker.max_delay) are released
+  /// when no array has arrived for this long (wall clock, s): the end of a bag, every camera stopped.
+  double idle_flush = 0.5;
   /// Detector node: input "images" (registered depth + colour + camera info, approximate-time
   /// synchronised) or "cloud" (an organized XYZRGB PointCloud2).
   std::string input = "images";
@@ -905,6 +918,7 @@ struct RosOptions {
     v("base_frame", base_frame, "-", "robot base frame written into bags", "REP-105");
     v("fallback_to_ground", fallback_to_ground, "-", "without a tf to world_frame, use the detector's ground plane", "thesis 3.3.2 (static camera)");
     v("tf_timeout", tf_timeout, "s", "longest wait for a transform at a message's stamp", "project choice");
+    v("idle_flush", idle_flush, "s", "tracker node releases held detections after this long without input", "project choice (> a loaded detector's frame time)");
     v("input", input, "-", "detector node input: images (depth + colour + camera info) or cloud (PointCloud2)", "thesis 3.8 (any driver)");
     v("sync_queue", sync_queue, "msgs", "approximate-time synchroniser queue per topic", "project choice (message_filters default scale)");
     v("sync_max_interval", sync_max_interval, "s", "largest stamp spread of a synchronised set", "project choice (Kinect registration: < 1 frame)");
