@@ -37,6 +37,8 @@ void ReidOptions::validate() const {
   require(radius_depth == "root" || radius_depth == "joint", "reid", "radius_depth",
           "must be root or joint (got '" + radius_depth + "')");
   require(matching == "tj" || matching == "aj", "reid", "matching", "must be tj or aj (got '" + matching + "')");
+  require(sides == "viewer" || sides == "skeleton", "reid", "sides",
+          "must be viewer or skeleton (got '" + sides + "')");
   require(min_tracked_joints >= 0 && min_tracked_joints <= 20, "reid", "min_tracked_joints", "must be in [0, 20]");
   require(finite(max_range) && max_range > 0, "reid", "max_range", "must be > 0");
   require(border_margin >= 0, "reid", "border_margin", "must be >= 0");

@@ -54,6 +54,34 @@ std::vector<JointKeypoint> jointKeypoints(const PersonView& view, const ReidOpti
   return out;
 }
 
+bool facesAway(const Skeleton& sk) {
+  const bool kinect = sk.jointSet() == JointSet::Kinect20;
+  const Eigen::Vector3d& root = sk[std::size_t(rootJoint(sk.jointSet()))].position;
+  const Eigen::Vector3d up =
+      kinect ? Eigen::Vector3d(sk[KinectJoint::ShoulderCenter].position - sk[KinectJoint::HipCenter].position)
+             : Eigen::Vector3d(sk[NiteJoint::Neck].position - sk[NiteJoint::Torso].position);
+  const Eigen::Vector3d left =
+      kinect ? Eigen::Vector3d(sk[KinectJoint::ShoulderLeft].position - sk[KinectJoint::ShoulderRight].position +
+                               sk[KinectJoint::HipLeft].position - sk[KinectJoint::HipRight].position)
+             : Eigen::Vector3d(sk[NiteJoint::LeftShoulder].position - sk[NiteJoint::RightShoulder].position +
+                               sk[NiteJoint::LeftHip].position - sk[NiteJoint::RightHip].position);
+  const Eigen::Vector3d front = left.cross(up);
+  if (!front.allFinite() || !root.allFinite() || !(front.norm() > 1e-9)) return false;
+  return front.dot(-root) < 0;
+}
+
+Skeleton viewerSides(const Skeleton& sk) {
+  if (!facesAway(sk)) return sk;
+  Skeleton out = sk;
+  for (std::size_t j = 0; j < sk.size(); ++j) {
+    const Joint& src = sk[std::size_t(Skeleton::mirrorJoint(sk.jointSet(), int(j)))];
+    out[j].position = src.position;
+    out[j].state = src.state;
+    out[j].orientation.reset();
+  }
+  return out;
+}
+
 std::vector<int> signatureJoints(JointSet set, bool no_hands_feet) {
   std::vector<int> joints;
   for (int i = 0; i < int(Skeleton::jointCount(set)); ++i) {

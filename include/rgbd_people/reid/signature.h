@@ -76,6 +76,16 @@ int rootJoint(JointSet set);
 /// (No Hands and Feet, thesis 4.1.9: 12 Kinect / 11 NiTE joints).
 std::vector<int> signatureJoints(JointSet set, bool no_hands_feet);
 
+/// Whether a skeleton's torso faces away from the camera: its front, (left minus right shoulders
+/// plus hips) x up (ShoulderCenter - HipCenter; NiTE: Neck - Torso), points away from the camera as
+/// seen from the root joint. False for a degenerate or non-finite torso.
+bool facesAway(const Skeleton& skeleton);
+
+/// The skeleton with the sides a viewer-side tracker (Kinect SDK, NiTE) would give it
+/// (ReidOptions::sides "viewer"): mirrored left/right (each joint takes its mirror joint's position
+/// and state; orientations dropped) when facesAway(), else unchanged.
+Skeleton viewerSides(const Skeleton& skeleton);
+
 /// All Joints (thesis 4.1.5): every joint that is not Tracked takes the row, validity and state of
 /// its mirror joint (Skeleton::mirrorJoint) when that one is Tracked and valid.
 Signature allJointsSubstitution(const Signature& signature);
