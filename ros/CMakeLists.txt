@@ -72,10 +72,10 @@ endif()
 
 # ---- the adapters: conversions, parameters, detector and tracker cores ----------------------------
 file(GLOB ros_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(ros_srcs)
+if(ros_srcs AND TARGET rgbd_people_bag)
   add_library(rgbd_people_ros STATIC ${ros_srcs})
   target_include_directories(rgbd_people_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(rgbd_people_ros PUBLIC rgbd_people rgbd_people_ros_deps)
+  target_link_libraries(rgbd_people_ros PUBLIC rgbd_people rgbd_people_bag rgbd_people_ros_deps)
   set_target_properties(rgbd_people_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
   rgbdp_warnings(rgbd_people_ros)
 
@@ -99,8 +99,33 @@ if(ros_srcs)
   # ROS_PACKAGE_PATH=<build>/ros/share finds package rgbd_people and its nodelets.
   set(pkg_share ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/package.xml ${pkg_share}/package.xml COPYONLY)
+  file(MAKE_DIRECTORY ${pkg_share}/lib)
+  foreach(dir launch rviz)
+    if(NOT IS_SYMLINK ${pkg_share}/${dir})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${pkg_share}/${dir} SYMBOLIC)
+    endif()
+  endforeach()
+  # roslaunch / rosrun find a package's executables inside its folder.
+  foreach(src ${node_srcs})
+    get_filename_component(name ${src} NAME_WE)
+    if(NOT IS_SYMLINK ${pkg_share}/lib/${name})
+      file(CREATE_LINK ${CMAKE_CURRENT_BINARY_DIR}/${name} ${pkg_share}/lib/${name} SYMBOLIC)
+    endif()
+  endforeach()
+  if(TARGET rgbd_people_nodelets AND NOT IS_SYMLINK ${pkg_share}/lib/librgbd_people_nodelets.so)
+    file(CREATE_LINK ${CMAKE_CURRENT_BINARY_DIR}/librgbd_people_nodelets.so ${pkg_share}/lib/librgbd_people_nodelets.so SYMBOLIC)
+  endif()
+  # The messages as a ROS package too (rosbag / rostopic echo of rgbd_people_msgs types).
+  if(NOT IS_SYMLINK ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people_msgs)
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/rgbd_people_msgs ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people_msgs SYMBOLIC)
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in AND TARGET rgbd_people_nodelets)
     file(GENERATE OUTPUT ${pkg_share}/nodelet_plugins.xml
          INPUT ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in)
   endif()
 endif()
+
+# ---- test and benchmark harness: rosmaster, node processes, network namespaces --------------------
+add_library(rgbd_people_ros_harness STATIC ${CMAKE_CURRENT_SOURCE_DIR}/harness/ros_harness.cpp)
+target_include_directories(rgbd_people_ros_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
+rgbdp_warnings(rgbd_people_ros_harness)

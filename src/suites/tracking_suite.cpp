@@ -332,6 +332,32 @@ cv::Rect2d boxOf(const Pose& camera_from_world, const Intrinsics& K, const Track
   return track::boxCentreInImage(box, K) ? box : cv::Rect2d();
 }
 
+}  // namespace
+
+eval::MotFrame fusedMotFrame(const FrameTruth& truth, const Pose& world_from_camera, const Intrinsics& K,
+                             const TrackFrame& tracks, std::int64_t seq, double min_visible) {
+  eval::MotFrame mf;
+  mf.frame = seq;
+  for (const PersonTruth& t : truth.persons) {
+    eval::MotObject o;
+    o.id = t.id;
+    o.box = t.box;
+    o.dont_care = t.visible_fraction < min_visible;
+    mf.truth.push_back(o);
+  }
+  const Pose cw = world_from_camera.inverse();
+  for (const Track& t : tracks.tracks) {
+    if (t.state != TrackState::Validated && t.state != TrackState::Occluded) continue;
+    eval::MotObject o;
+    o.id = t.id;
+    o.box = boxOf(cw, K, t);
+    if (o.box.area() > 0) mf.hypotheses.push_back(o);
+  }
+  return mf;
+}
+
+namespace {
+
 StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frames, double min_visible, int jobs) {
   StressResult r;
   r.scenario = "ktp-random-walk-still";
@@ -401,24 +427,7 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
   std::vector<eval::MotFrame> frames_eval;
   std::int64_t seq = 0;
   auto evaluate = [&](const Processed& p, const TrackFrame& tf) {
-    eval::MotFrame mf;
-    mf.frame = seq++;
-    for (const PersonTruth& t : p.truth.persons) {
-      eval::MotObject o;
-      o.id = t.id;
-      o.box = t.box;
-      o.dont_care = t.visible_fraction < min_visible;
-      mf.truth.push_back(o);
-    }
-    const Pose cw = p.world_from_camera.inverse();
-    for (const Track& t : tf.tracks) {
-      if (t.state != TrackState::Validated && t.state != TrackState::Occluded) continue;
-      eval::MotObject o;
-      o.id = t.id;
-      o.box = boxOf(cw, p.K, t);
-      if (o.box.area() > 0) mf.hypotheses.push_back(o);
-    }
-    frames_eval.push_back(std::move(mf));
+    frames_eval.push_back(fusedMotFrame(p.truth, p.world_from_camera, p.K, tf, seq++, min_visible));
   };
   // The fuser releases frames in stamp order; each processed frame is evaluated right after the
   // tracker has taken it.

@@ -104,6 +104,13 @@ struct TrackingSuiteResult {
 /// Runs the suite with `config` as the full method. Deterministic for a seed.
 TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOptions& options);
 
+/// The CLEAR MOT frame of one fused tracker update (the stress test's and the ROS tests' evaluation):
+/// the truth of the sensor frame that was fused (people less visible than `min_visible` are don't
+/// care) against the validated and occluded tracks drawn as personBox boxes in that sensor's image
+/// (camera pose `world_from_camera`, colour intrinsics `K`); `seq` numbers the frame.
+eval::MotFrame fusedMotFrame(const FrameTruth& truth, const Pose& world_from_camera, const Intrinsics& K,
+                             const TrackFrame& tracks, std::int64_t seq, double min_visible);
+
 /// The report as Markdown: tables shaped like thesis Tables 3.3-3.7, sweeps, ranges, stress test.
 std::string trackingReportMarkdown(const TrackingSuiteResult& result);
 /// Writes report.md, the PNG plots (sweeps as Fig. 3.18, MOTP by range as Fig. 3.17) and

@@ -1,0 +1,103 @@
+// DetectorCore: images or an organized cloud -> PeopleDetector -> DetectionArray (+ debug image).
+#include "rgbd_people_ros/detector_core.h"
+
+#include <rgbd_people_msgs/DetectionArray.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/viz/draw.h"
+#include "rgbd_people_ros/frame_conversions.h"
+#include "rgbd_people_ros/msg_conversions.h"
+#include "rgbd_people_ros/params.h"
+
+namespace rgbd_people::ros_adapter {
+
+DetectorCore::DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : config_(configFromParameters(private_nh)), nh_(nh), pnh_(private_nh) {
+  sensor_id_ = stringParameter(pnh_, "sensor_id", "");
+  detector_ = std::make_unique<detect::PeopleDetector>(config_.detector, config_.ground);
+  const int q = config_.ros.queue_size;
+  detections_pub_ = nh_.advertise<rgbd_people_msgs::DetectionArray>("detections", std::uint32_t(q));
+  if (config_.ros.debug_image) debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  if (config_.ros.input == "cloud") {
+    cloud_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>("points", std::uint32_t(q), &DetectorCore::onCloud, this, hints);
+  } else {
+    const std::uint32_t sq = std::uint32_t(config_.ros.sync_queue);
+    depth_sub_.subscribe(nh_, "depth/image", sq, hints);
+    depth_info_sub_.subscribe(nh_, "depth/camera_info", sq, hints);
+    color_sub_.subscribe(nh_, "rgb/image", sq, hints);
+    color_info_sub_.subscribe(nh_, "rgb/camera_info", sq, hints);
+    topics_ = {depth_sub_.getTopic(), depth_info_sub_.getTopic(), color_sub_.getTopic(), color_info_sub_.getTopic()};
+    sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(Policy(sq), depth_sub_, depth_info_sub_, color_sub_, color_info_sub_);
+    sync_->setMaxIntervalDuration(ros::Duration(config_.ros.sync_max_interval));
+    sync_->registerCallback(boost::bind(&DetectorCore::onImages, this, boost::placeholders::_1, boost::placeholders::_2, boost::placeholders::_3, boost::placeholders::_4));
+  }
+  ROS_INFO_STREAM("rgbd_people detector: input " << config_.ros.input << ", classifier " << config_.detector.classifier);
+}
+
+DetectorCore::~DetectorCore() {
+  const DetectorNodeStats s = stats();
+  // stdout, not rosconsole: this runs after ros::shutdown(), when rosconsole prints nothing.
+  std::printf("rgbd_people detector: %zu frames, %zu detections, %.2f ms per frame, %zu rejected\n", s.frames, s.detections,
+              s.frames > 0 ? s.detect_ms_total / double(s.frames) : 0.0, s.errors);
+}
+
+DetectorNodeStats DetectorCore::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+void DetectorCore::onImages(const sensor_msgs::Image::ConstPtr& depth, const sensor_msgs::CameraInfo::ConstPtr& depth_info,
+                            const sensor_msgs::Image::ConstPtr& color, const sensor_msgs::CameraInfo::ConstPtr& color_info) {
+  convertAndProcess([&] { return frameFromImages(*depth, *depth_info, color.get(), color_info.get(), topics_); });
+}
+
+void DetectorCore::onCloud(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
+  convertAndProcess([&] { return frameFromCloud(*cloud, cloud_sub_.getTopic()); });
+}
+
+void DetectorCore::convertAndProcess(const std::function<Frame()>& convert) {
+  Frame frame;
+  try {
+    frame = convert();
+  } catch (const Error& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.errors;
+    ROS_ERROR_STREAM_THROTTLE(2.0, "rgbd_people detector: " << e.what());
+    return;
+  }
+  process(frame);
+}
+
+void DetectorCore::process(Frame& frame) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  frame.index = next_index_++;
+  detect::DetectionResult r;
+  try {
+    r = detector_->detect(frame);
+  } catch (const Error& e) {
+    ++stats_.errors;
+    ROS_ERROR_STREAM_THROTTLE(2.0, "rgbd_people detector: " << e.what());
+    return;
+  }
+  ++stats_.frames;
+  stats_.detections += r.frame.detections.size();
+  stats_.detect_ms_total += r.profile.total_ms;
+  const std::string sensor = sensor_id_.empty() ? frame.frame_id : sensor_id_;
+  for (Detection& d : r.frame.detections) d.sensor_id = sensor;
+  auto msg = boost::make_shared<rgbd_people_msgs::DetectionArray>(toMessage(r, frame, config_, sensor));
+  last_published_ = msg.get();
+  // Published as a shared pointer to const: subscribers in the same process (nodelets) get this very
+  // object, without serialisation.
+  detections_pub_.publish(rgbd_people_msgs::DetectionArray::ConstPtr(msg));
+  if (debug_pub_ && debug_pub_.getNumSubscribers() > 0 && frame.hasColor()) {
+    cv::Mat image = frame.color.clone();
+    drawDetections(image, r.frame);
+    debug_pub_.publish(colorToImage(image, headerOf(frame)));
+  }
+}
+
+}  // namespace rgbd_people::ros_adapter
