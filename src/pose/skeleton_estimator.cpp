@@ -3,6 +3,7 @@
 #include "rgbd_people/pose/skeleton_estimator.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -33,6 +34,29 @@ const std::vector<float>& fallbackPushBack() {
                                        0.09f, 0.055f, 0.04f, 0.03f,    // left leg
                                        0.09f, 0.055f, 0.04f, 0.03f};   // right leg
   return z;
+}
+
+// Systematic offsets of the joint proposals: a mode is the centre of its joint's body region seen from
+// the camera, not the joint. Mean (true - estimated) position of Tracked joints, measured on the
+// frontal, back, side and far suites of seed 2 (the evaluation uses seed 1; docs/skeleton.md):
+// along the person's up axis, m (the shoulder regions take the top of the upper arm, the hip centre
+// region the lower belly: both centres sit 4-6 cm below their joints; ankles 2 cm above), and farther
+// along the viewing ray, m (the learned push-back z_c falls 1-5 cm short). Project choice.
+const std::array<double, detail::kJoints>& proposalUpOffset() {
+  static const std::array<double, detail::kJoints> up = {0.045, 0.0,  0.02,   0.01,     // hip c., spine, shoulder c., head
+                                                         0.055, -0.01, -0.015, 0.0,     // left arm
+                                                         0.055, -0.01, -0.015, 0.0,     // right arm
+                                                         0.0,   0.0,  -0.02,  -0.01,    // left leg (hips: rigid pelvis)
+                                                         0.0,   0.0,  -0.02,  -0.01};   // right leg
+  return up;
+}
+const std::array<double, detail::kJoints>& proposalRayOffset() {
+  static const std::array<double, detail::kJoints> ray = {0.015, 0.01, 0.02, 0.02,
+                                                          0.04,  0.015, 0.015, 0.02,
+                                                          0.04,  0.015, 0.015, 0.02,
+                                                          0.02,  0.02,  0.02,  0.03,
+                                                          0.02,  0.02,  0.02,  0.03};
+  return ray;
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -171,6 +195,27 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
                        [](const JointProposal& x, const JointProposal& y) { return x.weight > y.weight; });
       d.proposals[static_cast<std::size_t>(l)] = merged;
       d.proposals[static_cast<std::size_t>(r)] = std::move(merged);
+    }
+  }
+  {
+    // Region centres -> joints (proposalUpOffset / proposalRayOffset), up from the torso modes.
+    Eigen::Vector3d up(0, -1, 0);
+    const auto& sc = d.proposals[static_cast<std::size_t>(KinectJoint::ShoulderCenter)];
+    const auto& hc = d.proposals[static_cast<std::size_t>(KinectJoint::HipCenter)];
+    if (!sc.empty() && !hc.empty() && (sc.front().position - hc.front().position).norm() > 0.1)
+      up = (sc.front().position - hc.front().position).normalized();
+    const auto& up_off = proposalUpOffset();
+    const auto& ray_off = proposalRayOffset();
+    for (int j = 0; j < kJoints; ++j) {
+      for (JointProposal& m : d.proposals[static_cast<std::size_t>(j)]) {
+        const double n = m.position.norm();
+        if (!(n > 1e-6)) continue;
+        const Eigen::Vector3d ray = m.position / n;
+        const Eigen::Vector3d u = up - up.dot(ray) * ray;
+        const double un = u.norm();
+        m.position += ray_off[static_cast<std::size_t>(j)] * ray;
+        if (un > 1e-6) m.position += up_off[static_cast<std::size_t>(j)] * (u / un);
+      }
     }
   }
   d.proposals_ms = msSince(t0);
