@@ -4,6 +4,7 @@
 // rgbd_people::Error("<topic>: <problem>") with one line naming the topic and the problem.
 #pragma once
 
+#include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/time.h>
@@ -12,11 +13,14 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Header.h>
 
+#include <rgbd_people_msgs/GroundTruth.h>
+
 #include <optional>
 #include <string>
 
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/intrinsics.h"
+#include "rgbd_people/io/recording.h"
 
 namespace rgbd_people::ros_adapter {
 
@@ -98,5 +102,15 @@ geometry_msgs::Pose poseMsgFromPose(const Pose& pose);
 /// non-finite values or a zero quaternion.
 Pose poseFromTransform(const geometry_msgs::Transform& transform, const std::string& source = "transform");
 Pose poseFromPoseMsg(const geometry_msgs::Pose& pose, const std::string& source = "pose");
+geometry_msgs::Point pointMsg(const Eigen::Vector3d& p);
+Eigen::Vector3d vectorFromPoint(const geometry_msgs::Point& p);
+
+// ---- ground truth (rgbd_people_msgs/GroundTruth, docs/ros-bags.md) ------------------------------------
+
+/// The truth of one frame as a message: header stamp = truth.stamp, frame_id = world_frame,
+/// frame_index = truth.index; per person everything but the skeletons and the mask/label images.
+rgbd_people_msgs::GroundTruth truthToMessage(const FrameTruth& truth, const std::string& world_frame);
+/// The inverse (skeletons, person_mask and part_labels empty).
+FrameTruth truthFromMessage(const rgbd_people_msgs::GroundTruth& msg);
 
 }  // namespace rgbd_people::ros_adapter

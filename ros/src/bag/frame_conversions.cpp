@@ -455,4 +455,61 @@ Pose poseFromPoseMsg(const geometry_msgs::Pose& p, const std::string& source) {
   return makePose(p.position.x, p.position.y, p.position.z, p.orientation, source);
 }
 
+// ---- ground truth ------------------------------------------------------------------------------------
+
+geometry_msgs::Point pointMsg(const Eigen::Vector3d& p) {
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+
+Eigen::Vector3d vectorFromPoint(const geometry_msgs::Point& m) { return {m.x, m.y, m.z}; }
+
+rgbd_people_msgs::GroundTruth truthToMessage(const FrameTruth& truth, const std::string& world_frame) {
+  rgbd_people_msgs::GroundTruth msg;
+  msg.header.stamp = toRosTime(truth.stamp, "ground truth of frame " + std::to_string(truth.index));
+  msg.header.frame_id = world_frame;
+  msg.header.seq = truth.index >= 0 ? static_cast<std::uint32_t>(truth.index) : 0u;
+  msg.frame_index = truth.index;
+  for (const PersonTruth& p : truth.persons) {
+    rgbd_people_msgs::PersonTruth m;
+    m.id = p.id;
+    m.head_world = pointMsg(p.head_world);
+    m.centroid_world = pointMsg(p.centroid_world);
+    m.head_camera = pointMsg(p.head_camera);
+    m.centroid_camera = pointMsg(p.centroid_camera);
+    m.height = p.height;
+    m.box_x = p.box.x;
+    m.box_y = p.box.y;
+    m.box_width = p.box.width;
+    m.box_height = p.box.height;
+    m.visible_fraction = p.visible_fraction;
+    m.occluded = p.occluded;
+    msg.persons.push_back(m);
+  }
+  return msg;
+}
+
+FrameTruth truthFromMessage(const rgbd_people_msgs::GroundTruth& msg) {
+  FrameTruth truth;
+  truth.index = msg.frame_index;
+  truth.stamp = toSeconds(msg.header.stamp);
+  for (const rgbd_people_msgs::PersonTruth& m : msg.persons) {
+    PersonTruth p;
+    p.id = m.id;
+    p.head_world = vectorFromPoint(m.head_world);
+    p.centroid_world = vectorFromPoint(m.centroid_world);
+    p.head_camera = vectorFromPoint(m.head_camera);
+    p.centroid_camera = vectorFromPoint(m.centroid_camera);
+    p.height = m.height;
+    p.box = cv::Rect2d(m.box_x, m.box_y, m.box_width, m.box_height);
+    p.visible_fraction = m.visible_fraction;
+    p.occluded = m.occluded;
+    truth.persons.push_back(p);
+  }
+  return truth;
+}
+
 }  // namespace rgbd_people::ros_adapter

@@ -1,0 +1,458 @@
+// ROS 1 bags (rgbd_people/io/bag.h, docs/ros-bags.md): a seekable FrameSource over a bag through the
+// rosbag C++ API, the ground truth stored in one, and a writer of frames as a bag.
+#include "rgbd_people/io/bag.h"
+
+#include <nav_msgs/Odometry.h>
+#include <rgbd_people_msgs/GroundTruth.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <rosbag/view.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people_ros/frame_conversions.h"
+
+namespace rgbd_people {
+namespace ra = ros_adapter;
+namespace fs = std::filesystem;
+
+namespace {
+
+void initRosTime() {
+  static std::once_flag once;
+  std::call_once(once, [] { ros::Time::init(); });
+}
+
+/// The first line of an exception text (rosbag's messages may hold several).
+std::string firstLine(const std::string& text) {
+  const std::string line = text.substr(0, text.find('\n'));
+  return line.empty() ? std::string("unknown error") : line;
+}
+
+/// "/camera/depth_registered/image_raw" -> "/camera/depth_registered/camera_info".
+std::string siblingCameraInfo(const std::string& image_topic) {
+  const std::size_t slash = image_topic.rfind('/');
+  return (slash == std::string::npos ? std::string() : image_topic.substr(0, slash)) + "/camera_info";
+}
+
+constexpr const char* kImageType = "sensor_msgs/Image";
+constexpr const char* kInfoType = "sensor_msgs/CameraInfo";
+constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
+constexpr const char* kOdomType = "nav_msgs/Odometry";
+constexpr const char* kTfType = "tf2_msgs/TFMessage";
+constexpr const char* kTruthType = "rgbd_people_msgs/GroundTruth";
+
+void openBag(rosbag::Bag& bag, const std::string& path) {
+  initRosTime();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path, "no such file");
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const ros::Exception& e) {
+    throw Error(path, "not a readable ROS bag (" + firstLine(e.what()) + ")");
+  }
+}
+
+/// topic -> message type of every connection of the bag.
+std::map<std::string, std::string> topicTypes(const rosbag::Bag& bag) {
+  std::map<std::string, std::string> types;
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) types.emplace(c->topic, c->datatype);
+  return types;
+}
+
+std::string topicList(const std::map<std::string, std::string>& types) {
+  if (types.empty()) return "no topics";
+  std::string list;
+  for (const auto& [topic, type] : types) list += (list.empty() ? "" : ", ") + topic + " (" + type + ")";
+  return list;
+}
+
+/// Throws unless the bag holds `topic` with messages of `type`; `option` names the setting.
+void requireTopic(const std::map<std::string, std::string>& types, const std::string& topic, const char* type,
+                  const std::string& option, const std::string& path) {
+  const auto it = types.find(topic);
+  if (it == types.end())
+    throw Error(path, "no topic '" + topic + "' (" + option + "); the bag holds " + topicList(types));
+  if (it->second != type) throw Error(path, "topic " + topic + " holds " + it->second + ", expected " + type);
+}
+
+bool hasTopic(const std::map<std::string, std::string>& types, const std::string& topic, const char* type) {
+  const auto it = types.find(topic);
+  return it != types.end() && it->second == type;
+}
+
+/// The header stamp of a message that starts with a std_msgs/Header, read from its serialized bytes
+/// (seq, sec, nsec little-endian) without deserializing the payload.
+double headerStamp(const rosbag::MessageInstance& m, std::vector<std::uint8_t>& buffer, const std::string& path) {
+  try {
+    buffer.resize(m.size());
+    ros::serialization::OStream stream(buffer.data(), static_cast<std::uint32_t>(buffer.size()));
+    m.write(stream);
+  } catch (const ros::Exception& e) {
+    throw Error(path, "cannot read a message on " + m.getTopic() + " (" + firstLine(e.what()) + ")");
+  }
+  if (buffer.size() < 12) throw Error(path, "a message on " + m.getTopic() + " is too short for a header");
+  std::uint32_t sec = 0, nsec = 0;
+  for (int i = 0; i < 4; ++i) {
+    sec |= std::uint32_t{buffer[4 + i]} << (8 * i);
+    nsec |= std::uint32_t{buffer[8 + i]} << (8 * i);
+  }
+  return ra::toSeconds(ros::Time(sec, nsec));
+}
+
+template <class T>
+boost::shared_ptr<T> load(const rosbag::MessageInstance& m, const std::string& path) {
+  boost::shared_ptr<T> msg;
+  try {
+    msg = m.instantiate<T>();
+  } catch (const ros::Exception& e) {
+    throw Error(path, "cannot read a message on " + m.getTopic() + " (" + firstLine(e.what()) + ")");
+  }
+  if (!msg)
+    throw Error(path, "a message on " + m.getTopic() + " is a " + m.getDataType() + ", expected " +
+                          ros::message_traits::DataType<T>::value());
+  return msg;
+}
+
+template <class T>
+struct Stamped {
+  double stamp;
+  T value;
+};
+
+/// Index of the last element with stamp <= t (the first when all are later); -1 when empty.
+template <class T>
+long latestAtOrBefore(const std::vector<Stamped<T>>& v, double t) {
+  if (v.empty()) return -1;
+  const auto it = std::upper_bound(v.begin(), v.end(), t, [](double s, const Stamped<T>& e) { return s < e.stamp; });
+  return it == v.begin() ? 0 : static_cast<long>(it - v.begin()) - 1;
+}
+
+template <class T>
+void sortByStamp(std::vector<Stamped<T>>& v) {
+  std::stable_sort(v.begin(), v.end(), [](const Stamped<T>& a, const Stamped<T>& b) { return a.stamp < b.stamp; });
+}
+
+Intrinsics fitTo(const Intrinsics& k, int w, int h) { return k.width == w && k.height == h ? k : k.resized(w, h); }
+
+class BagSource : public FrameSource {
+ public:
+  BagSource(const std::string& path, const SourceOptions& options) : path_(path), options_(options) {
+    options_.ros.validate();
+    openBag(bag_, path_);
+    const RosOptions& ros = options_.ros;
+    const auto types = topicTypes(bag_);
+    points_ = !ros.bag_points_topic.empty();
+    std::vector<std::uint8_t> buffer;
+    try {
+      if (points_) {
+        requireTopic(types, ros.bag_points_topic, kCloudType, "ros.bag_points_topic", path_);
+        for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_points_topic)))
+          frames_.push_back({headerStamp(m, buffer, path_), keep(m)});
+      } else {
+        requireTopic(types, ros.bag_depth_topic, kImageType, "ros.bag_depth_topic", path_);
+        depth_info_topic_ = siblingCameraInfo(ros.bag_depth_topic);
+        const bool depth_info = hasTopic(types, depth_info_topic_, kInfoType);
+        const bool color_info = hasTopic(types, ros.bag_camera_info_topic, kInfoType);
+        if (!depth_info && !color_info) {
+          requireTopic(types, ros.bag_camera_info_topic, kInfoType, "ros.bag_camera_info_topic", path_);
+        }
+        for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_depth_topic)))
+          frames_.push_back({headerStamp(m, buffer, path_), keep(m)});
+        if (!ros.bag_color_topic.empty()) {
+          requireTopic(types, ros.bag_color_topic, kImageType, "ros.bag_color_topic; empty for depth only", path_);
+          for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_color_topic)))
+            color_.push_back({headerStamp(m, buffer, path_), keep(m)});
+        }
+        if (color_info) color_info_ = loadInfos(ros.bag_camera_info_topic);
+        depth_info_ = depth_info ? loadInfos(depth_info_topic_) : color_info_;
+        if (!depth_info) depth_info_topic_ = ros.bag_camera_info_topic;
+        if (depth_info_.empty()) throw Error(path_, "topic " + depth_info_topic_ + " holds no camera info");
+      }
+      if (!ros.bag_odometry_topic.empty() && hasTopic(types, ros.bag_odometry_topic, kOdomType))
+        for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_odometry_topic))) {
+          const auto odom = load<nav_msgs::Odometry>(m, path_);
+          odometry_.push_back({ra::toSeconds(odom->header.stamp),
+                               ra::poseFromPoseMsg(odom->pose.pose, ros.bag_odometry_topic)});
+        }
+      loadTf(types);
+    } catch (const Error& e) {
+      if (e.source() == path_) throw;
+      throw Error(path_, e.what());
+    }
+    sortByStamp(frames_);
+    sortByStamp(color_);
+    sortByStamp(odometry_);
+  }
+
+  std::string name() const override { return path_; }
+  std::optional<std::size_t> frameCount() const override { return frames_.size(); }
+  bool seekable() const override { return true; }
+  void seek(std::size_t index) override {
+    if (index > frames_.size())
+      throw Error(path_, "cannot seek to frame " + std::to_string(index) + " of " + std::to_string(frames_.size()));
+    next_ = index;
+  }
+
+  bool next(Frame& frame) override {
+    if (next_ >= frames_.size()) return false;
+    const std::size_t i = next_++;
+    const double t = frames_[i].stamp;
+    const RosOptions& ros = options_.ros;
+    try {
+      if (points_) {
+        const auto cloud = load<sensor_msgs::PointCloud2>(messages_[frames_[i].value], path_);
+        frame = ra::frameFromCloud(*cloud, ros.bag_points_topic,
+                                   options_.intrinsics ? *options_.intrinsics : Intrinsics::kinectV1(options_.io));
+      } else {
+        const auto depth = load<sensor_msgs::Image>(messages_[frames_[i].value], path_);
+        boost::shared_ptr<sensor_msgs::Image> color;
+        const long c = nearestColor(t);
+        if (c >= 0) color = load<sensor_msgs::Image>(messages_[color_[static_cast<std::size_t>(c)].value], path_);
+        const sensor_msgs::CameraInfo& dinfo = depth_info_[static_cast<std::size_t>(latestAtOrBefore(depth_info_, t))].value;
+        const long ci = latestAtOrBefore(color_info_, t);
+        const sensor_msgs::CameraInfo* cinfo = ci >= 0 ? &color_info_[static_cast<std::size_t>(ci)].value : nullptr;
+        ra::ImageTopics topics{ros.bag_depth_topic, depth_info_topic_, ros.bag_color_topic, ros.bag_camera_info_topic};
+        if (!cinfo) {  // colour intrinsics from the depth camera info (rescaled to the colour size)
+          cinfo = &dinfo;
+          topics.color_info = depth_info_topic_;
+        }
+        frame = ra::frameFromImages(*depth, dinfo, color.get(), color ? cinfo : nullptr, topics);
+      }
+    } catch (const Error& e) {
+      if (e.source() == path_) throw;
+      throw Error(path_, e.what());
+    }
+    frame.index = static_cast<std::int64_t>(i);
+    frame.source = path_ + " (frame " + std::to_string(i) + ")";
+    if (options_.intrinsics && !points_) {
+      options_.intrinsics->validate("intrinsics");
+      frame.depth_intrinsics = fitTo(*options_.intrinsics, frame.depth.cols, frame.depth.rows);
+      if (frame.hasColor()) frame.color_intrinsics = fitTo(*options_.intrinsics, frame.color.cols, frame.color.rows);
+    }
+    const long o = latestAtOrBefore(odometry_, t);
+    if (o >= 0 && odometry_[static_cast<std::size_t>(o)].stamp <= t) frame.odometry = odometry_[static_cast<std::size_t>(o)].value;
+    if (tf_) {
+      try {
+        // tf2 reads time 0 as "the latest": a frame stamped 0 (the simulator's first) asks 1 ns later.
+        const ros::Time at = std::max(ra::toRosTime(t), ros::TIME_MIN);
+        const geometry_msgs::TransformStamped ts = tf_->lookupTransform(ros.world_frame, frame.frame_id, at);
+        frame.sensor_pose = ra::poseFromTransform(ts.transform, path_ + " (tf " + ros.world_frame + " <- " + frame.frame_id + ")");
+      } catch (const tf2::TransformException&) {
+        // no pose at this stamp: sensor_pose stays unset
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::size_t keep(const rosbag::MessageInstance& m) {
+    messages_.push_back(m);
+    return messages_.size() - 1;
+  }
+
+  std::vector<Stamped<sensor_msgs::CameraInfo>> loadInfos(const std::string& topic) {
+    std::vector<Stamped<sensor_msgs::CameraInfo>> infos;
+    for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(topic))) {
+      const auto info = load<sensor_msgs::CameraInfo>(m, path_);
+      infos.push_back({ra::toSeconds(info->header.stamp), *info});
+    }
+    sortByStamp(infos);
+    return infos;
+  }
+
+  void loadTf(const std::map<std::string, std::string>& types) {
+    std::vector<std::pair<geometry_msgs::TransformStamped, bool>> all;  // transform, static
+    for (const char* topic : {"/tf", "/tf_static"}) {
+      if (!hasTopic(types, topic, kTfType)) continue;
+      const bool is_static = std::strcmp(topic, "/tf_static") == 0;
+      for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(topic))) {
+        const auto tf = load<tf2_msgs::TFMessage>(m, path_);
+        for (const auto& t : tf->transforms) all.emplace_back(t, is_static);
+      }
+    }
+    if (all.empty()) return;
+    std::stable_sort(all.begin(), all.end(),
+                     [](const auto& a, const auto& b) { return a.first.header.stamp < b.first.header.stamp; });
+    const double span = ra::toSeconds(all.back().first.header.stamp) - ra::toSeconds(all.front().first.header.stamp);
+    tf_ = std::make_unique<tf2::BufferCore>(ros::Duration(span + 60.0));
+    for (const auto& [t, is_static] : all) {
+      try {
+        tf_->setTransform(t, "bag", is_static);
+      } catch (const tf2::TransformException& e) {
+        throw Error(path_, "bad transform " + t.header.frame_id + " -> " + t.child_frame_id + " (" + firstLine(e.what()) + ")");
+      }
+    }
+  }
+
+  /// The colour image nearest in time to t within ros.bag_max_pair_interval; -1 when none.
+  long nearestColor(double t) const {
+    if (color_.empty()) return -1;
+    const auto it = std::lower_bound(color_.begin(), color_.end(), t,
+                                     [](const Stamped<std::size_t>& e, double s) { return e.stamp < s; });
+    long best = -1;
+    double best_d = options_.ros.bag_max_pair_interval;
+    for (auto c : {it - 1, it}) {
+      if (c < color_.begin() || c >= color_.end()) continue;
+      const double d = std::abs(c->stamp - t);
+      if (d <= best_d) {
+        best_d = d;
+        best = static_cast<long>(c - color_.begin());
+      }
+    }
+    return best;
+  }
+
+  std::string path_;
+  SourceOptions options_;
+  rosbag::Bag bag_;
+  bool points_ = false;
+  std::string depth_info_topic_;
+  std::vector<rosbag::MessageInstance> messages_;   // depth images or clouds, colour images
+  std::vector<Stamped<std::size_t>> frames_, color_;  // stamp, index into messages_
+  std::vector<Stamped<sensor_msgs::CameraInfo>> depth_info_, color_info_;
+  std::vector<Stamped<Pose>> odometry_;
+  std::unique_ptr<tf2::BufferCore> tf_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+void registerBagSupport() { setBagOpener(&openBagSource); }
+
+std::unique_ptr<FrameSource> openBagSource(const std::string& path, const SourceOptions& options) {
+  return std::make_unique<BagSource>(path, options);
+}
+
+std::vector<FrameTruth> readBagTruth(const std::string& path, const RosOptions& ros) {
+  rosbag::Bag bag;
+  openBag(bag, path);
+  std::vector<FrameTruth> truth;
+  if (ros.bag_truth_topic.empty()) return truth;
+  const auto types = topicTypes(bag);
+  if (!types.count(ros.bag_truth_topic)) return truth;
+  requireTopic(types, ros.bag_truth_topic, kTruthType, "ros.bag_truth_topic", path);
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(ros.bag_truth_topic)))
+    truth.push_back(ra::truthFromMessage(*load<rgbd_people_msgs::GroundTruth>(m, path)));
+  std::stable_sort(truth.begin(), truth.end(), [](const FrameTruth& a, const FrameTruth& b) { return a.index < b.index; });
+  return truth;
+}
+
+// ---- writer -------------------------------------------------------------------------------------------
+
+struct BagWriter::Impl {
+  std::string path, temp;
+  RosOptions ros;
+  rosbag::Bag bag;
+  bool open = false;
+  std::size_t count = 0;
+};
+
+BagWriter::BagWriter(std::string path, RosOptions ros) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = std::move(path);
+  m.ros = std::move(ros);
+  m.ros.validate();
+  m.temp = m.path + ".tmp-" + std::to_string(::getpid());
+  initRosTime();
+  try {
+    m.bag.open(m.temp, rosbag::bagmode::Write);
+  } catch (const ros::Exception& e) {
+    throw Error(m.path, "cannot write the bag (" + firstLine(e.what()) + ")");
+  }
+  m.open = true;
+}
+
+BagWriter::~BagWriter() {
+  if (!impl_ || !impl_->open) return;
+  try {
+    impl_->bag.close();
+  } catch (...) {
+  }
+  std::error_code ec;
+  fs::remove(impl_->temp, ec);
+}
+
+void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
+  Impl& m = *impl_;
+  if (!m.open) throw Error(m.path, "write after close");
+  frame.validate();
+  const RosOptions& ros = m.ros;
+  const std_msgs::Header header = ra::headerOf(frame);
+  const ros::Time time = std::max(header.stamp, ros::TIME_MIN);  // rosbag refuses time 0
+  try {
+    if (frame.hasDepth()) {
+      m.bag.write(ros.bag_depth_topic, time, ra::depthToImage(frame.depth, header));
+      m.bag.write(siblingCameraInfo(ros.bag_depth_topic), time, ra::cameraInfoFromIntrinsics(frame.depth_intrinsics, header));
+    }
+    if (frame.hasColor()) {
+      m.bag.write(ros.bag_color_topic, time, ra::colorToImage(frame.color, header));
+      m.bag.write(ros.bag_camera_info_topic, time, ra::cameraInfoFromIntrinsics(frame.color_intrinsics, header));
+    }
+    if (!ros.bag_points_topic.empty()) m.bag.write(ros.bag_points_topic, time, ra::cloudFromFrame(frame, header));
+    tf2_msgs::TFMessage tf;
+    if (frame.sensor_pose) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = header.stamp;
+      t.header.frame_id = ros.world_frame;
+      t.child_frame_id = frame.frame_id;
+      t.transform = ra::transformFromPose(*frame.sensor_pose);
+      tf.transforms.push_back(t);
+    }
+    if (frame.odometry) {
+      nav_msgs::Odometry odom;
+      odom.header.stamp = header.stamp;
+      odom.header.seq = header.seq;
+      odom.header.frame_id = ros.odom_frame;
+      odom.child_frame_id = ros.base_frame;
+      odom.pose.pose = ra::poseMsgFromPose(*frame.odometry);
+      if (!ros.bag_odometry_topic.empty()) m.bag.write(ros.bag_odometry_topic, time, odom);
+      geometry_msgs::TransformStamped t;
+      t.header = odom.header;
+      t.child_frame_id = ros.base_frame;
+      t.transform = ra::transformFromPose(*frame.odometry);
+      tf.transforms.push_back(t);
+    }
+    if (!tf.transforms.empty()) m.bag.write("/tf", time, tf);
+    if (truth && !ros.bag_truth_topic.empty()) {
+      FrameTruth t = *truth;
+      if (t.index < 0) t.index = frame.index;
+      m.bag.write(ros.bag_truth_topic, time, ra::truthToMessage(t, ros.world_frame));
+    }
+  } catch (const ros::Exception& e) {
+    throw Error(m.path, "cannot write frame " + std::to_string(frame.index) + " (" + firstLine(e.what()) + ")");
+  }
+  ++m.count;
+}
+
+void BagWriter::close() {
+  Impl& m = *impl_;
+  if (!m.open) return;
+  try {
+    m.bag.close();
+  } catch (const ros::Exception& e) {
+    throw Error(m.path, "cannot finish the bag (" + firstLine(e.what()) + ")");
+  }
+  m.open = false;
+  std::error_code ec;
+  fs::rename(m.temp, m.path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(m.temp, ec);
+    throw Error(m.path, "cannot move the finished bag into place (" + why + ")");
+  }
+}
+
+std::size_t BagWriter::framesWritten() const { return impl_->count; }
+
+}  // namespace rgbd_people

@@ -1,0 +1,348 @@
+// ROS bags (rgbd_people/io/bag.h): frames of the synthetic world written as a bag and read back
+// identical, KTP-style bags written with rosbag directly (16UC1 depth, rgb8 colour, one camera info,
+// tf chains), cloud bags, and one-line errors for missing topics and broken files.
+#include <gtest/gtest.h>
+
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/io/bag.h"
+#include "rgbd_people/sim/scenario.h"
+#include "rgbd_people/sim/world.h"
+#include "rgbd_people_ros/frame_conversions.h"
+#include "support/test_support.h"
+
+namespace rgbd_people {
+namespace {
+
+namespace fs = std::filesystem;
+namespace ra = ros_adapter;
+using test::errorOf;
+
+bool sameDepth(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != CV_32FC1 || b.type() != CV_32FC1) return false;
+  for (int v = 0; v < a.rows; ++v)
+    for (int u = 0; u < a.cols; ++u) {
+      const float x = a.at<float>(v, u), y = b.at<float>(v, u);
+      if (std::isnan(x) != std::isnan(y) || (!std::isnan(x) && std::memcmp(&x, &y, 4) != 0)) return false;
+    }
+  return true;
+}
+
+bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
+}
+
+struct WorldFrames {
+  std::vector<Frame> frames;
+  std::vector<FrameTruth> truth;
+};
+
+/// Two people in view of a robot driving forward (poses, odometry, truth in every frame).
+const char* kTwoPeople = R"(
+name: two-people
+room: lab
+duration: 1.0
+robot: {start: [0.5, 0.0, 0], motion: translation, speed: 0.3}
+people:
+  - id: 1
+    start: [3.5, 0.4, 180]
+    script:
+      - {stand: 1.0}
+  - id: 2
+    start: [4.2, -0.6, 160]
+    script:
+      - {walk: [[3.2, -0.9]]}
+)";
+
+/// A few QVGA frames of that seeded scene.
+WorldFrames worldFrames(std::size_t n) {
+  Config c;
+  c.sensor.resolution_scale = 0.5;
+  sim::World world(sim::parseScenario(kTwoPeople, "two-people.yaml"), c, 2, n);
+  WorldFrames out;
+  sim::WorldFrame wf;
+  while (world.next(wf)) {
+    out.frames.push_back(wf.sensor.frame);
+    out.frames.back().depth = wf.sensor.frame.depth.clone();
+    out.frames.back().color = wf.sensor.frame.color.clone();
+    out.truth.push_back(wf.truth);
+  }
+  return out;
+}
+
+std::string writeWorldBag(const WorldFrames& w, const std::string& path, const RosOptions& ros = {}) {
+  BagWriter writer(path, ros);
+  for (std::size_t i = 0; i < w.frames.size(); ++i) writer.write(w.frames[i], &w.truth[i]);
+  EXPECT_EQ(writer.framesWritten(), w.frames.size());
+  EXPECT_FALSE(fs::exists(path));  // the temporary name until close
+  writer.close();
+  return path;
+}
+
+TEST(RosBag, WorldFramesRoundTripIdentical) {
+  const WorldFrames w = worldFrames(6);
+  ASSERT_EQ(w.frames.size(), 6u);
+  ASSERT_TRUE(w.frames[0].sensor_pose && w.frames[0].odometry);
+  const std::string path = writeWorldBag(w, test::tempDir() + "/world.bag");
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "temporary file left";
+
+  registerBagSupport();
+  auto src = openFrameSource(path);
+  ASSERT_EQ(src->frameCount(), std::optional<std::size_t>(6));
+  EXPECT_TRUE(src->seekable());
+  EXPECT_EQ(src->name(), path);
+  Frame f;
+  for (std::size_t i = 0; i < 6; ++i) {
+    ASSERT_TRUE(src->next(f)) << i;
+    const Frame& e = w.frames[i];
+    EXPECT_EQ(f.index, static_cast<std::int64_t>(i));
+    EXPECT_NEAR(f.stamp, e.stamp, 1e-9);
+    EXPECT_EQ(f.frame_id, e.frame_id);
+    EXPECT_TRUE(sameDepth(f.depth, e.depth)) << i;
+    EXPECT_TRUE(sameBytes(f.color, e.color)) << i;
+    EXPECT_EQ(f.depth_intrinsics, e.depth_intrinsics);
+    EXPECT_EQ(f.color_intrinsics, e.color_intrinsics);
+    ASSERT_TRUE(f.sensor_pose && f.odometry) << i;
+    // exact at each stamp; frame 0 (stamp 0, which tf2 reads as "latest") is looked up 1 ns later
+    EXPECT_TRUE(f.sensor_pose->isApprox(*e.sensor_pose, i == 0 ? 1e-8 : 1e-12)) << i;
+    EXPECT_TRUE(f.odometry->isApprox(*e.odometry, 1e-12)) << i;
+  }
+  EXPECT_FALSE(src->next(f));
+  src->seek(2);
+  ASSERT_TRUE(src->next(f));
+  EXPECT_EQ(f.index, 2);
+  EXPECT_TRUE(sameDepth(f.depth, w.frames[2].depth));
+  EXPECT_NE(errorOf([&] { src->seek(7); }).find("cannot seek to frame 7 of 6"), std::string::npos);
+
+  const std::vector<FrameTruth> truth = readBagTruth(path, RosOptions{});
+  ASSERT_EQ(truth.size(), 6u);
+  std::size_t persons = 0;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const FrameTruth& a = truth[i];
+    const FrameTruth& e = w.truth[i];
+    EXPECT_EQ(a.index, static_cast<std::int64_t>(i));
+    EXPECT_NEAR(a.stamp, e.stamp, 1e-9);
+    ASSERT_EQ(a.persons.size(), e.persons.size());
+    for (std::size_t k = 0; k < a.persons.size(); ++k, ++persons) {
+      const PersonTruth &p = a.persons[k], &q = e.persons[k];
+      EXPECT_EQ(p.id, q.id);
+      EXPECT_EQ(p.head_world, q.head_world);
+      EXPECT_EQ(p.centroid_world, q.centroid_world);
+      EXPECT_EQ(p.head_camera, q.head_camera);
+      EXPECT_EQ(p.centroid_camera, q.centroid_camera);
+      EXPECT_EQ(p.height, q.height);
+      EXPECT_EQ(p.box, q.box);
+      EXPECT_EQ(p.visible_fraction, q.visible_fraction);
+      EXPECT_EQ(p.occluded, q.occluded);
+    }
+  }
+  EXPECT_GE(persons, 12u);
+}
+
+TEST(RosBag, CloudTopicRoundTrip) {
+  const WorldFrames w = worldFrames(2);
+  RosOptions ros;
+  ros.bag_points_topic = "/camera/depth_registered/points";
+  const std::string path = writeWorldBag(w, test::tempDir() + "/points.bag", ros);
+  SourceOptions options;
+  options.ros = ros;
+  auto src = openBagSource(path, options);
+  Frame f;
+  ASSERT_TRUE(src->next(f));
+  EXPECT_TRUE(f.hasPoints());
+  EXPECT_TRUE(sameDepth(f.depth, w.frames[0].depth));
+  cv::Mat small;
+  cv::resize(w.frames[0].color, small, f.depth.size(), 0, 0, cv::INTER_AREA);
+  EXPECT_TRUE(sameBytes(f.color, small));
+  EXPECT_NEAR(f.depth_intrinsics.fx, w.frames[0].depth_intrinsics.fx, 0.05);
+  EXPECT_NEAR(f.depth_intrinsics.cy, w.frames[0].depth_intrinsics.cy, 0.05);
+  EXPECT_TRUE(f.sensor_pose.has_value());
+}
+
+/// A KTP-style bag as openni_launch + a robot would record it: 16UC1 depth at QVGA, rgb8 colour at VGA
+/// 12 ms later, one camera info (VGA) on the rgb topic, odometry and a tf chain map -> odom -> base_link
+/// -> camera with map -> odom and the camera mount on /tf_static.
+std::string writeKtpStyleBag(const std::string& path, int frames) {
+  ros::Time::init();
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  const Intrinsics vga = Intrinsics::kinectV1();
+  Pose mount = Pose::Identity();
+  mount.translation() = Eigen::Vector3d(0.1, 0, 1.2);
+  mount.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical frame: z forward = base x
+  tf2_msgs::TFMessage st;
+  geometry_msgs::TransformStamped ms;
+  ms.header.stamp = ros::Time(100, 0);
+  ms.header.frame_id = "base_link";
+  ms.child_frame_id = "camera_rgb_optical_frame";
+  ms.transform = ra::transformFromPose(mount);
+  st.transforms.push_back(ms);
+  ms.header.frame_id = "map";  // a localised robot: map -> odom (identity here) -> base_link -> camera
+  ms.child_frame_id = "odom";
+  ms.transform = ra::transformFromPose(Pose::Identity());
+  st.transforms.push_back(ms);
+  bag.write("/tf_static", ros::Time(100, 0), st);
+  for (int i = 0; i < frames; ++i) {
+    const ros::Time t(100, static_cast<std::uint32_t>(i * 33333333));
+    const ros::Time tc = t + ros::Duration(0.012);
+    sensor_msgs::Image d;
+    d.header.stamp = t;
+    d.header.frame_id = "camera_rgb_optical_frame";
+    d.width = 320;
+    d.height = 240;
+    d.encoding = "16UC1";
+    d.step = 640;
+    d.data.resize(640 * 240);
+    for (int p = 0; p < 320 * 240; ++p) {
+      const std::uint16_t mm = p % 17 == 0 ? 0 : static_cast<std::uint16_t>(2000 + i * 10 + p % 100);
+      d.data[2 * p] = static_cast<std::uint8_t>(mm & 0xff);
+      d.data[2 * p + 1] = static_cast<std::uint8_t>(mm >> 8);
+    }
+    bag.write("/camera/depth_registered/image_raw", t, d);
+    sensor_msgs::Image c;
+    c.header.stamp = tc;
+    c.header.frame_id = d.header.frame_id;
+    c.width = 640;
+    c.height = 480;
+    c.encoding = "rgb8";
+    c.step = 1920;
+    c.data.assign(1920 * 480, 0);
+    for (int p = 0; p < 640 * 480; ++p) c.data[3 * p] = static_cast<std::uint8_t>(i);  // red = frame number
+    bag.write("/camera/rgb/image_color", tc, c);
+    std_msgs::Header h = c.header;
+    bag.write("/camera/rgb/camera_info", tc, ra::cameraInfoFromIntrinsics(vga, h));
+    nav_msgs::Odometry odom;
+    odom.header.stamp = t;
+    odom.header.frame_id = "odom";
+    odom.child_frame_id = "base_link";
+    Pose o = Pose::Identity();
+    o.translation().x() = 0.1 * i;
+    odom.pose.pose = ra::poseMsgFromPose(o);
+    bag.write("/odom", t, odom);
+    tf2_msgs::TFMessage tf;
+    geometry_msgs::TransformStamped ts;
+    ts.header = odom.header;
+    ts.child_frame_id = "base_link";
+    ts.transform = ra::transformFromPose(o);
+    tf.transforms.push_back(ts);
+    bag.write("/tf", t, tf);
+  }
+  bag.close();
+  return path;
+}
+
+TEST(RosBag, KtpStyleBagPairsColourAndFollowsTheTfChain) {
+  const std::string path = writeKtpStyleBag(test::tempDir() + "/ktp.bag", 4);
+  SourceOptions options;
+  options.ros.world_frame = "map";
+  auto src = openBagSource(path, options);
+  ASSERT_EQ(src->frameCount(), std::optional<std::size_t>(4));
+  Frame f;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(src->next(f));
+    EXPECT_NEAR(f.stamp, 100 + i * 0.033333333, 1e-9);
+    EXPECT_EQ(f.frame_id, "camera_rgb_optical_frame");
+    EXPECT_FLOAT_EQ(f.depth.at<float>(0, 1), static_cast<float>((2000 + i * 10 + 1) * 0.001));
+    EXPECT_TRUE(std::isnan(f.depth.at<float>(0, 0)));
+    ASSERT_TRUE(f.hasColor());
+    EXPECT_EQ(f.color.at<cv::Vec3b>(5, 5), cv::Vec3b(0, 0, static_cast<uchar>(i)));  // paired with its own colour
+    EXPECT_EQ(f.color_intrinsics, Intrinsics::kinectV1());
+    EXPECT_EQ(f.depth_intrinsics, Intrinsics::kinectV1().resized(320, 240));
+    ASSERT_TRUE(f.odometry);
+    EXPECT_NEAR(f.odometry->translation().x(), 0.1 * i, 1e-12);
+    ASSERT_TRUE(f.sensor_pose);  // map <- odom <- base_link <- camera
+    EXPECT_NEAR(f.sensor_pose->translation().x(), 0.1 * i + 0.1, 1e-9);
+    EXPECT_NEAR(f.sensor_pose->translation().z(), 1.2, 1e-9);
+    EXPECT_NEAR((f.sensor_pose->linear() * Eigen::Vector3d::UnitZ()).x(), 1.0, 1e-9);
+  }
+  // A pairing window shorter than the 12 ms offset: depth-only frames.
+  options.ros.bag_max_pair_interval = 0.01;
+  auto strict = openBagSource(path, options);
+  ASSERT_TRUE(strict->next(f));
+  EXPECT_FALSE(f.hasColor());
+  // No tf to the world frame: no sensor pose.
+  options.ros.world_frame = "world";
+  auto nomap = openBagSource(path, options);
+  ASSERT_TRUE(nomap->next(f));
+  EXPECT_FALSE(f.sensor_pose.has_value());
+  EXPECT_TRUE(readBagTruth(path, options.ros).empty());
+}
+
+TEST(RosBag, MissingTopicsAndBrokenFilesGiveOneLineErrors) {
+  const std::string dir = test::tempDir();
+  const std::string path = writeKtpStyleBag(dir + "/small.bag", 2);
+  SourceOptions options;
+  options.ros.bag_depth_topic = "/kinect/depth";
+  const std::string missing = errorOf([&] { openBagSource(path, options); });
+  EXPECT_EQ(missing.rfind(path + ": no topic '/kinect/depth' (ros.bag_depth_topic); the bag holds /camera/depth_registered/image_raw "
+                                 "(sensor_msgs/Image), /camera/rgb/camera_info (sensor_msgs/CameraInfo),",
+                          0),
+            0u)
+      << missing;
+  EXPECT_EQ(missing.find('\n'), std::string::npos);
+  options.ros.bag_depth_topic = "/odom";
+  EXPECT_EQ(errorOf([&] { openBagSource(path, options); }),
+            path + ": topic /odom holds nav_msgs/Odometry, expected sensor_msgs/Image");
+  options = SourceOptions();
+  options.ros.bag_color_topic = "/camera/rgb/image_rect";
+  EXPECT_NE(errorOf([&] { openBagSource(path, options); }).find("no topic '/camera/rgb/image_rect' (ros.bag_color_topic; empty for depth only)"),
+            std::string::npos);
+  options = SourceOptions();
+  options.ros.bag_camera_info_topic = "/camera/info";
+  EXPECT_NE(errorOf([&] { openBagSource(path, options); }).find(path + ": no topic '/camera/info' (ros.bag_camera_info_topic)"),
+            std::string::npos);
+
+  // Truncated: the first half of a good bag.
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string cut = dir + "/truncated.bag";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const std::string truncated = errorOf([&] { openBagSource(cut, SourceOptions{}); });
+  EXPECT_EQ(truncated.rfind(cut + ": ", 0), 0u) << truncated;
+  EXPECT_EQ(truncated.find('\n'), std::string::npos) << truncated;
+  const std::string text = dir + "/text.bag";
+  std::ofstream(text) << "not a bag\n";
+  EXPECT_EQ(errorOf([&] { openBagSource(text, SourceOptions{}); }).rfind(text + ": not a readable ROS bag (", 0), 0u);
+  EXPECT_EQ(errorOf([&] { openBagSource(dir + "/none.bag", SourceOptions{}); }), dir + "/none.bag: no such file");
+  EXPECT_EQ(errorOf([&] { readBagTruth(cut, RosOptions{}); }).rfind(cut + ": ", 0), 0u);
+}
+
+TEST(RosBag, UnclosedWriterLeavesNothingAndKeepsAnExistingBag) {
+  const std::string dir = test::tempDir();
+  const WorldFrames w = worldFrames(1);
+  const std::string path = dir + "/keep.bag";
+  std::ofstream(path) << "old";
+  {
+    BagWriter writer(path, RosOptions{});
+    writer.write(w.frames[0]);
+  }
+  std::ifstream in(path);
+  std::string old;
+  in >> old;
+  EXPECT_EQ(old, "old");
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  Frame bad = w.frames[0];
+  bad.stamp = -1;
+  BagWriter writer(dir + "/bad.bag", RosOptions{});
+  EXPECT_EQ(errorOf([&] { writer.write(bad); }),
+            bad.source.empty() ? "frame 0: time stamp -1.000000 s is negative (ROS times are >= 0)"
+                               : bad.source + ": time stamp -1.000000 s is negative (ROS times are >= 0)");
+  const std::string nowhere = dir + "/no/such/folder/x.bag";
+  EXPECT_EQ(errorOf([&] { BagWriter(nowhere, RosOptions{}); }).rfind(nowhere + ": cannot write the bag (", 0), 0u);
+}
+
+}  // namespace
+}  // namespace rgbd_people
