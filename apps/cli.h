@@ -28,15 +28,21 @@ struct Global {
 /// Loads --config and applies --set onto global.config (throws Error on bad values).
 void resolveConfig(Global& global);
 
-/// Reader flags (--intrinsics, --intrinsics-file, --associations, --rotate90) added to a subcommand.
+/// Reader flags (--intrinsics, --intrinsics-file, --associations, --rotate90, --topics) added to a subcommand.
 struct SourceFlags {
   std::string intrinsics;  ///< "fx,fy,cx,cy" or "fx,fy,cx,cy,width,height"
   std::string intrinsics_file;
   std::string associations;
   bool rotate90 = false;
+  std::string topics;      ///< ROS bags: "depth=/a,color=/b,..." over the ros section (applyBagTopics)
   void add(CLI::App& app);
   SourceOptions options(const Global& global) const;
 };
+
+/// Applies `--topics depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f` (any subset, an
+/// empty value clears a topic, e.g. "color=" for depth-only bags) onto the ros section's bag_*_topic
+/// values (docs/ros-bags.md). Throws Error("--topics ...") for an unknown key or a missing '='.
+void applyBagTopics(const std::string& spec, RosOptions& ros);
 
 /// Thrown by Progress::update() after SIGINT/SIGTERM: long loops stop there, and the outputs
 /// they were writing (AtomicFile, RecordingWriter) are discarded by their destructors, so an

@@ -35,6 +35,28 @@ void SourceFlags::add(CLI::App& app) {
   app.add_option("--intrinsics-file", intrinsics_file, "YAML intrinsics file (docs/formats-images.md)");
   app.add_option("--associations", associations, "TUM RGB-D associations file for an image-pair folder");
   app.add_flag("--rotate90", rotate90, "disparity PGM: undo the Freiburg sensors' 90 degree mounting");
+  app.add_option("--topics", topics,
+                 "ROS bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e (defaults: ros.bag_*_topic; "
+                 "docs/ros-bags.md)");
+}
+
+void applyBagTopics(const std::string& spec, RosOptions& ros) {
+  const std::string source = "--topics " + spec;
+  std::stringstream s(spec);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) throw Error(source, "'" + item + "' is not key=topic");
+    const std::string key = item.substr(0, eq), topic = item.substr(eq + 1);
+    if (key == "depth") ros.bag_depth_topic = topic;
+    else if (key == "color" || key == "colour") ros.bag_color_topic = topic;
+    else if (key == "camera_info") ros.bag_camera_info_topic = topic;
+    else if (key == "points") ros.bag_points_topic = topic;
+    else if (key == "odometry" || key == "odom") ros.bag_odometry_topic = topic;
+    else if (key == "truth") ros.bag_truth_topic = topic;
+    else throw Error(source, "unknown key '" + key + "' (expected depth, color, camera_info, points, odometry or truth)");
+  }
+  ros.validate();
 }
 
 SourceOptions SourceFlags::options(const Global& global) const {
@@ -43,6 +65,8 @@ SourceOptions SourceFlags::options(const Global& global) const {
   o.intrinsics_file = intrinsics_file;
   o.associations_file = associations;
   o.rotate90 = rotate90;
+  o.ros = global.config.ros;
+  if (!topics.empty()) applyBagTopics(topics, o.ros);
   if (!intrinsics.empty()) {
     std::vector<double> v;
     std::stringstream s(intrinsics);

@@ -16,6 +16,9 @@
 #include "rgbd_people/io/pcd.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/io/skeleton_io.h"
+#ifdef RGBDP_HAVE_ROSBAG
+#include "rgbd_people/io/bag.h"
+#endif
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;  // keeps the fields in the order they are written
@@ -33,6 +36,7 @@ std::string kindOf(const FrameSource& s) {
   if (dynamic_cast<const PcdSource*>(&s)) return "pcd";
   if (dynamic_cast<const ImagePairSource*>(&s)) return "image-pairs";
   if (dynamic_cast<const DisparityPgmSource*>(&s)) return "disparity-pgm";
+  if (fs::path(s.name()).extension() == ".bag") return "ros-bag";
   return "frames";
 }
 
@@ -169,6 +173,14 @@ json frameInfo(const std::string& path, const SourceOptions& options, std::size_
                            {"actions", rec->actions().size()}};
     if (!info.metadata.empty()) out["metadata"] = info.metadata;
   }
+#ifdef RGBDP_HAVE_ROSBAG
+  if (kindOf(*source) == "ros-bag") {
+    std::size_t persons = 0;
+    const std::vector<FrameTruth> truth = readBagTruth(path, options.ros);
+    for (const FrameTruth& t : truth) persons += t.persons.size();
+    out["ground_truth"] = {{"frames", truth.size()}, {"person_instances", persons}, {"topic", options.ros.bag_truth_topic}};
+  }
+#endif
   return out;
 }
 

@@ -1,20 +1,26 @@
 // rgbd-people simulate: runs a scenario of the synthetic world and writes a recording with ground truth.
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <iostream>
 
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
+#ifdef RGBDP_HAVE_ROSBAG
+#include "rgbd_people/io/bag.h"
+#endif
 
 namespace rgbd_people::cli {
+
+namespace fs = std::filesystem;
 
 void addSimulate(CLI::App& app, Global& global) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "generate a synthetic RGB-D recording with exact ground truth (docs/simulator.md)");
   struct Args {
-    std::string scenario, output;
+    std::string scenario, output, format, topics;
     std::uint64_t seed = 1;
     std::size_t frames = 0;
     int people = 0;
@@ -25,7 +31,12 @@ void addSimulate(CLI::App& app, Global& global) {
   cmd->add_option("--seed", a->seed, "seed of everything random (bodies, clothes, paths, noise)");
   cmd->add_option("--frames", a->frames, "number of frames (default: the scenario's duration)");
   cmd->add_option("--people", a->people, "number of people where a built-in scenario leaves it free");
-  cmd->add_option("-o,--output", a->output, "recording folder to write (replaced only when complete)");
+  cmd->add_option("-o,--output", a->output, "recording folder (or .bag file) to write (replaced only when complete)");
+  cmd->add_option("--format", a->format,
+                  "recording (a recording folder) | bag (a ROS 1 bag, docs/ros-bags.md); default: bag when --output "
+                  "ends in .bag")
+      ->check(CLI::IsMember({"recording", "bag"}));
+  cmd->add_option("--topics", a->topics, "bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f");
   cmd->add_flag("--list", a->list, "list the built-in scenarios and exit");
   cmd->add_flag("--print", a->print, "print the scenario as a scenario file (YAML) and exit");
   cmd->callback([&global, a] {
@@ -42,9 +53,27 @@ void addSimulate(CLI::App& app, Global& global) {
       return;
     }
     if (a->output.empty()) throw Error("simulate", "--output DIR is required");
+    const bool bag = a->format == "bag" || (a->format.empty() && fs::path(a->output).extension() == ".bag");
+    if (!a->topics.empty() && !bag) throw Error("simulate", "--topics is for --format bag");
     sim::World world(scenario, global.config, a->seed, a->frames);
     Progress progress("simulating", world.frameCount(), !global.quiet);
-    sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); });
+    if (bag) {
+#ifdef RGBDP_HAVE_ROSBAG
+      RosOptions ros = global.config.ros;
+      if (!a->topics.empty()) applyBagTopics(a->topics, ros);
+      BagWriter writer(a->output, ros);
+      sim::WorldFrame f;
+      while (world.next(f)) {
+        writer.write(f.sensor.frame, &f.truth);
+        progress.update(writer.framesWritten());
+      }
+      writer.close();
+#else
+      throw Error(a->output, "ROS bag support is not built (install ROS 1 with scripts/setup.sh and rebuild; docs/ros.md)");
+#endif
+    } else {
+      sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); });
+    }
     spdlog::info("wrote {} frames of scenario {} (seed {}, {} people) to {}", world.frameCount(), scenario.name,
                  a->seed, world.people().size(), a->output);
   });

@@ -7,9 +7,15 @@
 
 #include "cli.h"
 #include "rgbd_people/core/error.h"
+#ifdef RGBDP_HAVE_ROSBAG
+#include "rgbd_people/io/bag.h"
+#endif
 
 int main(int argc, char** argv) {
   using namespace rgbd_people;
+#ifdef RGBDP_HAVE_ROSBAG
+  registerBagSupport();  // openFrameSource() reads .bag files (docs/ros-bags.md)
+#endif
   cli::Global global;
   CLI::App app{"rgbd-people: people detection, tracking, re-identification and action recognition on RGB-D data"};
   app.require_subcommand(1);

@@ -1,0 +1,101 @@
+// rgbd-people with ROS bags: `simulate --format bag`, `info x.bag`, `track x.bag --topics`; tracking a
+// simulated bag gives the tracks of the same scenario's recording.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <algorithm>
+#include <map>
+
+#include "cli/cli_run.h"
+#include "rgbd_people/io/jsonl.h"
+#include "support/test_support.h"
+
+namespace rgbd_people {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runCli;
+
+const char* kSim = " -q --set sensor.resolution_scale=0.5 simulate --scenario ktp-side-by-side-still --seed 3 --frames 60";
+
+TEST(RosBagCli, TrackingASimulatedBagMatchesItsRecording) {
+  const std::string dir = test::tempDir();
+  const std::string bag = dir + "/sim.bag", rec = dir + "/sim_rec";
+  auto r = runCli(std::string(kSim) + " -o " + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(bag));
+  r = runCli(std::string(kSim) + " --format recording -o " + rec);
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  r = runCli("info --json " + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"kind\": \"ros-bag\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"frame_count\": 60"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"frames_with_odometry\": 60"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"frames_with_sensor_pose\": 60"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"ground_truth\""), std::string::npos) << r.out;
+
+  // The default (KTP) topics are the ones written; --topics names them explicitly too.
+  r = runCli("-q --set sensor.resolution_scale=0.5 track " + bag + " -o " + dir + "/bag.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runCli("-q track " + bag +
+             " --topics depth=/camera/depth_registered/image_raw,color=/camera/rgb/image_color,"
+             "camera_info=/camera/rgb/camera_info,odometry=/odom -o " + dir + "/bag2.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runCli("-q track " + rec + " -o " + dir + "/rec.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  const auto from_bag = readTracksJsonl(dir + "/bag.jsonl");
+  const auto from_bag2 = readTracksJsonl(dir + "/bag2.jsonl");
+  const auto from_rec = readTracksJsonl(dir + "/rec.jsonl");
+  ASSERT_EQ(from_bag.size(), 60u);
+  ASSERT_EQ(from_rec.size(), 60u);
+  ASSERT_EQ(from_bag2.size(), 60u);
+  std::size_t compared = 0;
+  std::map<int, int> ids;
+  double worst = 0;
+  for (std::size_t i = 0; i < 60; ++i) {
+    EXPECT_NEAR(from_bag[i].stamp, from_rec[i].stamp, 1e-6);
+    ASSERT_EQ(from_bag[i].tracks.size(), from_rec[i].tracks.size()) << "frame " << i;
+    ASSERT_EQ(from_bag2[i].tracks.size(), from_bag[i].tracks.size()) << "frame " << i;
+    for (std::size_t k = 0; k < from_bag[i].tracks.size(); ++k) {
+      const Track &a = from_bag[i].tracks[k], &b = from_rec[i].tracks[k];
+      EXPECT_EQ(a.id, b.id) << "frame " << i;
+      EXPECT_EQ(a.state, b.state) << "frame " << i;
+      EXPECT_EQ(from_bag2[i].tracks[k].world_xyz, a.world_xyz);
+      // The recording stores depth as millimetre PNGs, the bag as float metres: positions agree to
+      // the depth quantisation's effect.
+      worst = std::max(worst, (a.world_xyz - b.world_xyz).norm());
+      ++ids[a.id];
+      ++compared;
+    }
+  }
+  EXPECT_LT(worst, 0.03) << "largest track position difference, m";
+  EXPECT_GE(ids.size(), 2u);
+  EXPECT_GT(compared, 40u);
+  RecordProperty("largest_position_difference_m", std::to_string(worst));
+  std::printf("compared %zu track positions, largest difference %.4f m\n", compared, worst);
+}
+
+TEST(RosBagCli, TopicErrorsAreOneLine) {
+  const std::string dir = test::tempDir();
+  const std::string bag = dir + "/short.bag";
+  auto r = runCli(std::string(" -q --set sensor.resolution_scale=0.5 simulate --scenario ktp-still --frames 3 -o ") + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runCli("-q track " + bag + " --topics depth=/nope");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("rgbd-people: error: " + bag + ": no topic '/nope' (ros.bag_depth_topic); the bag holds ", 0), 0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  r = runCli("-q track " + bag + " --topics deep=/x");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "rgbd-people: error: --topics deep=/x: unknown key 'deep' (expected depth, color, camera_info, points, "
+                   "odometry or truth)\n");
+  r = runCli("-q simulate --scenario ktp-still --frames 2 --format recording --topics depth=/d -o " + dir + "/x");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--topics is for --format bag"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace rgbd_people
