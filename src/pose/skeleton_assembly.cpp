@@ -154,6 +154,25 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
     return modes(j).front().position;
   };
 
+  // Root mode: the strongest HipCenter mode at the trunk's length (spine + upper trunk, within its slack)
+  // from the strongest ShoulderCenter mode, else the strongest. The hip centre's region borders the
+  // hands and the thighs: a stray mode there can outweigh the true one (frontal suite: whole torsos
+  // 30 cm low when the head leaves the image top). Moved to the front of its list.
+  {
+    auto& hc = props[static_cast<std::size_t>(k(K::HipCenter))];
+    const auto sc = strongest(k(K::ShoulderCenter));
+    if (sc && hc.size() > 1) {
+      const double trunk = in.expected[static_cast<std::size_t>(k(K::Spine))] +
+                           in.expected[static_cast<std::size_t>(k(K::ShoulderCenter))];
+      const double tol = in.tolerance * trunk + kModeNoise;
+      for (std::size_t m = 0; m < hc.size(); ++m) {
+        if (std::abs((hc[m].position - *sc).norm() - trunk) > tol) continue;
+        if (m > 0) std::rotate(hc.begin(), hc.begin() + static_cast<long>(m), hc.begin() + static_cast<long>(m) + 1);
+        break;
+      }
+    }
+  }
+
   // Body axes in the camera frame from the strongest torso proposals (for rest-pose fills).
   Vector3d up(0, -1, 0), left(1, 0, 0);  // a person upright, facing the camera
   {

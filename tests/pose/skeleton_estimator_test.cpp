@@ -423,6 +423,23 @@ TEST(SkeletonEstimator, SideAgnosticAssemblyTakesItsSidesFromTheLeftAxis) {
   EXPECT_LT((o.skeleton[K::HandLeft].position - truth[k(K::HandLeft)].position).norm(), 0.03);
 }
 
+// The root takes the HipCenter mode at the trunk's length from the ShoulderCenter mode, not a stronger stray
+// mode 33 cm lower (frontal suite, seed 1: whole torsos 30 cm low); without a ShoulderCenter mode, the strongest.
+TEST(SkeletonEstimator, RootModeFitsTheTrunkLength) {
+  const Skeleton truth = trueCamera(sim::BodyPose{});
+  auto proposals = proposalsAt(truth);
+  const Eigen::Vector3d hc = truth[K::HipCenter].position;
+  const Eigen::Vector3d down = (hc - truth[K::ShoulderCenter].position).normalized();
+  proposals[k(K::HipCenter)] = {{hc + 0.33 * down, 32.0}, {hc, 13.0}};
+  const detail::AssemblyInput in = inputFor();
+  const detail::AssemblyResult r = detail::assembleSkeleton(proposals, in);
+  EXPECT_LT((r.skeleton[K::HipCenter].position - hc).norm(), 1e-9);
+  EXPECT_LT((r.skeleton[K::Spine].position - truth[K::Spine].position).norm(), 1e-9);
+  proposals[k(K::ShoulderCenter)].clear();
+  const detail::AssemblyResult n = detail::assembleSkeleton(proposals, in);
+  EXPECT_LT((n.skeleton[K::HipCenter].position - (hc + 0.33 * down)).norm(), 1e-9);
+}
+
 // The heading evidence of the true labels points along the person's true left axis, from the front and
 // from the back; swapping the left and right classes reverses it exactly.
 TEST(SkeletonEstimator, HeadingEvidenceFollowsThePersonsLeftAxis) {
