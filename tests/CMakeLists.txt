@@ -50,6 +50,13 @@ if(TARGET rgbd_people_bag)
   rgbdp_room_tests(ros ${ros_test_libs} rgbd_people_ros_deps)
   if(TARGET test_ros)
     target_include_directories(test_ros PRIVATE ${PROJECT_SOURCE_DIR}/ros/include)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_scene.cpp)  # the node tests' generated scenes
+      target_sources(test_ros PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_scene.cpp)
+    endif()
+    target_link_libraries(test_ros PRIVATE rgbd_people_ros_harness)
+    if(TARGET rgbd_people_nodelets)  # the nodelet tests make the nodelets in-process
+      target_link_libraries(test_ros PRIVATE rgbd_people_nodelets)
+    endif()
     target_compile_definitions(test_ros PRIVATE RGBDP_ROS_BIN_DIR="${PROJECT_BINARY_DIR}/ros"
                                RGBDP_ROS_SHARE_DIR="${PROJECT_BINARY_DIR}/ros/share")
     foreach(node rgbd_people_detector rgbd_people_tracker rgbd_people_nodelets)

@@ -9,7 +9,7 @@
   <arg name="config_file" default=""/>
   <arg name="use_nodelets" default="false"/>
   <arg name="debug_image" default="false"/>
-  <arg name="manager" value="$(eval 'rgbd_people_manager' if use_nodelets else '')"/>
+  <arg name="manager" value="$(eval '/rgbd_people_manager' if use_nodelets else '')"/>  <!-- absolute: the detector runs in the camera's namespace -->
   <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="rgbd_people_manager" args="manager" output="screen"/>
   <include file="$(find rgbd_people)/launch/detector.launch">
     <arg name="camera" value="$(arg camera)"/>

@@ -334,6 +334,20 @@ cv::Rect2d boxOf(const Pose& camera_from_world, const Intrinsics& K, const Track
 
 }  // namespace
 
+sim::Scenario staticCameraScenario(const std::string& name, int camera, std::uint64_t seed) {
+  struct Cam {
+    Eigen::Vector2d at;
+    double heading;
+  };
+  static const Cam cams[] = {{{0.5, 0.0}, 0.0}, {{8.0, -0.6}, M_PI}, {{3.4, 3.1}, -M_PI / 2}};
+  if (camera < 0 || camera > 2) throw Error("staticCameraScenario", "camera must be 0, 1 or 2, not " + std::to_string(camera));
+  sim::Scenario sc = sim::scenario(name, seed);
+  sc.robot.motion = sim::RobotScript::Motion::Still;
+  sc.robot.start = cams[camera].at;
+  sc.robot.start_heading = cams[camera].heading;
+  return sc;
+}
+
 eval::MotFrame fusedMotFrame(const FrameTruth& truth, const Pose& world_from_camera, const Intrinsics& K,
                              const TrackFrame& tracks, std::int64_t seq, double min_visible) {
   eval::MotFrame mf;
@@ -361,13 +375,9 @@ namespace {
 StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frames, double min_visible, int jobs) {
   StressResult r;
   r.scenario = "ktp-random-walk-still";
-  // Three static, calibrated cameras around the lab looking at its middle (thesis 3.9.4: three
-  // Kinects, static transforms), 30 Hz each; a random 32 % of their frames is processed.
-  struct Cam {
-    Eigen::Vector2d at;
-    double heading;
-  };
-  const std::vector<Cam> cams = {{{0.5, 0.0}, 0.0}, {{8.0, -0.6}, M_PI}, {{3.4, 3.1}, -M_PI / 2}};
+  // Three static, calibrated cameras (staticCameraScenario), 30 Hz each; a random 32 % of their
+  // frames is processed.
+  const std::size_t cameras = 3;
   Config cfg = base;
   cfg.tracker.world_frame = "sensor_pose";
   // Render the three streams (in parallel) and detect on the processed frames only.
@@ -379,13 +389,10 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
     Pose world_from_camera;
     Intrinsics K;
   };
-  std::vector<std::vector<Processed>> per_cam(cams.size());
-  std::vector<std::size_t> offered(cams.size(), 0);
-  parallelFor(cams.size(), jobs, [&](std::size_t c) {
-    sim::Scenario sc = sim::scenario(r.scenario, seed);
-    sc.robot.motion = sim::RobotScript::Motion::Still;
-    sc.robot.start = cams[c].at;
-    sc.robot.start_heading = cams[c].heading;
+  std::vector<std::vector<Processed>> per_cam(cameras);
+  std::vector<std::size_t> offered(cameras, 0);
+  parallelFor(cameras, jobs, [&](std::size_t c) {
+    sim::Scenario sc = staticCameraScenario(r.scenario, int(c), seed);
     Config cc = cfg;
     sim::World world(sc, cc, seed + 1000 * (c + 1), frames);
     detect::PeopleDetector detector(cc.detector, cc.ground);

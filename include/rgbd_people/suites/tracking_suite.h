@@ -15,6 +15,7 @@
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/reid/track_linker.h"
+#include "rgbd_people/sim/scenario.h"
 
 namespace rgbd_people::suites {
 
@@ -103,6 +104,11 @@ struct TrackingSuiteResult {
 
 /// Runs the suite with `config` as the full method. Deterministic for a seed.
 TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOptions& options);
+
+/// Scenario `name` seen by static camera `camera` (0, 1, 2) of three calibrated cameras around the
+/// lab looking at its middle (thesis 3.9.4's three Kinects; the RGB-D People set-up of Fig. 3.20):
+/// the stress test's and the ROS tests' multi-camera scene. Throws Error for another camera number.
+sim::Scenario staticCameraScenario(const std::string& name, int camera, std::uint64_t seed);
 
 /// The CLEAR MOT frame of one fused tracker update (the stress test's and the ROS tests' evaluation):
 /// the truth of the sensor frame that was fused (people less visible than `min_visible` are don't

@@ -1,0 +1,248 @@
+// The detector and tracker nodes with a real rosmaster (docs/ros.md, "Tests"): the same ids as the
+// library alone, three distributed detectors (in network namespaces where the machine allows it),
+// and a detector killed and restarted mid-run.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <filesystem>
+#include <memory>
+#include <set>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/eval/mot_eval.h"
+#include "rgbd_people/suites/tracking_suite.h"
+#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/track/tracker.h"
+#include "rgbd_people_ros/msg_conversions.h"
+#include "ros_harness.h"
+#include "ros_scene.h"
+
+using namespace rgbd_people;
+using namespace rgbd_people::ros_test;
+namespace h = rgbd_people::ros_harness;
+
+namespace {
+
+std::vector<std::string> detectorArgs(const std::string& cam, const std::string& config) {
+  return {nodePath("rgbd_people_detector"), "__name:=detector_" + cam, "__ns:=" + cam, "_config_file:=" + config,
+          "_sensor_id:=" + cam, "detections:=/detections"};
+}
+std::vector<std::string> trackerArgs(const std::string& config) {
+  return {nodePath("rgbd_people_tracker"), "__name:=tracker", "_config_file:=" + config};
+}
+
+/// One detector process per camera; in network namespace lan->hostNamespace(c) when `lan` is given.
+std::vector<std::unique_ptr<h::Process>> startDetectors(const std::vector<CameraStream>& cams, const std::string& config,
+                                                        const h::RosEnv& env, const std::string& dir, const h::Lan* lan = nullptr) {
+  std::vector<std::unique_ptr<h::Process>> out;
+  for (std::size_t c = 0; c < cams.size(); ++c) {
+    h::RosEnv e = env;
+    if (lan) e.ip = lan->hostAddress(int(c));
+    out.push_back(std::make_unique<h::Process>(detectorArgs(cams[c].name, config), e, dir + "/detector" + std::to_string(c + 1) + ".log",
+                                               lan ? lan->hostNamespace(int(c)) : ""));
+  }
+  return out;
+}
+
+/// Feeds every camera's frame i, then waits for each live detector's array of it (lockstep, so no
+/// synchroniser queue overflows on a loaded machine). `live(c)` says whether camera c's detector
+/// should answer.
+void feed(std::vector<CameraStream>& cams, std::vector<std::unique_ptr<Feeder>>& feeders, Collector& got, std::size_t from,
+          std::size_t to, const std::function<bool(int)>& live, std::vector<std::size_t>& expected) {
+  for (std::size_t i = from; i < to; ++i) {
+    for (std::size_t c = 0; c < cams.size(); ++c)
+      if (i < cams[c].frames.size()) feeders[c]->publish(cams[c].frames[i]);
+    for (std::size_t c = 0; c < cams.size(); ++c) {
+      if (!live(int(c)) || i >= cams[c].frames.size()) continue;
+      ++expected[c];
+      const std::string name = cams[c].name;
+      const std::size_t want = expected[c];
+      ASSERT_TRUE(Collector::waitFor([&] { return got.detections(name) >= want; }, 20.0))
+          << name << ": no detections for frame " << i << " after 20 s";
+    }
+  }
+}
+
+/// CLEAR MOT 2D of fused track arrays against each sensor's truth (as the tracking suite's stress test).
+eval::MotMetrics fusedMota(const std::vector<CameraStream>& cams, const std::vector<TrackFrame>& updates,
+                           const std::vector<std::pair<int, std::size_t>>& keys) {
+  std::vector<eval::MotFrame> frames;
+  for (std::size_t u = 0; u < updates.size(); ++u) {
+    const CameraStream& s = cams[std::size_t(keys[u].first)];
+    const std::size_t i = keys[u].second;
+    frames.push_back(suites::fusedMotFrame(s.truth[i], *s.frames[i].sensor_pose, s.frames[i].color_intrinsics, updates[u],
+                                           std::int64_t(u), 0.3));
+  }
+  return eval::computeMetrics(eval::accumulate(frames, eval::MotOptions(), "fused tracks"));
+}
+
+/// The library alone: the same streams fused in one process (FrameFuser + Tracker).
+std::vector<TrackFrame> libraryFused(const std::vector<CameraStream>& cams, const Config& cfg,
+                                     std::vector<std::pair<int, std::size_t>>* keys) {
+  std::vector<track::TrackerInput> all;
+  std::map<std::pair<std::string, std::int64_t>, std::pair<int, std::size_t>> where;
+  for (std::size_t c = 0; c < cams.size(); ++c) {
+    detect::PeopleDetector detector(cfg.detector, cfg.ground);
+    for (std::size_t i = 0; i < cams[c].frames.size(); ++i) {
+      Frame f = cams[c].frames[i];
+      f.index = std::int64_t(i);
+      const detect::DetectionResult r = detector.detect(f);
+      rgbd_people_msgs::DetectionArray m = ros_adapter::toMessage(r, f, cfg, cams[c].name);
+      for (auto& d : m.detections) d.sensor_id = cams[c].name;
+      all.push_back(ros_adapter::toTrackerInput(m, *f.sensor_pose));
+      where[{cams[c].name, std::int64_t(i)}] = {int(c), i};
+    }
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const track::TrackerInput& a, const track::TrackerInput& b) { return a.detections.stamp < b.detections.stamp; });
+  track::Tracker tracker(cfg.tracker, cfg.color_classifier);
+  track::FrameFuser fuser(cfg.tracker.max_delay);
+  std::vector<TrackFrame> out;
+  auto run = [&](std::vector<track::TrackerInput> ready) {
+    for (auto& in : ready) {
+      keys->push_back(where.at({in.detections.sensor_id, in.detections.frame}));
+      out.push_back(tracker.update(in));
+    }
+  };
+  for (auto& in : all) run(fuser.push(in));
+  run(fuser.flush());
+  return out;
+}
+
+std::vector<std::pair<int, std::size_t>> keysOf(const std::vector<rgbd_people_msgs::TrackArray>& msgs,
+                                                const std::vector<CameraStream>& cams) {
+  std::vector<std::pair<int, std::size_t>> keys;
+  for (const auto& m : msgs)
+    for (std::size_t c = 0; c < cams.size(); ++c)
+      if (cams[c].name == m.sensor_id) keys.emplace_back(int(c), std::size_t(m.frame_index));
+  return keys;
+}
+
+}  // namespace
+
+TEST(RosNodes, DetectorAndTrackerGiveTheLibrarysTracks) {
+  const std::string dir = scratchDir("single");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 60);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+
+  // The library alone on the same frames (read back from the same bag).
+  track::TrackingPipeline pipeline(cfg);
+  std::vector<TrackFrame> expected;
+  for (const Frame& f : cams[0].frames) expected.push_back(pipeline.process(f).tracks);
+
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  auto detectors = startDetectors(cams, config, env, dir);
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_single");
+  Drivers drivers(cams, cfg);
+  Collector& got = drivers.got;
+  ASSERT_TRUE(drivers.connected(20.0)) << "the detector did not subscribe (see " << dir << ")";
+  std::vector<std::size_t> n(1, 0);
+  feed(cams, drivers.feeders, got, 0, cams[0].frames.size(), [](int) { return true; }, n);
+  ASSERT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= expected.size(); }, 20.0))
+      << got.trackArrays() << " track arrays of " << expected.size();
+  const std::vector<rgbd_people_msgs::TrackArray> msgs = got.tracks();
+  ASSERT_EQ(msgs.size(), expected.size());
+  std::set<int> ids;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const TrackFrame ros = ros_adapter::fromMessage(msgs[i]);
+    ASSERT_EQ(ros.tracks.size(), expected[i].tracks.size()) << "frame " << i;
+    for (std::size_t k = 0; k < ros.tracks.size(); ++k) {
+      EXPECT_EQ(ros.tracks[k].id, expected[i].tracks[k].id) << "frame " << i;
+      EXPECT_EQ(ros.tracks[k].state, expected[i].tracks[k].state) << "frame " << i;
+      EXPECT_LT((ros.tracks[k].world_xyz - expected[i].tracks[k].world_xyz).norm(), 1e-6) << "frame " << i;
+      if (ros.tracks[k].state == TrackState::Validated) ids.insert(ros.tracks[k].id);
+    }
+  }
+  EXPECT_GE(ids.size(), 1u) << "the scene should produce validated tracks";
+}
+
+TEST(RosNodes, ThreeDistributedDetectorsFuseAsWellAsOneProcess) {
+  const std::string dir = scratchDir("distributed");
+  std::vector<CameraStream> cams = makeScene(dir, 3, 45);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+
+  std::vector<std::pair<int, std::size_t>> lib_keys;
+  const std::vector<TrackFrame> lib = libraryFused(cams, cfg, &lib_keys);
+  const eval::MotMetrics lib_mota = fusedMota(cams, lib, lib_keys);
+
+  // Separate hosts where the machine allows it: the master, the tracker and this test (the camera
+  // drivers) on one, each detector on its own, all on an emulated LAN.
+  std::string why;
+  const bool netns = h::Lan::available(&why);
+  std::unique_ptr<h::Lan> lan;
+  if (netns) lan = std::make_unique<h::Lan>("rgbdp" + std::to_string(getpid() % 10000), 3);
+  else std::cout << "[ INFO ] network namespaces not available (" << why << "): all processes on loopback\n";
+  const std::string hub_ip = netns ? lan->hubAddress() : "127.0.0.1";
+  if (netns) h::enterNamespace(lan->hubNamespace());
+  h::Master master(dir, hub_ip, 0);
+  const h::RosEnv env = master.env();
+  auto detectors = startDetectors(cams, config, env, dir, lan.get());
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_distributed");
+  Drivers drivers(cams, cfg);
+  Collector& got = drivers.got;
+  ASSERT_TRUE(drivers.connected(30.0)) << "a detector did not subscribe (see " << dir << ")";
+  std::vector<std::size_t> n(3, 0);
+  feed(cams, drivers.feeders, got, 0, cams[0].frames.size(), [](int) { return true; }, n);
+  const std::size_t total = n[0] + n[1] + n[2];
+  ASSERT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= total; }, 20.0)) << got.trackArrays() << " of " << total;
+  const auto msgs = got.tracks();
+  std::vector<TrackFrame> fused;
+  for (const auto& m : msgs) fused.push_back(ros_adapter::fromMessage(m));
+  const eval::MotMetrics ros_mota = fusedMota(cams, fused, keysOf(msgs, cams));
+  std::cout << "[ INFO ] " << (netns ? "3 hosts (network namespaces)" : "loopback") << ": MOTA " << ros_mota.mota
+            << " (library in one process " << lib_mota.mota << "), " << msgs.size() << " updates\n";
+  EXPECT_GE(ros_mota.mota, lib_mota.mota - 1e-9);
+  EXPECT_GT(ros_mota.mota, 0.25);
+}
+
+TEST(RosNodes, TrackerSurvivesADetectorKilledAndRestarted) {
+  const std::string dir = scratchDir("restart");
+  std::vector<CameraStream> cams = makeScene(dir, 3, 60);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  auto detectors = startDetectors(cams, config, env, dir);
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_restart");
+  Drivers drivers(cams, cfg);
+  Collector& got = drivers.got;
+  auto& feeders = drivers.feeders;
+  ASSERT_TRUE(drivers.connected(30.0)) << "a detector did not subscribe (see " << dir << ")";
+  std::vector<std::size_t> n(3, 0);
+  bool cam1_alive = true;  // camera 1 sees the people from the start
+  auto live = [&](int c) { return c != 0 || cam1_alive; };
+  feed(cams, feeders, got, 0, 20, live, n);
+  detectors[0]->kill();  // a crash: nothing unregistered
+  cam1_alive = false;
+  const std::size_t before = got.trackArrays();
+  feed(cams, feeders, got, 20, 40, live, n);
+  EXPECT_TRUE(tracker.running()) << "the tracker died with its detector";
+  EXPECT_TRUE(Collector::waitFor([&] { return got.trackArrays() > before + 20; }, 10.0)) << "no tracks while cam1 was down";
+  detectors[0] = std::make_unique<h::Process>(detectorArgs("cam1", config), env, dir + "/detector1-restarted.log");
+  ASSERT_TRUE(Collector::waitFor([&] { return feeders[0]->connected(); }, 30.0)) << "restarted detector did not subscribe";
+  ros::Duration(0.3).sleep();
+  cam1_alive = true;
+  const std::size_t cam1_before = got.detections("cam1");
+  feed(cams, feeders, got, 40, 60, live, n);
+  EXPECT_GE(got.detections("cam1"), cam1_before + 20);
+  EXPECT_TRUE(tracker.running());
+  ASSERT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= n[0] + n[1] + n[2]; }, 20.0));
+  // After the restart the tracker fuses cam1 again: updates from cam1 with tracks seen by it.
+  std::size_t cam1_updates_after = 0, cam1_visible_after = 0, cam1_visible_before = 0;
+  for (const auto& m : got.tracks()) {
+    if (m.sensor_id != "cam1") continue;
+    const bool after = m.header.stamp.toSec() > cams[0].frames[40].stamp - 1e-6;
+    cam1_updates_after += after;
+    for (const auto& t : m.tracks) (after ? cam1_visible_after : cam1_visible_before) += t.visible;
+  }
+  std::cout << "[ INFO ] cam1: " << cam1_visible_before << " track associations before the kill, " << cam1_visible_after
+            << " after the restart\n";
+  EXPECT_EQ(cam1_updates_after, 20u);
+  EXPECT_GT(cam1_visible_after, 0u) << "cam1's detections are not associated after its restart";
+}
