@@ -59,6 +59,7 @@ if(TARGET rgbd_people_bag)
     endif()
     target_compile_definitions(test_ros PRIVATE RGBDP_ROS_BIN_DIR="${PROJECT_BINARY_DIR}/ros"
                                RGBDP_ROS_SHARE_DIR="${PROJECT_BINARY_DIR}/ros/share")
+    add_dependencies(test_ros rgbd-people)  # the CLI tests on bags
     foreach(node rgbd_people_detector rgbd_people_tracker rgbd_people_nodelets)
       if(TARGET ${node})
         add_dependencies(test_ros ${node})

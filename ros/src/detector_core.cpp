@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/detect/person_mask.h"
 #include "rgbd_people/viz/draw.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"
@@ -18,6 +19,9 @@ DetectorCore::DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : config_(configFromParameters(private_nh)), nh_(nh), pnh_(private_nh) {
   sensor_id_ = stringParameter(pnh_, "sensor_id", "");
   detector_ = std::make_unique<detect::PeopleDetector>(config_.detector, config_.ground);
+  bool skeletons = false;
+  pnh_.param("skeletons", skeletons, false);
+  if (skeletons) skeletons_ = std::make_unique<pose::SkeletonEstimator>(config_.skeleton);
   const int q = config_.ros.queue_size;
   detections_pub_ = nh_.advertise<rgbd_people_msgs::DetectionArray>("detections", std::uint32_t(q));
   if (config_.ros.debug_image) debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
@@ -89,6 +93,21 @@ void DetectorCore::process(Frame& frame) {
   const std::string sensor = sensor_id_.empty() ? frame.frame_id : sensor_id_;
   for (Detection& d : r.frame.detections) d.sensor_id = sensor;
   auto msg = boost::make_shared<rgbd_people_msgs::DetectionArray>(toMessage(r, frame, config_, sensor));
+  if (skeletons_ && r.ground.plane) {
+    // One skeleton per detection, without temporal smoothing (no track ids here: the tracker's
+    // ids come later, on another computer perhaps).
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < r.frame.detections.size(); ++k) {
+      const Detection& d = r.frame.detections[k];
+      const cv::Mat mask = detect::personMask(frame, d, *r.ground.plane, config_.skeleton);
+      const std::optional<Skeleton> s = skeletons_->estimate(frame, mask, -1, std::nullopt, d.height);
+      if (s) {
+        msg->detections[k].skeleton.push_back(toMessage(*s));
+        ++stats_.skeletons;
+      }
+    }
+    stats_.skeleton_ms_total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
   last_published_ = msg.get();
   // Published as a shared pointer to const: subscribers in the same process (nodelets) get this very
   // object, without serialisation.

@@ -10,14 +10,8 @@ namespace rgbd_people::ros_adapter {
 
 namespace {
 
-geometry_msgs::Point point(const Eigen::Vector3d& v) {
-  geometry_msgs::Point p;
-  p.x = v.x();
-  p.y = v.y();
-  p.z = v.z();
-  return p;
-}
-Eigen::Vector3d vec(const geometry_msgs::Point& p) { return {p.x, p.y, p.z}; }
+geometry_msgs::Point point(const Eigen::Vector3d& v) { return pointMsg(v); }
+Eigen::Vector3d vec(const geometry_msgs::Point& p) { return vectorFromPoint(p); }
 
 std_msgs::ColorRGBA idColor(int id) {
   // Evenly spread hues (golden angle) so neighbouring ids differ.

@@ -87,7 +87,9 @@ void TrackerCore::onDetections(const rgbd_people_msgs::DetectionArray::ConstPtr&
     return;
   }
   bool late = false;
+  const std::pair<std::string, std::int64_t> key{in.detections.sensor_id, in.detections.frame};
   std::vector<track::TrackerInput> ready = fuser_->push(std::move(in), &late);
+  if (!late) held_[key] = msg;
   if (late) {
     ++stats_.late;
     ROS_WARN_STREAM_THROTTLE(2.0, "rgbd_people tracker: detections of " << msg->sensor_id << " at " << msg->header.stamp
@@ -116,6 +118,15 @@ void TrackerCore::release(std::vector<track::TrackerInput> ready) {
     stats_.track_ms_total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++stats_.fused;
     auto out = boost::make_shared<rgbd_people_msgs::TrackArray>(toMessage(tf, config_.ros.world_frame, in.detections.sensor_id));
+    const auto it = held_.find({in.detections.sensor_id, in.detections.frame});
+    if (it != held_.end()) {
+      const rgbd_people_msgs::DetectionArray& dets = *it->second;
+      for (std::size_t k = 0; k < tf.tracks.size(); ++k) {
+        const int d = tf.tracks[k].detection;
+        if (d >= 0 && std::size_t(d) < dets.detections.size()) out->tracks[k].skeleton = dets.detections[std::size_t(d)].skeleton;
+      }
+      held_.erase(it);
+    }
     if (config_.ros.markers && markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(boost::make_shared<visualization_msgs::MarkerArray>(markers_.update(*out)));
     else if (config_.ros.markers)

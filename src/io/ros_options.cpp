@@ -15,7 +15,7 @@ void need(bool ok, const std::string& key, const std::string& problem) {
 
 void RosOptions::validate() const {
   need(!world_frame.empty(), "world_frame", "must not be empty");
-  need(!odom_frame.empty() && odom_frame != world_frame, "odom_frame", "must be set and differ from world_frame");
+  need(!odom_frame.empty(), "odom_frame", "must not be empty");
   need(!base_frame.empty() && base_frame != odom_frame, "base_frame", "must be set and differ from odom_frame");
   need(std::isfinite(tf_timeout) && tf_timeout >= 0, "tf_timeout", "must be >= 0");
   need(std::isfinite(idle_flush) && idle_flush > 0, "idle_flush", "must be positive");

@@ -23,9 +23,11 @@ namespace h = rgbd_people::ros_harness;
 
 namespace {
 
-std::vector<std::string> detectorArgs(const std::string& cam, const std::string& config) {
-  return {nodePath("rgbd_people_detector"), "__name:=detector_" + cam, "__ns:=" + cam, "_config_file:=" + config,
-          "_sensor_id:=" + cam, "detections:=/detections"};
+std::vector<std::string> detectorArgs(const std::string& cam, const std::string& config, bool skeletons = false) {
+  std::vector<std::string> a{nodePath("rgbd_people_detector"), "__name:=detector_" + cam, "__ns:=" + cam, "_config_file:=" + config,
+                             "_sensor_id:=" + cam, "detections:=/detections"};
+  if (skeletons) a.push_back("_skeletons:=true");
+  return a;
 }
 std::vector<std::string> trackerArgs(const std::string& config) {
   return {nodePath("rgbd_people_tracker"), "__name:=tracker", "_config_file:=" + config};
@@ -245,4 +247,38 @@ TEST(RosNodes, TrackerSurvivesADetectorKilledAndRestarted) {
             << " after the restart\n";
   EXPECT_EQ(cam1_updates_after, 20u);
   EXPECT_GT(cam1_visible_after, 0u) << "cam1's detections are not associated after its restart";
+}
+
+TEST(RosNodes, SkeletonsTravelFromTheDetectorToTheTracks) {
+  const std::string dir = scratchDir("skeletons");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 60);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  h::Process detector(detectorArgs("cam1", config, true), env, dir + "/detector.log");
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_skeletons");
+  Drivers drivers(cams, cfg);
+  ASSERT_TRUE(drivers.connected(20.0)) << "the detector did not subscribe (see " << dir << ")";
+  std::vector<std::size_t> n(1, 0);
+  feed(cams, drivers.feeders, drivers.got, 0, cams[0].frames.size(), [](int) { return true; }, n);
+  ASSERT_TRUE(Collector::waitFor([&] { return drivers.got.trackArrays() >= n[0]; }, 20.0));
+  std::size_t visible = 0, with_skeleton = 0;
+  for (const auto& m : drivers.got.tracks())
+    for (const TrackFrame& tf : {ros_adapter::fromMessage(m)})
+      for (const Track& t : tf.tracks) {
+        if (!t.visible) {
+          EXPECT_FALSE(t.skeleton) << "a track not seen in this frame has no skeleton";
+          continue;
+        }
+        ++visible;
+        if (!t.skeleton) continue;
+        ++with_skeleton;
+        EXPECT_EQ(t.skeleton->jointSet(), JointSet::Kinect20);
+        EXPECT_EQ(t.skeleton->frame_id, "cam1_optical");
+        EXPECT_TRUE(t.skeleton->finite());
+      }
+  ASSERT_GT(visible, 20u);
+  EXPECT_GT(with_skeleton, visible / 2) << with_skeleton << " of " << visible << " associated tracks have a skeleton";
 }

@@ -21,6 +21,7 @@
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people_ros/frame_conversions.h"
 
 namespace rgbd_people::ros_adapter {
@@ -30,6 +31,8 @@ struct DetectorNodeStats {
   std::size_t errors = 0;        ///< frames rejected (bad encoding, zero intrinsics, ...)
   std::size_t detections = 0;    ///< detections published
   double detect_ms_total = 0;    ///< detector time summed over frames
+  std::size_t skeletons = 0;     ///< skeletons estimated (~skeletons)
+  double skeleton_ms_total = 0;  ///< skeleton time summed over frames
 };
 
 class DetectorCore {
@@ -37,7 +40,9 @@ class DetectorCore {
   /// Topics (relative to `nh`, remap them in launch files): with ros.input "images"
   /// depth/image, depth/camera_info, rgb/image, rgb/camera_info; with "cloud" points. Publishes
   /// `detections` and, with ros.debug_image, `debug_image`. Options from `private_nh`
-  /// (configFromParameters); ~sensor_id names the sensor (default: the depth image's frame id).
+  /// (configFromParameters); ~sensor_id names the sensor (default: the depth image's frame id);
+  /// ~skeletons (bool, default false, as `rgbd-people track --skeletons`) estimates each
+  /// detection's skeleton with pose::SkeletonEstimator (options skeleton.*) and sends it along.
   /// Throws Error for invalid parameters.
   DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh);
   ~DetectorCore();
@@ -62,6 +67,7 @@ class DetectorCore {
   ros::NodeHandle nh_, pnh_;
   std::string sensor_id_;
   std::unique_ptr<detect::PeopleDetector> detector_;
+  std::unique_ptr<pose::SkeletonEstimator> skeletons_;  ///< null: ~skeletons off
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, color_sub_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> depth_info_sub_, color_info_sub_;
   std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;

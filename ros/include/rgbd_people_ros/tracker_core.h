@@ -10,6 +10,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -51,6 +52,8 @@ class TrackerCore {
 
  private:
   void release(std::vector<track::TrackerInput> ready);
+  /// The held arrays by (sensor, frame index): their skeletons go to the tracks associated with them.
+  std::map<std::pair<std::string, std::int64_t>, rgbd_people_msgs::DetectionArray::ConstPtr> held_;
   void onIdle(const ros::WallTimerEvent&);
 
   Config config_;

@@ -24,3 +24,6 @@ string sensor_id
 # BGR colour samples of the person's points (3 bytes per sample): the tracker's colour appearance
 # input (thesis 3.5, online Adaboost). Empty without a colour image.
 uint8[] colors_bgr
+# The person's skeleton estimated by the project's skeletal tracker (docs/skeleton.md), camera
+# optical frame; 0 or 1 element (the detector's ~skeletons switch).
+Skeleton[] skeleton
