@@ -48,6 +48,7 @@ constexpr double kDevWeight = 0.5;
 constexpr double kLateralWeight = 0.5;
 constexpr double kLateralScale = 0.05;
 constexpr double kContinuityWeight = 0.3;
+constexpr double kShinUp = 0.3;
 
 }  // namespace
 
@@ -195,6 +196,13 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
   body.col(2) = up;
 
   auto slack = [&](double length) { return in.tolerance * length + kModeNoise; };
+  // Shins do not point up: an ankle more than kShinUp x its bone length above its knee (along the body's
+  // up) is not taken from a mode nor filled that way (frontal suite: hand modes taken as ankles 50-90 cm
+  // too high). Kicks keep the shin near horizontal at most.
+  auto implausible = [&](int j, const Vector3d& bone) {
+    if (j != k(K::AnkleLeft) && j != k(K::AnkleRight)) return false;
+    return bone.dot(up) > kShinUp * in.expected[static_cast<std::size_t>(j)];
+  };
 
   // Side-agnostic: the shoulders' and hips' merged modes take their sides from the left axis: the two
   // strongest modes at least 40 % of the expected separation apart, the one farther along the axis on
@@ -277,6 +285,7 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
       anchor = par[static_cast<std::size_t>(anchor)];
     }
     *deviation = 0;
+    if (implausible(j, m - s[static_cast<std::size_t>(p)].position)) return false;
     if (r.from_mode[static_cast<std::size_t>(p)]) {
       *deviation = std::abs((m - s[static_cast<std::size_t>(p)].position).norm() - L) / slack(L);
       return *deviation <= 1.0;
@@ -394,7 +403,8 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
     const bool anchor_known = r.from_mode[static_cast<std::size_t>(anchor)];
     for (const auto& m : modes(j)) {
       bool ok;
-      if (anchored_parent) ok = std::abs((m.position - parent).norm() - L) <= slack(L);
+      if (implausible(j, m.position - parent)) ok = false;
+      else if (anchored_parent) ok = std::abs((m.position - parent).norm() - L) <= slack(L);
       else if (anchor_known) ok = (m.position - anchor_pos).norm() <= chain + slack(chain);
       else ok = true;  // nothing placed to check against
       if (ok) {
@@ -412,14 +422,14 @@ AssemblyResult assembleSkeleton(const std::vector<std::vector<JointProposal>>& p
       if (!modes(j).empty()) {
         const Vector3d d = modes(j).front().position - parent;
         const double len = d.norm();
-        if (len >= 0.5 * L && len <= 2.0 * L + kModeNoise) {
+        if (len >= 0.5 * L && len <= 2.0 * L + kModeNoise && !implausible(j, d)) {
           dir = d / len;
           have_dir = true;
         }
       }
       if (!have_dir && in.previous) {
         const Vector3d d = (*in.previous)[uj].position - (*in.previous)[up_].position;
-        if (finiteVec(d) && d.norm() > 1e-6) dir = d.normalized();
+        if (finiteVec(d) && d.norm() > 1e-6 && !implausible(j, d.normalized() * L)) dir = d.normalized();
       }
       s[uj].position = parent + L * dir;
       s[uj].state = (in.previous || !modes(j).empty()) ? JointState::Inferred : JointState::NotTracked;

@@ -440,6 +440,25 @@ TEST(SkeletonEstimator, RootModeFitsTheTrunkLength) {
   EXPECT_LT((n.skeleton[K::HipCenter].position - (hc + 0.33 * down)).norm(), 1e-9);
 }
 
+// An ankle mode above its knee (a hand mode at the right distance from the knee) is not taken, nor is the
+// fill pointed at it: the ankle goes down the rest pose instead (frontal suite: ankles 50-90 cm too high).
+TEST(SkeletonEstimator, AnklesDoNotPointUpFromTheirKnees) {
+  const Skeleton truth = trueCamera(sim::BodyPose{});
+  auto proposals = proposalsAt(truth);
+  const Eigen::Vector3d knee = truth[K::KneeLeft].position;
+  const Eigen::Vector3d up = (truth[K::ShoulderCenter].position - truth[K::HipCenter].position).normalized();
+  const double shin = (truth[K::AnkleLeft].position - knee).norm();
+  proposals[k(K::AnkleLeft)] = {{knee + shin * up, 50.0}};
+  const detail::AssemblyInput in = inputFor();
+  const detail::AssemblyResult r = detail::assembleSkeleton(proposals, in);
+  EXPECT_FALSE(r.from_mode[k(K::AnkleLeft)]);
+  EXPECT_LT((r.skeleton[K::AnkleLeft].position - knee).dot(up), 0.0);
+  EXPECT_LT((r.skeleton[K::AnkleLeft].position - truth[K::AnkleLeft].position).norm(), 0.08);
+  // The same mode below the knee is taken.
+  proposals[k(K::AnkleLeft)] = {{truth[K::AnkleLeft].position, 50.0}};
+  EXPECT_TRUE(detail::assembleSkeleton(proposals, in).from_mode[k(K::AnkleLeft)]);
+}
+
 // The heading evidence of the true labels points along the person's true left axis, from the front and
 // from the back; swapping the left and right classes reverses it exactly.
 TEST(SkeletonEstimator, HeadingEvidenceFollowsThePersonsLeftAxis) {
