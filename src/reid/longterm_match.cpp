@@ -302,11 +302,11 @@ double fitness(const Cloud& test, const CloudModel& model, double max_distance) 
   return sum / static_cast<double>(count);
 }
 
-MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options) {
-  options.validate();
+namespace {
+
+// matchCloud on a test cloud already voxel-gridded (matchAll grids it once for all the models).
+MatchResult matchGridded(Cloud src, const CloudModel& model, const LongTermReidOptions& options) {
   if (model.empty()) throw Error("reid::matchCloud", "the model is empty");
-  Cloud src = voxelGrid(test, options.test_voxel_m);
-  if (src.empty()) throw Error("reid::matchCloud", "the test cloud has no finite point");
   MatchResult result;
   result.points = src.size();
   const Cloud& dst = model.points();
@@ -361,10 +361,41 @@ MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTer
   return result;
 }
 
-std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models, const LongTermReidOptions& options) {
+Cloud griddedTest(const Cloud& test, const LongTermReidOptions& options) {
+  Cloud src = voxelGrid(test, options.test_voxel_m);
+  if (src.empty()) throw Error("reid::matchCloud", "the test cloud has no finite point");
+  return src;
+}
+
+}  // namespace
+
+MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options) {
+  options.validate();
+  if (model.empty()) throw Error("reid::matchCloud", "the model is empty");
+  return matchGridded(griddedTest(test, options), model, options);
+}
+
+std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models, const LongTermReidOptions& options,
+                             std::size_t refine_best) {
+  options.validate();
+  const Cloud src = griddedTest(test, options);
   std::vector<double> out;
   out.reserve(models.size());
-  for (const auto& m : models) out.push_back(matchCloud(test, m, options).fitness);
+  if (refine_best == 0 || refine_best >= models.size()) {
+    for (const auto& m : models) out.push_back(matchGridded(src, m, options).fitness);
+    return out;
+  }
+  // The cascade: rough scores of the ICP's subset, then the best refine_best refined.
+  Cloud subset;
+  const std::size_t step = (src.size() + static_cast<std::size_t>(options.icp_max_points) - 1) /
+                           static_cast<std::size_t>(options.icp_max_points);
+  for (std::size_t i = 0; i < src.size(); i += step) subset.push_back(src[i]);
+  for (const auto& m : models) out.push_back(fitness(subset, m, options.fitness_max_distance_m));
+  std::vector<std::size_t> order(models.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(refine_best), order.end(),
+                    [&](std::size_t a, std::size_t b) { return out[a] < out[b] || (out[a] == out[b] && a < b); });
+  for (std::size_t k = 0; k < refine_best; ++k) out[order[k]] = matchGridded(src, models[order[k]], options).fitness;
   return out;
 }
 

@@ -156,9 +156,13 @@ struct MatchResult {
 /// fitness() of all its points with options.fitness_max_distance_m.
 MatchResult matchCloud(const Cloud& test, const CloudModel& model, const LongTermReidOptions& options);
 
-/// matchCloud against every model; the fitness per model (classification: the minimum).
+/// matchCloud against every model; the fitness per model (classification: the minimum). The test
+/// cloud is voxel-gridded once. With refine_best > 0 (a cascade, project extension for speed): every
+/// model first gets the bounded fitness of the ICP's point subset as roughly aligned (no ICP), and only
+/// the refine_best models with the lowest such scores are refined by matchCloud; the others keep that
+/// rough score (rank-1 is unchanged whenever the true model is among the refined ones).
 std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& models,
-                             const LongTermReidOptions& options);
+                             const LongTermReidOptions& options, std::size_t refine_best = 0);
 
 // ---- body models (thesis 4.2.3, "Creation of Human Body Models") ------------------------------
 
@@ -202,6 +206,52 @@ Cloud smoothMls(const Cloud& points, double radius);
 /// Throw Error(path, ...) for an empty cloud / unreadable or invalid file.
 void saveCloudPcd(const std::string& path, const Cloud& points);
 Cloud loadCloudPcd(const std::string& path);
+
+// ---- frame selection (thesis 4.2.7) ----------------------------------------------------------------
+
+/// Which frames are used (thesis 4.2.7: "we discarded the frames with at least one not tracked joint",
+/// kept Kinect frames with a face near the head joint, and NiTE's impossible poses "are automatically
+/// detected by our algorithm and discarded"). Defaults are project choices (the thesis gives none);
+/// they live here, not in the parameter table, until the lead moves them (docs/reid-longterm.md).
+struct FrameSelectionOptions {
+  bool require_all_tracked = true;     ///< every joint Tracked (4.2.7)
+  /// Kinect20 only (back views come mirrored, thesis A.1): the skeleton's front within this angle of
+  /// the direction to the camera, deg (stands in for the frontal face detector of the thesis).
+  double max_view_angle_deg = 70.0;
+  /// Kinect20 only: the feet (ankle -> foot, mean of both) must point towards the camera by at least
+  /// this much, m; a mirrored back view keeps its feet where they are, pointing away.
+  double min_feet_towards_camera_m = 0.0;
+  /// A knee may bend backwards (foot in front of the thigh's line) by at most this angle, deg
+  /// (anatomically ~10; the trackers' foot noise, 4 cm on a 45 cm shank, adds up to ~15).
+  double max_knee_hyperextension_deg = 30.0;
+  /// Legs crossing: the left knee or foot at most this far to the right of the right one, m.
+  double max_leg_crossing_m = 0.05;
+  /// Legs interpenetrating: the two shanks (knee-foot) at least this far apart, m.
+  double min_leg_gap_m = 0.02;
+  /// Left and right arm (leg) lengths may differ by at most this share of the longer one.
+  double max_limb_asymmetry = 0.3;
+  /// selectFrames: a bone may differ from its median over the sequence's accepted frames by at most
+  /// this share of the median or min_length_tolerance_m, whichever is larger (the trackers' joint
+  /// noise is 2-8 cm per axis: a bone between two extremity joints varies by ~6 cm at one sigma).
+  double max_length_deviation = 0.25;
+  double min_length_tolerance_m = 0.15;
+  void validate() const;  ///< Throws Error("reid::FrameSelectionOptions", ...).
+};
+
+struct FrameVerdict {
+  bool ok = false;
+  std::string reason;  ///< why the frame was rejected (empty when ok)
+};
+
+/// One frame on its own: every joint tracked; every NiTE bone (Kinect20 converted) within a human
+/// range; left/right limbs of similar length; hips not flipped against the shoulders; legs neither
+/// crossed nor interpenetrating; knees not bent backwards; for Kinect20 skeletons also facing the
+/// camera (which sits at the origin of the skeleton's frame) with the feet pointing towards it.
+FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options = {});
+
+/// frameVerdict of every frame of a sequence, then the accepted frames whose bone lengths differ from
+/// the sequence's median (over the accepted frames, when at least 3) by more than max_length_deviation.
+std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options = {});
 
 // ---- skeleton descriptor (thesis 4.2.4) -----------------------------------------------------------
 
