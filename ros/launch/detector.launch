@@ -6,7 +6,7 @@
   <arg name="camera" default="camera"/>                                  <!-- the driver's namespace -->
   <arg name="depth_image" default="depth_registered/image_raw"/>         <!-- 16UC1 mm or 32FC1 m -->
   <arg name="depth_info" default="depth_registered/camera_info"/>
-  <arg name="rgb_image" default="rgb/image_rect_color"/>
+  <arg name="rgb_image" default="rgb/image_color"/>
   <arg name="rgb_info" default="rgb/camera_info"/>
   <arg name="input" default="images"/>                                   <!-- images or cloud -->
   <arg name="points" default="depth_registered/points"/>

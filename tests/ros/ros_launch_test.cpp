@@ -70,3 +70,31 @@ TEST(RosLaunch, OneCameraWithNodeletsStartsBothInAManager) {
   h::shell("tail -20 " + dir + "/roslaunch.log", &log);
   EXPECT_TRUE(up) << "one_camera.launch use_nodelets:=true did not bring up /detections, /tracks and /markers:\n" << log;
 }
+
+TEST(RosLaunch, ABagReplaysIntoOneCameraLaunch) {
+  // The documented replay (docs/ros-bags.md): roslaunch one_camera.launch, then rosbag play --clock
+  // with /use_sim_time; the default topics are the simulator's bag topics.
+  const std::string dir = scratchDir("launch-replay");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 30);
+  h::Master master(dir);
+  const h::RosEnv env = packageEnv(master.env());
+  initRos(master.env(), "rgbdp_test_launch_replay");
+  ros::param::set("/use_sim_time", true);
+  h::Process launch({"/usr/bin/python3", "/usr/bin/roslaunch", "rgbd_people", "one_camera.launch"}, env, dir + "/roslaunch.log");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  Collector got(nh);
+  ASSERT_TRUE(Collector::waitFor([] { return advertised("/tracks") && advertised("/detections"); }, 30.0));
+  ros::WallDuration(1.0).sleep();  // the detector's image subscriptions
+  std::string out;
+  ASSERT_EQ(h::shell("cd " + dir + " && env -i PATH=/usr/bin:/bin ROS_MASTER_URI=" + env.master_uri +
+                         " ROS_IP=127.0.0.1 ROS_HOME=" + dir + " /usr/bin/rosbag play --clock -q -r 0.5 " + cams[0].bag,
+                     &out),
+            0)
+      << out;
+  EXPECT_TRUE(Collector::waitFor([&] { return got.detections("camera") >= 25; }, 10.0))
+      << "detections from the replay: " << got.detections("camera");
+  EXPECT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= 25; }, 10.0)) << got.trackArrays() << " track arrays";
+  spinner.stop();
+}
