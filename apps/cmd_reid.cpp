@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "reid_longterm_cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/reid_eval.h"
 #include "rgbd_people/io/atomic_file.h"
@@ -206,6 +207,7 @@ void addReidBench(CLI::App& reid, Global& global) {
     std::vector<std::string> methods;
     std::string cmc_plot, report;
     bool json = false;
+    LongTermArgs lt;
   };
   auto a = std::make_shared<Args>();
   std::string suites_help = "suite:";
@@ -220,9 +222,14 @@ void addReidBench(CLI::App& reid, Global& global) {
   cmd->add_flag("--json", a->json, "print the results as JSON (one method: flat; several: keyed by method)");
   cmd->add_option("--cmc-plot", a->cmc_plot, "write the CMC curves as a PNG");
   cmd->add_option("--report", a->report, "write the table as a Markdown file");
+  addLongTermOptions(*cmd, a->lt);
   cmd->callback([&global, a] {
     resolveConfig(global);
     a->o.methods = resolveMethods(a->methods, global.config.reid.method);
+    if (longTermMethods(a->o.methods)) {  // pcm, pcm-no-warp, skeleton, pcm+skeleton (cmd_reid_longterm.cpp)
+      runLongTermBench(a->o, a->o.methods, a->lt, {a->json, a->cmc_plot, a->report}, global);
+      return;
+    }
     a->o.log = [&global](const std::string& m) {
       if (!global.quiet) spdlog::info("{}", m);
     };
@@ -266,9 +273,11 @@ void addReidEval(CLI::App& reid, Global& global) {
     std::vector<std::string> methods;
     bool json = false;
     std::string skeletons = "tracker";
+    LongTermArgs lt;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--skeletons", a->skeletons, "skeletons of the views: tracker (recorded in the ground truth) | estimated (the project's own skeletal tracker)")->capture_default_str();
+  addLongTermOptions(*cmd, a->lt);
   cmd->add_option("--gallery", a->gallery, "gallery recording (training frames)")->required();
   cmd->add_option("--probe", a->probe, "probe recording (test frames; the same person ids)")->required();
   cmd->add_option("--method", a->methods, "method (repeatable) or all; default: the config's reid.method");
@@ -277,8 +286,20 @@ void addReidEval(CLI::App& reid, Global& global) {
   cmd->callback([&global, a] {
     resolveConfig(global);
     const std::vector<std::string> methods = resolveMethods(a->methods, global.config.reid.method);
-    const auto extractors = makeExtractors(methods, global.config.reid);
     const auto forest = skeletonForest(a->skeletons, global.config);
+    if (longTermMethods(methods)) {  // cmd_reid_longterm.cpp
+      std::vector<suites::LongTermSample> g, p;
+      const double voxel = 0.5 * global.config.reid_longterm.model_voxel_m;
+      recordingViews(a->gallery, [&](const reid::PersonView& v) { g.push_back(suites::longTermSample(v, voxel)); },
+                     global.config, forest);
+      recordingViews(a->probe, [&](const reid::PersonView& v) {
+        p.push_back(suites::longTermSample(v, voxel));
+        p.back().sequence = -1 - v.person;  // another sequence than the gallery's
+      }, global.config, forest);
+      runLongTermEval(g, p, methods, a->lt, {a->json, a->cmc_plot, ""}, a->gallery, a->probe, global);
+      return;
+    }
+    const auto extractors = makeExtractors(methods, global.config.reid);
     RecordingSignatures g = recordingSignatures(a->gallery, extractors, global.config.reid, global.config, forest);
     RecordingSignatures p = recordingSignatures(a->probe, extractors, global.config.reid, global.config, forest);
     std::vector<suites::ReidMethodResult> results;

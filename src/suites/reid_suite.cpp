@@ -39,13 +39,19 @@ void require(bool ok, const std::string& problem) {
 // ---- the suites' sequences ----------------------------------------------------------------------
 
 // The kinds of sequence, also the last digit of PersonView::sequence (subject * 10 + kind).
-enum Kind { BiwiStill = 0, BiwiWalking = 1, IasTraining = 2, IasTestingA = 3, IasTestingB = 4 };
+// 5-7: the long-term BIWI-like sequences (thesis 4.2.7): Training on day one, Still and Walking on
+// another day in other clothes and another room.
+enum Kind {
+  BiwiStill = 0, BiwiWalking = 1, IasTraining = 2, IasTestingA = 3, IasTestingB = 4,
+  BiwiTraining = 5, BiwiStillDay2 = 6, BiwiWalkingDay2 = 7
+};
 
 struct SuiteDef {
   std::string name, description;
   int people = 0;
   int frames = 0;  // per sequence
   Kind gallery, probe;
+  int probe_people = 0;  // subjects 1..probe_people have a probe sequence (0: all)
 };
 
 const std::vector<SuiteDef>& suiteDefs() {
@@ -63,7 +69,16 @@ const std::vector<SuiteDef>& suiteDefs() {
        "IAS-Lab RGBD-ID-like TestingB: 11 people; gallery = Training, probe = TestingB (same clothes, "
        "office under another light, each person's brightness x0.45-0.55 or x1.5-1.7: the auto-exposure "
        "change), NiTE 15-joint skeletons",
-       11, 60, IasTraining, IasTestingB}};
+       11, 60, IasTraining, IasTestingB},
+      {"biwi-like-longterm-still",
+       "BIWI RGBD-ID-like long-term (thesis 4.2.7): 50 people; gallery = Training (studio: turn once on the "
+       "spot, two walks towards the robot), probe = Still for 28 of them (another day and room, other "
+       "clothes), Kinect 20-joint skeletons",
+       50, 60, BiwiTraining, BiwiStillDay2, 28},
+      {"biwi-like-longterm-walking",
+       "BIWI RGBD-ID-like long-term: 50 people; gallery = Training, probe = Walking for 28 of them (two "
+       "frontal and two diagonal walks, another day and room, other clothes), Kinect 20-joint skeletons",
+       50, 60, BiwiTraining, BiwiWalkingDay2, 28}};
   return defs;
 }
 
@@ -120,15 +135,37 @@ sim::Scenario sequenceScenario(Kind kind, int subject, std::uint64_t seed, int f
   double duration = 0.0;
   const double speed = U(1.0, 1.2);
 
-  if (kind == BiwiStill || kind == BiwiWalking) {
+  if (kind == BiwiTraining) {
+    // BIWI training routine: a turn on the spot (all views), then two walks towards the robot.
     s.room = "lab";
     s.skeleton = JointSet::Kinect20;
     s.robot.start = Eigen::Vector2d(0.5, 0.0);
+    const Eigen::Vector2d r = s.robot.start;
+    const Eigen::Vector2d at(r.x() + U(2.6, 3.0), r.y() + U(-0.2, 0.2));
+    const Eigen::Vector2d near1(r.x() + U(1.9, 2.1), r.y() + U(-0.2, 0.2));
+    const Eigen::Vector2d back(r.x() + U(3.2, 3.4), r.y() + U(-0.3, 0.3));
+    const Eigen::Vector2d near2(r.x() + U(1.9, 2.1), r.y() + U(-0.2, 0.2));
+    const double turn_rate = U(1.0, 1.3) * (u(rng) < 0.5 ? 1 : -1);
+    const double turn_time = 2 * kPi / std::abs(turn_rate);
+    p.start = at;
+    p.start_heading = kPi + U(-0.1, 0.1);
+    p.steps = {standFor(0.8), turnFor(turn_time, turn_rate), standFor(0.4), walkTo(near1, speed),
+               walkTo(back, speed), walkTo(near2, speed)};
+    duration = 0.8 + turn_time + 0.4 + legTime(at, near1, speed, 0) + legTime(near1, back, speed, kPi) +
+               legTime(back, near2, speed, kPi) + 0.3;
+  } else if (kind == BiwiStill || kind == BiwiWalking || kind == BiwiStillDay2 || kind == BiwiWalkingDay2) {
+    const bool day2 = kind == BiwiStillDay2 || kind == BiwiWalkingDay2;
+    // Day two: other clothes, another room (thesis B.2.1).
+    s.room = day2 ? "office" : "lab";
+    s.outfit = day2 ? 1 : 0;
+    s.skeleton = JointSet::Kinect20;
+    s.robot.start = day2 ? Eigen::Vector2d(-0.5, -0.9) : Eigen::Vector2d(0.5, 0.0);
     const double rx = s.robot.start.x();
-    if (kind == BiwiStill) {
+    const double ry = s.robot.start.y();
+    if (kind == BiwiStill || kind == BiwiStillDay2) {
       // Standing in front of the robot, small turns to either side (BIWI "Still").
       const double d = U(2.0, 2.8);
-      p.start = Eigen::Vector2d(rx + d, U(-0.3, 0.3));
+      p.start = Eigen::Vector2d(rx + d, ry + U(-0.3, 0.3));
       p.start_heading = kPi + U(-0.15, 0.15);
       const double rate = U(0.35, 0.55);
       p.steps = {standFor(U(1.0, 1.6)), turnFor(0.8, rate), standFor(U(0.6, 1.2)), turnFor(1.6, -rate),
@@ -137,11 +174,11 @@ sim::Scenario sequenceScenario(Kind kind, int subject, std::uint64_t seed, int f
     } else {
       // Two frontal and two diagonal walks towards and away from the robot (BIWI "Walking").
       const double far = U(3.2, 3.4), near = U(2.0, 2.2);
-      const Eigen::Vector2d a(rx + far, U(-0.2, 0.2));
-      const Eigen::Vector2d b(rx + near, U(-0.2, 0.2));
-      const Eigen::Vector2d c(rx + far, U(-0.55, -0.4));
-      const Eigen::Vector2d d(rx + near, U(0.3, 0.45));
-      const Eigen::Vector2d e(rx + far, U(-0.55, -0.4));
+      const Eigen::Vector2d a(rx + far, ry + U(-0.2, 0.2));
+      const Eigen::Vector2d b(rx + near, ry + U(-0.2, 0.2));
+      const Eigen::Vector2d c(rx + far, ry + U(-0.55, -0.4));
+      const Eigen::Vector2d d(rx + near, ry + U(0.3, 0.45));
+      const Eigen::Vector2d e(rx + far, ry + U(-0.55, -0.4));
       p.start = a;
       p.start_heading = kPi;
       p.steps = {walkTo(b, speed), walkTo(c, speed), walkTo(d, speed), walkTo(e, speed)};
@@ -192,9 +229,10 @@ struct Job {
 
 std::vector<Job> jobsOf(const SuiteDef& def, int people) {
   std::vector<Job> jobs;
+  const int with_probe = def.probe_people > 0 ? std::min(people, def.probe_people) : people;
   for (int s = 1; s <= people; ++s) {
     jobs.push_back({s, def.gallery, true});
-    jobs.push_back({s, def.probe, false});
+    if (s <= with_probe) jobs.push_back({s, def.probe, false});
   }
   return jobs;
 }

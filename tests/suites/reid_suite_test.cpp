@@ -54,12 +54,14 @@ std::vector<ViewInfo> views(const std::string& suite, int jobs, int frames = 5) 
   return out;
 }
 
-TEST(ReidSuite, ListsTheThreeSuitesAndValidatesOptions) {
+TEST(ReidSuite, ListsTheSuitesAndValidatesOptions) {
   const auto s = reidSuites();
-  ASSERT_EQ(s.size(), 3u);
+  ASSERT_EQ(s.size(), 5u);
   EXPECT_EQ(s[0].first, "biwi-like");
   EXPECT_EQ(s[1].first, "ias-like-a");
   EXPECT_EQ(s[2].first, "ias-like-b");
+  EXPECT_EQ(s[3].first, "biwi-like-longterm-still");  // the long-term ones (reid_longterm_suite.h)
+  EXPECT_EQ(s[4].first, "biwi-like-longterm-walking");
   ReidSuiteOptions o;
   EXPECT_NO_THROW(o.validate());
   o.suite = "viper";

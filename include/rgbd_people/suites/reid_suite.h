@@ -17,11 +17,13 @@
 namespace rgbd_people::suites {
 
 struct ReidSuiteOptions {
-  std::string suite = "biwi-like";      ///< biwi-like | ias-like-a | ias-like-b
+  /// biwi-like | ias-like-a | ias-like-b | biwi-like-longterm-still | biwi-like-longterm-walking
+  /// (the long-term ones: suites/reid_longterm_suite.h)
+  std::string suite = "biwi-like";
   std::uint64_t seed = 1;
   /// Methods to score (ReidOptions::method names); each with the config's `reid` section otherwise.
   std::vector<std::string> methods{"sift"};
-  int people = 0;          ///< 0 = the suite's (28 / 11)
+  int people = 0;          ///< 0 = the suite's (28 / 11 / 50)
   int frames = 0;          ///< frames per sequence, 0 = the suite's default
   int jobs = 2;            ///< worker threads (rendering and extraction)
   /// Skeletons of the views: "tracker" (the world's Kinect SDK / NiTE-like tracker, as the thesis's
@@ -71,7 +73,9 @@ ReidMethodResult scoreSignatures(const ReidOptions& options, const std::vector<r
 /// Sequences are rendered on options.jobs threads; `sink` is called from them one call at a time
 /// (serialized), sequences in any order, the frames of a sequence in order; the view owns its images.
 /// person = subject id (1..people), sequence = subject * 10 + kind (0 Still, 1 Walking, 2 Training,
-/// 3 TestingA, 4 TestingB).
+/// 3 TestingA, 4 TestingB; the long-term BIWI-like suites: 5 Training, 6 Still and 7 Walking on day two).
+/// Suites with fewer probe people than people (biwi-like-longterm-*: 28 of 50) generate gallery
+/// sequences only for the others.
 void generateReidViews(const ReidSuiteOptions& options, const Config& config,
                        const std::function<void(const reid::PersonView&, bool is_gallery)>& sink);
 

@@ -1,0 +1,125 @@
+// Long-term re-identification benchmarks on the synthetic world (thesis 4.2.7, Tables 4.2 and 4.4,
+// Figs. 4.17-4.19): people recorded on another "day" in other clothes, or in another room, matched by
+// body shape (Point Cloud Matching of models in the standard pose), skeleton lengths and their
+// combination. The views come from the re-identification suites (suites/reid_suite.h):
+// biwi-like-longterm-still / -walking (50 people, Training vs Still / Walking of 28 of them on day
+// two, Kinect 20-joint skeletons) and ias-like-a / ias-like-b (11 people, NiTE 15-joint skeletons).
+// docs/reid-longterm.md, "Benchmarks".
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/eval/reid_eval.h"
+#include "rgbd_people/reid/longterm.h"
+#include "rgbd_people/reid/signature.h"
+
+namespace rgbd_people::suites {
+
+/// The long-term methods: pcm (Point Cloud Matching in the standard pose), pcm-no-warp (the same with
+/// the rough alignment alone, Fig. 4.17's ablation), skeleton (the descriptor of 4.2.4), pcm+skeleton
+/// (eq. 4.11).
+const std::vector<std::string>& longTermMethods();
+bool isLongTermMethod(const std::string& method);
+
+/// One person view reduced to what the long-term methods use.
+struct LongTermSample {
+  int person = -1, sequence = -1;
+  reid::Cloud points;      ///< the person's points, camera frame (voxel-gridded by longTermSample)
+  Skeleton skeleton;       ///< camera frame
+  Eigen::Vector3d up{0, -1, 0};  ///< ground plane in the camera frame: height = up . p + offset
+  double offset = 0;
+};
+
+/// The sample of a view: the points under the mask (Frame::pointAt), voxel-gridded at `voxel` m
+/// (0: all), the ground from the frame's sensor pose (world z up, floor at z = 0). Throws
+/// Error("reid longterm", ...) for a frame without a sensor pose or a mask of the wrong size.
+LongTermSample longTermSample(const reid::PersonView& view, double voxel);
+
+struct LongTermScoreOptions {
+  std::vector<std::string> methods{"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton"};
+  /// Classifier of the skeleton descriptor (4.2.6): nn | svm (one-vs-all) | generic.
+  std::string skeleton_classifier = "nn";
+  /// Cross validation on the gallery (Tables 4.2 / 4.4): every gallery sequence's selected frames
+  /// are cut into this many contiguous blocks; each block is tested against models built without
+  /// it. 0 or 1: no cross validation.
+  int folds = 2;
+  /// Body models from at most this many frames per person, evenly spaced (0: all selected frames).
+  int model_frames = 0;
+  /// Point Cloud Matching refines only this many best models per probe frame (reid::matchAll's
+  /// cascade; 0: all, the thesis's way).
+  int refine_best = 0;
+  int jobs = 2;
+  reid::FrameSelectionOptions selection;
+  std::function<void(const std::string&)> log;
+  void validate() const;  ///< Throws Error("reid longterm", ...).
+};
+
+struct LongTermMethodResult {
+  std::string method;
+  bool has_cv = false;
+  eval::ReidScores cv;     ///< cross validation on the gallery (when folds >= 2)
+  eval::ReidScores test;   ///< the probe sequences against models of the whole gallery
+  std::size_t gallery_frames = 0, probe_frames = 0;
+  double match_ms = 0;     ///< median time to rank one probe frame against every subject, ms
+};
+
+/// Median times of the per-frame pipeline of Table 4.5 (one thread), ms.
+struct LongTermTimings {
+  double segmentation_ms = 0, transformation_ms = 0, filtering_ms = 0, matching_ms = 0;
+  std::size_t models = 0;  ///< models a probe frame was matched against
+  double fps() const;      ///< 1000 / (the sum)
+};
+
+struct LongTermResult {
+  std::size_t gallery_views = 0, probe_views = 0;        ///< views given
+  std::size_t gallery_selected = 0, probe_selected = 0;  ///< views kept by the frame selection
+  std::map<std::string, std::size_t> rejected;           ///< rejection reasons (their first words) and counts
+  std::size_t gallery_subjects = 0, probe_subjects = 0;
+  double model_points = 0;                               ///< mean points of the standard-pose models
+  std::vector<LongTermMethodResult> methods;
+  LongTermTimings timings;
+};
+
+/// Scores the long-term methods: frames selected per sequence (reid::selectFrames), each sequence's
+/// standard pose from its frame whose bones are nearest the sequence's medians, body models of the
+/// gallery (reid::BodyModelBuilder; for pcm-no-warp the frames in the root frame, no part ICP),
+/// every probe frame matched against every model (reid::matchAll) and classified by its skeleton
+/// descriptor; eval::scoreReid over the gallery's subjects (sequence = the unit of voting). Probes of
+/// subjects without a gallery frame are left out. Throws Error("reid longterm", ...) when no gallery
+/// frame survives the selection.
+LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const std::vector<LongTermSample>& probes,
+                             const LongTermScoreOptions& options, const Config& config);
+
+struct LongTermSuiteOptions {
+  /// biwi-like-longterm-still | biwi-like-longterm-walking | ias-like-a | ias-like-b
+  std::string suite = "biwi-like-longterm-walking";
+  std::uint64_t seed = 1;
+  int people = 0;   ///< 0 = the suite's (50 / 11)
+  int frames = 0;   ///< frames per sequence, 0 = the suite's (60)
+  LongTermScoreOptions score;
+  std::function<void(std::size_t, std::size_t)> progress;  ///< after each rendered sequence; may throw
+};
+
+/// Names of the long-term suites with a description each.
+std::vector<std::pair<std::string, std::string>> longTermSuites();
+
+struct LongTermSuiteResult {
+  std::string suite;
+  std::uint64_t seed = 1;
+  LongTermResult result;
+};
+
+/// Generates the suite's views (suites::generateReidViews) and scores them (scoreLongTerm).
+LongTermSuiteResult runLongTermSuite(const LongTermSuiteOptions& options, const Config& config);
+
+/// Fig. 4.18: the mean rank of each probe subject per method (test set), as a PNG.
+void writeMeanRankPlot(const std::string& path, const std::vector<LongTermMethodResult>& methods,
+                       const std::string& title);
+
+}  // namespace rgbd_people::suites

@@ -1,0 +1,59 @@
+// End-to-end tests of `rgbd-people reid bench` / `reid eval` with the long-term methods (pcm,
+// pcm-no-warp, skeleton, pcm+skeleton): JSON shaped like Tables 4.2 / 4.4, the plots, one-line errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "cli_run.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using rgbd_people::test::CliRun;
+CliRun run(const std::string& args) { return rgbd_people::test::runCli(args); }
+
+const char* kSmall = "-q --set sensor.resolution_scale=0.5";
+
+TEST(ReidLongTermCli, BenchPrintsTablesAndWritesPlots) {
+  const std::string dir = rgbd_people::test::tempDir();
+  const std::string cmc = dir + "/cmc.png", rank = dir + "/rank.png";
+  const std::string args = std::string(kSmall) +
+                           " reid bench --suite ias-like-a --method pcm --method pcm-no-warp --method skeleton "
+                           "--method pcm+skeleton --people 3 --frames 10 --json --cmc-plot " + cmc +
+                           " --ranking-plot " + rank;
+  const CliRun r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["suite"], "ias-like-a");
+  for (const char* m : {"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton"}) {
+    ASSERT_TRUE(j["methods"].contains(m)) << m;
+    const auto& t = j["methods"][m]["test"];
+    EXPECT_GE(t["rank1"].get<double>(), 0.0);
+    EXPECT_LE(t["rank1"].get<double>(), 1.0);
+    EXPECT_EQ(t["cmc"].size(), 3u);
+    EXPECT_TRUE(j["methods"][m]["cross_validation"].is_object()) << m;
+  }
+  EXPECT_GT(j["timings"]["fps"].get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(cmc));
+  EXPECT_TRUE(fs::exists(rank));
+}
+
+TEST(ReidLongTermCli, BadArgumentsGiveOneLineErrors) {
+  for (const auto& [args, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"reid bench --suite nope --method pcm", "unknown long-term suite 'nope'"},
+           {"reid bench --suite ias-like-a --method pcm --method sift", "cannot be mixed"},
+           {"reid bench --suite ias-like-a --method skeleton --skeleton-classifier knn --people 2 --frames 2", "knn"}}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+}  // namespace
