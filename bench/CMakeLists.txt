@@ -41,3 +41,17 @@ add_executable(bench_forest bench_forest.cpp)
 target_link_libraries(bench_forest PRIVATE rgbd_people_pose benchmark::benchmark)
 target_include_directories(bench_forest PRIVATE ${PROJECT_SOURCE_DIR}/src)
 rgbdp_warnings(bench_forest)
+
+# Long-term re-identification (issue 9, item 9; thesis Table 4.5): one test cloud against 50 body models
+# (thesis 254 ms, goal >= 10x faster) and the per-frame pipeline (goal >= 10 fps), beside PCL's ICP.
+find_package(PCL 1.13 QUIET COMPONENTS common kdtree search registration)
+add_executable(bench_reid_longterm bench_reid_longterm.cpp)
+target_link_libraries(bench_reid_longterm PRIVATE rgbd_people_reid rgbd_people_sim benchmark::benchmark)
+target_include_directories(bench_reid_longterm PRIVATE ${PROJECT_SOURCE_DIR}/tests/reid)
+if(PCL_FOUND)
+  target_include_directories(bench_reid_longterm SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(bench_reid_longterm PRIVATE ${PCL_DEFINITIONS} RGBDP_BENCH_PCL=1)
+  target_link_libraries(bench_reid_longterm PRIVATE ${PCL_REGISTRATION_LIBRARY} ${PCL_SEARCH_LIBRARY}
+    ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
+endif()
+rgbdp_warnings(bench_reid_longterm)
