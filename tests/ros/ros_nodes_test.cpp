@@ -6,13 +6,18 @@
 
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <set>
 
+#include <sensor_msgs/PointCloud2.h>
+
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/suites/tracking_suite.h"
 #include "rgbd_people/track/pipeline.h"
 #include "rgbd_people/track/tracker.h"
+#include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"
 #include "ros_harness.h"
 #include "ros_scene.h"
@@ -281,4 +286,49 @@ TEST(RosNodes, SkeletonsTravelFromTheDetectorToTheTracks) {
       }
   ASSERT_GT(visible, 20u);
   EXPECT_GT(with_skeleton, visible / 2) << with_skeleton << " of " << visible << " associated tracks have a skeleton";
+}
+
+TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
+  // ros/input: cloud, as from a driver's depth_registered/points: the same detections as the library
+  // on the frames the cloud converts to.
+  const std::string dir = scratchDir("cloud");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 40);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  std::vector<std::string> args = detectorArgs("cam1", config);
+  args.push_back("_ros/input:=cloud");
+  h::Process detector(args, env, dir + "/detector.log");
+  initRos(env, "rgbdp_test_cloud");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ros::Publisher points = nh.advertise<sensor_msgs::PointCloud2>("/cam1/points", 10);
+  std::mutex mutex;
+  std::vector<std::size_t> counts;
+  ros::Subscriber sub = nh.subscribe<rgbd_people_msgs::DetectionArray>("/detections", 100, [&](const rgbd_people_msgs::DetectionArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    counts.push_back(m->detections.size());
+  });
+  ASSERT_TRUE(Collector::waitFor([&] { return points.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; }, 20.0));
+  detect::PeopleDetector library(cfg.detector, cfg.ground);
+  std::size_t expected_total = 0;
+  for (std::size_t i = 0; i < cams[0].frames.size(); ++i) {
+    const Frame& f = cams[0].frames[i];
+    const sensor_msgs::PointCloud2 cloud = ros_adapter::cloudFromFrame(f, ros_adapter::headerOf(f));
+    Frame same = ros_adapter::frameFromCloud(cloud, "points");
+    same.index = std::int64_t(i);
+    const std::size_t expected = library.detect(same).frame.detections.size();
+    expected_total += expected;
+    points.publish(cloud);
+    ASSERT_TRUE(Collector::waitFor([&] {
+      std::lock_guard<std::mutex> lock(mutex);
+      return counts.size() > i;
+    }, 20.0)) << "no detections for cloud " << i;
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(counts[i], expected) << "frame " << i;
+  }
+  EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
+  spinner.stop();
 }
