@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -165,9 +166,10 @@ std::vector<double> pclMatchAll(const Cloud& test, const LongTermReidOptions& o)
 double pclMs() {
   static const double ms = [] {
     const LongTermReidOptions o;
-    const auto t0 = std::chrono::steady_clock::now();
+    // CPU time, as the benchmarks' own (a loaded machine inflates the wall clock).
+    const std::clock_t t0 = std::clock();
     for (int i = 0; i < 5; ++i) benchmark::DoNotOptimize(pclMatchAll(world().people[std::size_t(i)].test_standard, o));
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / 5;
+    return 1000.0 * double(std::clock() - t0) / CLOCKS_PER_SEC / 5;
   }();
   return ms;
 }
