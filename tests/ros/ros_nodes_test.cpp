@@ -9,7 +9,9 @@
 #include <mutex>
 #include <set>
 
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
@@ -331,4 +333,78 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
   spinner.stop();
+}
+
+TEST(RosNodes, MarkersFollowTheTracksAndTheDebugImageShowsTheDetections) {
+  const std::string dir = scratchDir("markers");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 45);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  std::vector<std::string> args = detectorArgs("cam1", config);
+  args.push_back("_ros/debug_image:=true");
+  h::Process detector(args, env, dir + "/detector.log");
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_markers");
+  Drivers drivers(cams, cfg);
+  std::mutex mutex;
+  std::set<int> box_ids, text_ids, line_ids;
+  std::size_t images = 0;
+  cv::Size image_size;
+  ros::Subscriber markers = drivers.nh.subscribe<visualization_msgs::MarkerArray>(
+      "/markers", 100, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& k : m->markers) {
+          if (k.action != visualization_msgs::Marker::ADD) continue;
+          EXPECT_EQ(k.header.frame_id, cfg.ros.world_frame);
+          if (k.ns == "boxes" && k.type == visualization_msgs::Marker::CUBE) box_ids.insert(k.id);
+          if (k.ns == "ids" && k.type == visualization_msgs::Marker::TEXT_VIEW_FACING && k.text == std::to_string(k.id)) text_ids.insert(k.id);
+          if (k.ns == "trajectories" && k.type == visualization_msgs::Marker::LINE_STRIP && k.points.size() >= 2) line_ids.insert(k.id);
+        }
+      });
+  ros::Subscriber debug = drivers.nh.subscribe<sensor_msgs::Image>("/cam1/debug_image", 100, [&](const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++images;
+    image_size = cv::Size(int(m->width), int(m->height));
+  });
+  ASSERT_TRUE(drivers.connected(20.0));
+  ASSERT_TRUE(Collector::waitFor([&] { return markers.getNumPublishers() > 0 && debug.getNumPublishers() > 0; }, 20.0));
+  ros::WallDuration(0.3).sleep();
+  std::vector<std::size_t> n(1, 0);
+  feed(cams, drivers.feeders, drivers.got, 0, cams[0].frames.size(), [](int) { return true; }, n);
+  ASSERT_TRUE(Collector::waitFor([&] { return drivers.got.trackArrays() >= n[0]; }, 20.0));
+  ros::WallDuration(0.3).sleep();
+  std::set<int> track_ids;
+  for (const auto& m : drivers.got.tracks())
+    for (const auto& t : m.tracks)
+      if (t.state != rgbd_people_msgs::Track::DELETED) track_ids.insert(t.id);
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_FALSE(track_ids.empty());
+  EXPECT_EQ(box_ids, track_ids);
+  EXPECT_EQ(text_ids, track_ids);
+  EXPECT_FALSE(line_ids.empty()) << "no trajectory has two positions yet";
+  EXPECT_EQ(images, cams[0].frames.size());
+  EXPECT_EQ(image_size, cams[0].frames[0].color.size());
+}
+
+TEST(RosNodes, AMisspeltParameterStopsTheNodeWithOneLine) {
+  const std::string dir = scratchDir("bad-param");
+  h::Master master(dir);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"_tracker/max_dealy:=0.2", "unknown parameter tracker.max_dealy"},
+      {"_tracker/max_delay:=-1", "max_delay"},
+      {"_ros/input:=video", "ros: input: must be images or cloud"}};
+  int k = 0;
+  for (const auto& [arg, expected] : cases) {
+    const std::string log = dir + "/tracker" + std::to_string(k) + ".log";
+    h::Process node({nodePath("rgbd_people_tracker"), "__name:=bad" + std::to_string(k++), arg}, master.env(), log);
+    for (int i = 0; i < 200 && node.running(); ++i) ros::WallDuration(0.05).sleep();
+    ASSERT_FALSE(node.running()) << arg << ": the node kept running";
+    EXPECT_EQ(node.stop(), 1) << arg;
+    std::string out;
+    h::shell("cat " + log, &out);
+    EXPECT_NE(out.find(expected), std::string::npos) << arg << " printed:\n" << out;
+    EXPECT_NE(out.find("rgbd_people_tracker: "), std::string::npos) << out;
+  }
 }
