@@ -83,12 +83,7 @@ std::vector<Stream> makeStreams(std::size_t frames, double scale, const Config& 
       s.depth_info.push_back(ros_adapter::cameraInfoFromIntrinsics(f.depth_intrinsics, hd));
       s.color_info.push_back(ros_adapter::cameraInfoFromIntrinsics(f.color_intrinsics, hd));
       tf2_msgs::TFMessage tf;
-      geometry_msgs::TransformStamped t;
-      t.header.stamp = hd.stamp;
-      t.header.frame_id = cfg.ros.world_frame;
-      t.child_frame_id = f.frame_id;
-      t.transform = ros_adapter::transformFromPose(*f.sensor_pose);
-      tf.transforms.push_back(t);
+      tf.transforms.push_back(ros_adapter::stampedTransform(hd.stamp, cfg.ros.world_frame, f.frame_id, *f.sensor_pose));
       s.tf.push_back(tf);
       s.frames.push_back(std::move(f));
     }

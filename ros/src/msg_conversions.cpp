@@ -10,8 +10,18 @@ namespace rgbd_people::ros_adapter {
 
 namespace {
 
-geometry_msgs::Point point(const Eigen::Vector3d& v) { return pointMsg(v); }
-Eigen::Vector3d vec(const geometry_msgs::Point& p) { return vectorFromPoint(p); }
+// Detection and Track carry their box as box_x, box_y, box_width, box_height.
+template <class Msg>
+void setBox(Msg& m, const cv::Rect2d& b) {
+  m.box_x = b.x;
+  m.box_y = b.y;
+  m.box_width = b.width;
+  m.box_height = b.height;
+}
+template <class Msg>
+cv::Rect2d boxOf(const Msg& m) {
+  return {m.box_x, m.box_y, m.box_width, m.box_height};
+}
 
 std_msgs::ColorRGBA idColor(int id) {
   // Evenly spread hues (golden angle) so neighbouring ids differ.
@@ -65,15 +75,12 @@ rgbd_people_msgs::DetectionArray toMessage(const detect::DetectionResult& result
   m.detections.reserve(result.frame.detections.size());
   for (const Detection& d : result.frame.detections) {
     rgbd_people_msgs::Detection o;
-    o.position = point(d.camera_xyz);
+    o.position = pointMsg(d.camera_xyz);
     const double z = d.camera_xyz.z();
     const double sigma = config.tracker.position_std + config.tracker.position_std_z2 * z * z;
     for (int i = 0; i < 3; ++i) o.position_covariance[std::size_t(4 * i)] = sigma * sigma;
-    o.ground_position = point(d.world_xyz);
-    o.box_x = d.box.x;
-    o.box_y = d.box.y;
-    o.box_width = d.box.width;
-    o.box_height = d.box.height;
+    o.ground_position = pointMsg(d.world_xyz);
+    setBox(o, d.box);
     o.height = d.height;
     o.confidence = d.confidence;
     o.has_image_confidence = d.has_image_confidence;
@@ -95,9 +102,9 @@ DetectionFrame toDetectionFrame(const rgbd_people_msgs::DetectionArray& msg) {
   f.detections.reserve(msg.detections.size());
   for (const rgbd_people_msgs::Detection& o : msg.detections) {
     Detection d;
-    d.camera_xyz = vec(o.position);
-    d.world_xyz = vec(o.ground_position);
-    d.box = cv::Rect2d(o.box_x, o.box_y, o.box_width, o.box_height);
+    d.camera_xyz = vectorFromPoint(o.position);
+    d.world_xyz = vectorFromPoint(o.ground_position);
+    d.box = boxOf(o);
     d.height = o.height;
     d.confidence = o.confidence;
     d.has_image_confidence = o.has_image_confidence;
@@ -145,7 +152,7 @@ rgbd_people_msgs::Skeleton toMessage(const Skeleton& s) {
   for (std::size_t j = 0; j < s.size(); ++j) {
     rgbd_people_msgs::SkeletonJoint o;
     o.name = Skeleton::jointName(s.jointSet(), j);
-    o.position = point(s[j].position);
+    o.position = pointMsg(s[j].position);
     o.state = std::uint8_t(s[j].state);
     o.has_orientation = s[j].orientation.has_value();
     const Eigen::Quaterniond q = s[j].orientation.value_or(Eigen::Quaterniond::Identity());
@@ -171,7 +178,7 @@ Skeleton fromMessage(const rgbd_people_msgs::Skeleton& m) {
   for (std::size_t j = 0; j < s.size(); ++j) {
     const auto& o = m.joints[j];
     if (o.state > 2) throw Error("skeleton message", "joint " + o.name + ": state " + std::to_string(o.state) + " (0-2)");
-    s[j].position = vec(o.position);
+    s[j].position = vectorFromPoint(o.position);
     s[j].state = JointState(o.state);
     if (o.has_orientation) s[j].orientation = Eigen::Quaterniond(o.orientation.w, o.orientation.x, o.orientation.y, o.orientation.z);
   }
@@ -188,15 +195,12 @@ rgbd_people_msgs::TrackArray toMessage(const TrackFrame& tf, const std::string& 
     rgbd_people_msgs::Track o;
     o.id = t.id;
     o.state = std::uint8_t(t.state);
-    o.position = point(t.world_xyz);
+    o.position = pointMsg(t.world_xyz);
     o.velocity.x = t.velocity.x();
     o.velocity.y = t.velocity.y();
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) o.covariance[std::size_t(4 * r + c)] = t.covariance(r, c);
-    o.box_x = t.box.x;
-    o.box_y = t.box.y;
-    o.box_width = t.box.width;
-    o.box_height = t.box.height;
+    setBox(o, t.box);
     o.height = t.height;
     o.confidence = t.confidence;
     o.age = t.age;
@@ -218,11 +222,11 @@ TrackFrame fromMessage(const rgbd_people_msgs::TrackArray& m) {
     t.id = o.id;
     if (o.state > 3) throw Error("track message", "track " + std::to_string(o.id) + ": state " + std::to_string(o.state) + " (0-3)");
     t.state = TrackState(o.state);
-    t.world_xyz = vec(o.position);
+    t.world_xyz = vectorFromPoint(o.position);
     t.velocity = Eigen::Vector2d(o.velocity.x, o.velocity.y);
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) t.covariance(r, c) = o.covariance[std::size_t(4 * r + c)];
-    t.box = cv::Rect2d(o.box_x, o.box_y, o.box_width, o.box_height);
+    t.box = boxOf(o);
     t.height = o.height;
     t.confidence = o.confidence;
     t.age = o.age;
@@ -275,7 +279,7 @@ visualization_msgs::MarkerArray TrackMarkers::update(const rgbd_people_msgs::Tra
     while (int(path.size()) > length_) path.pop_front();
     visualization_msgs::Marker line = base(t, "trajectories", visualization_msgs::Marker::LINE_STRIP);
     line.scale.x = 0.04;
-    for (const Eigen::Vector3d& p : path) line.points.push_back(point(p));
+    for (const Eigen::Vector3d& p : path) line.points.push_back(pointMsg(p));
     if (line.points.size() >= 2) out.markers.push_back(line);
   }
   return out;

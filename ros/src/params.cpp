@@ -3,7 +3,9 @@
 
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <algorithm>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -33,38 +35,30 @@ Config configFromParameters(const ros::NodeHandle& private_nh, std::string* appl
     loadConfigFile(file, config);
     if (applied) *applied += "config_file=" + file + "\n";
   }
-  // Sections of the parameter table: a private parameter "<section>/<key>" sets section.key.
-  std::vector<std::string> sections;
+  // A private parameter "<section>/<key>" under a section of the parameter table sets section.key;
+  // one under a known section with an unknown key is a misspelling. One call to the master for the
+  // names, one per parameter set (not one per table row).
+  std::set<std::string> sections, keys;
   for (const ParameterInfo& p : listParameters()) {
-    const std::string section = p.key.substr(0, p.key.find('.'));
-    if (sections.empty() || sections.back() != section) sections.push_back(section);
+    keys.insert(p.key);
+    sections.insert(p.key.substr(0, p.key.find('.')));
   }
   const std::string prefix = private_nh.getNamespace() + "/";
-  for (const ParameterInfo& p : listParameters()) {
-    std::string name = p.key;
-    name[name.find('.')] = '/';
-    XmlRpc::XmlRpcValue v;
-    if (!private_nh.getParam(name, v)) continue;
-    const std::string text = valueText(v, prefix + name);
-    setParameter(config, p.key + "=" + text);
-    if (applied) *applied += p.key + "=" + text + "\n";
-  }
-  // Catch misspelt keys: a private parameter under a section name that is not in the table.
   std::vector<std::string> names;
   private_nh.getParamNames(names);
+  std::sort(names.begin(), names.end());
   for (const std::string& full : names) {
     if (full.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string rest = full.substr(prefix.size());
     const auto slash = rest.find('/');
-    if (slash == std::string::npos) continue;
-    const std::string section = rest.substr(0, slash);
-    bool known_section = false;
-    for (const std::string& s : sections) known_section |= s == section;
-    if (!known_section) continue;
-    const std::string key = section + "." + rest.substr(slash + 1);
-    bool known = false;
-    for (const ParameterInfo& p : listParameters()) known |= p.key == key;
-    if (!known) throw Error("ROS parameter " + full, "unknown parameter " + key + " (docs/parameters.md)");
+    if (slash == std::string::npos || !sections.count(rest.substr(0, slash))) continue;
+    const std::string key = rest.substr(0, slash) + "." + rest.substr(slash + 1);
+    if (!keys.count(key)) throw Error("ROS parameter " + full, "unknown parameter " + key + " (docs/parameters.md)");
+    XmlRpc::XmlRpcValue v;
+    if (!private_nh.getParam(rest, v)) continue;
+    const std::string text = valueText(v, full);
+    setParameter(config, key + "=" + text);
+    if (applied) *applied += key + "=" + text + "\n";
   }
   config.ros.validate();
   return config;

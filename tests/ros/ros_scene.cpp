@@ -75,12 +75,7 @@ void Feeder::publish(const Frame& f) {
   const std_msgs::Header h = ros_adapter::headerOf(f);
   if (f.sensor_pose) {
     tf2_msgs::TFMessage tf;
-    geometry_msgs::TransformStamped t;
-    t.header.stamp = h.stamp;
-    t.header.frame_id = world_;
-    t.child_frame_id = f.frame_id;
-    t.transform = ros_adapter::transformFromPose(*f.sensor_pose);
-    tf.transforms.push_back(t);
+    tf.transforms.push_back(ros_adapter::stampedTransform(h.stamp, world_, f.frame_id, *f.sensor_pose));
     tf_.publish(tf);
   }
   depth_info_.publish(ros_adapter::cameraInfoFromIntrinsics(f.depth_intrinsics, h));

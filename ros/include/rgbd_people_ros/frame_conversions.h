@@ -7,6 +7,7 @@
 #include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
@@ -97,6 +98,9 @@ sensor_msgs::PointCloud2 cloudFromFrame(const Frame& frame, const std_msgs::Head
 // ---- transforms ---------------------------------------------------------------------------------------
 
 geometry_msgs::Transform transformFromPose(const Pose& pose);
+/// A tf transform `parent` -> `child` (T_parent_child = pose) at `stamp`, as /tf carries it.
+geometry_msgs::TransformStamped stampedTransform(const ros::Time& stamp, const std::string& parent, const std::string& child,
+                                                 const Pose& pose);
 geometry_msgs::Pose poseMsgFromPose(const Pose& pose);
 /// The rigid transform of a message; the quaternion is normalised. Throws Error(source, ...) for
 /// non-finite values or a zero quaternion.

@@ -402,12 +402,7 @@ void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
     if (!ros.bag_points_topic.empty()) m.bag.write(ros.bag_points_topic, time, ra::cloudFromFrame(frame, header));
     tf2_msgs::TFMessage tf;
     if (frame.sensor_pose) {
-      geometry_msgs::TransformStamped t;
-      t.header.stamp = header.stamp;
-      t.header.frame_id = ros.world_frame;
-      t.child_frame_id = frame.frame_id;
-      t.transform = ra::transformFromPose(*frame.sensor_pose);
-      tf.transforms.push_back(t);
+      tf.transforms.push_back(ra::stampedTransform(header.stamp, ros.world_frame, frame.frame_id, *frame.sensor_pose));
     }
     if (frame.odometry) {
       nav_msgs::Odometry odom;
@@ -417,10 +412,8 @@ void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
       odom.child_frame_id = ros.base_frame;
       odom.pose.pose = ra::poseMsgFromPose(*frame.odometry);
       if (!ros.bag_odometry_topic.empty()) m.bag.write(ros.bag_odometry_topic, time, odom);
-      geometry_msgs::TransformStamped t;
-      t.header = odom.header;
-      t.child_frame_id = ros.base_frame;
-      t.transform = ra::transformFromPose(*frame.odometry);
+      geometry_msgs::TransformStamped t = ra::stampedTransform(header.stamp, ros.odom_frame, ros.base_frame, *frame.odometry);
+      t.header.seq = odom.header.seq;
       tf.transforms.push_back(t);
     }
     if (!tf.transforms.empty()) m.bag.write("/tf", time, tf);

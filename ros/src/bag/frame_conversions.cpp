@@ -422,6 +422,16 @@ geometry_msgs::Transform transformFromPose(const Pose& pose) {
   return t;
 }
 
+geometry_msgs::TransformStamped stampedTransform(const ros::Time& stamp, const std::string& parent, const std::string& child,
+                                                 const Pose& pose) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform = transformFromPose(pose);
+  return t;
+}
+
 geometry_msgs::Pose poseMsgFromPose(const Pose& pose) {
   const geometry_msgs::Transform t = transformFromPose(pose);
   geometry_msgs::Pose p;
