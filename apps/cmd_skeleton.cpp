@@ -161,6 +161,11 @@ json statsJson(const suites::JointErrorStats& s) {
     per[Skeleton::jointName(JointSet::Kinect20, i)] = p;
   }
   j["per_joint"] = per;
+  json states = json::object();
+  const char* names[3] = {"NotTracked", "Inferred", "Tracked"};
+  for (std::size_t st = 0; st < 3; ++st)
+    states[names[st]] = {{"joints", s.state_joints[st]}, {"mean_error_m", number(s.state_mean_error_m[st])}};
+  j["per_state"] = states;
   return j;
 }
 
@@ -227,6 +232,15 @@ void addSkeletonEval(CLI::App& skeleton, Global& global) {
                   cm(r.reference.mean_error_m[i]).c_str(), pct(r.reference.within_10cm[i]).c_str());
     std::printf("| **all** | %s | %s | %s | %s |\n\n", cm(r.estimated.mean_error).c_str(), pct(r.estimated.within).c_str(),
                 cm(r.reference.mean_error).c_str(), pct(r.reference.within).c_str());
+    auto states = [](const suites::JointErrorStats& s) {
+      std::string out;
+      const char* names[3] = {"not tracked", "inferred", "tracked"};
+      for (int st = 2; st >= 0; --st)
+        out += std::string(st < 2 ? ", " : "") + names[st] + " " + std::to_string(s.state_joints[static_cast<std::size_t>(st)]) +
+               " (" + cm(s.state_mean_error_m[static_cast<std::size_t>(st)]) + " cm)";
+      return out;
+    };
+    std::printf("joints by state: estimated %s; reference %s\n", states(r.estimated).c_str(), states(r.reference).c_str());
     std::printf("%.2f ms per skeleton (median, one thread)\n", r.ms_per_skeleton);
   });
 }

@@ -78,18 +78,18 @@ const std::vector<SuiteDef>& suiteDefs() {
   static const std::vector<SuiteDef> defs = [] {
     std::vector<SuiteDef> d;
     auto add = [&](SuiteDef s) { d.push_back(std::move(s)); };
-    add({"frontal", "people facing the camera (view angle < 45 deg), 1.2-4.5 m, 30 clips x 10 frames", 11, 30, 10,
+    add({"frontal", "people facing the camera (view angle < 45 deg), 1.2-4.5 m, 150 clips x 10 frames", 11, 150, 10,
          Angles::Frontal, 1.2, 4.5, 0.0, 0.0, 0.9, false});
-    add({"back", "people showing their back (view angle > 135 deg), 1.2-4.5 m, 30 clips x 10 frames", 12, 30, 10,
+    add({"back", "people showing their back (view angle > 135 deg), 1.2-4.5 m, 150 clips x 10 frames", 12, 150, 10,
          Angles::Back, 1.2, 4.5, 0.0, 0.0, 0.9, false});
-    add({"side", "people seen from the side (view angle 45-135 deg), 1.2-4.5 m, 30 clips x 10 frames", 13, 30, 10,
+    add({"side", "people seen from the side (view angle 45-135 deg), 1.2-4.5 m, 150 clips x 10 frames", 13, 150, 10,
          Angles::Side, 1.2, 4.5, 0.0, 0.0, 0.9, false});
-    add({"occluded", "a box or another person in front of the person, any view angle, 1.5-4.5 m, 30 clips x 10 frames",
-         14, 30, 10, Angles::Any, 1.5, 4.5, 1.0, 0.0, 0.9, false});
-    add({"far", "people 3.5-5 m away, any view angle, 30 clips x 10 frames", 15, 30, 10, Angles::Any, 3.5, 5.0, 0.0,
+    add({"occluded", "a box or another person in front of the person, any view angle, 1.5-4.5 m, 150 clips x 10 frames",
+         14, 150, 10, Angles::Any, 1.5, 4.5, 1.0, 0.0, 0.9, false});
+    add({"far", "people 3.5-5 m away, any view angle, 150 clips x 10 frames", 15, 150, 10, Angles::Any, 3.5, 5.0, 0.0,
          0.0, 0.9, false});
-    add({"all", "a mix: any view angle, 1-5 m, 20 % occluded, 10 % cut by the image border, 40 clips x 10 frames", 16,
-         40, 10, Angles::Any, 1.0, 5.0, 0.2, 0.1, 0.5, false});
+    add({"all", "a mix: any view angle, 1-5 m, 20 % occluded, 10 % cut by the image border, 200 clips x 10 frames", 16,
+         200, 10, Angles::Any, 1.0, 5.0, 0.2, 0.1, 0.5, false});
     add({"train", "training views: one frame per clip, any view angle, 1-5 m, 30 % occluded or cut, joint jitter", 17,
          1000, 1, Angles::Any, 1.0, 5.0, 0.2, 0.1, 0.0, true, true});
     add({"bench", "one person at about 2 m, any view angle, one frame per clip (skeleton bench)", 18, 50, 1,
@@ -650,6 +650,8 @@ namespace {
 struct StatsAccumulator {
   std::array<double, 20> sum{}, within{};
   std::array<std::size_t, 20> count{};
+  std::array<double, 3> state_sum{};
+  std::array<std::size_t, 3> state_count{};
   std::size_t skeletons = 0, missing = 0;
 
   void add(const std::optional<Skeleton>& s, const Skeleton& truth) {
@@ -666,6 +668,11 @@ struct StatsAccumulator {
       sum[j] += e;
       ++count[j];
       if (e < 0.10) within[j] += 1.0;
+      const auto st = static_cast<std::size_t>(k[j].state);
+      if (st < 3) {
+        state_sum[st] += e;
+        ++state_count[st];
+      }
     }
   }
   JointErrorStats stats() const {
@@ -686,6 +693,10 @@ struct StatsAccumulator {
     }
     out.mean_error = all_count ? all_sum / double(all_count) : std::nan("");
     out.within = views > 0 ? all_within / (20.0 * views) : 0.0;
+    for (std::size_t st = 0; st < 3; ++st) {
+      out.state_joints[st] = state_count[st];
+      out.state_mean_error_m[st] = state_count[st] ? state_sum[st] / double(state_count[st]) : std::nan("");
+    }
     return out;
   }
 };

@@ -63,6 +63,19 @@ TEST(SkeletonCli, EvalPrintsJsonWithEveryKey) {
     const double w = s.at("within_10cm");
     EXPECT_GE(w, 0.0);
     EXPECT_LE(w, 1.0);
+    // Every finite joint of every skeleton has one state; the states' errors average to the overall one.
+    int joints = 0;
+    double weighted = 0;
+    for (const char* st : {"Tracked", "Inferred", "NotTracked"}) {
+      const auto& e = s.at("per_state").at(st);
+      const int n = e.at("joints").get<int>();
+      joints += n;
+      if (n > 0) weighted += n * e.at("mean_error_m").get<double>();
+    }
+    EXPECT_EQ(joints, 20 * s.at("skeletons").get<int>()) << side;
+    if (joints > 0) {
+      EXPECT_NEAR(weighted / joints, s.at("mean_error_m").get<double>(), 1e-9) << side;
+    }
   }
   // The reference tracker is accurate on frontal people: most joints within 10 cm.
   EXPECT_GT(j.at("reference").at("within_10cm").get<double>(), 0.5);

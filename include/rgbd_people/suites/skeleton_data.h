@@ -2,6 +2,7 @@
 // synthetic world, with exact joints and body-part labels. docs/skeleton.md, "Data".
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -73,6 +74,10 @@ struct JointErrorStats {
   double mean_error = 0, within = 0;    ///< over all joints
   std::size_t skeletons = 0;            ///< skeletons scored
   std::size_t missing = 0;              ///< views without a skeleton (count as 0 within 10 cm)
+  /// By the state the skeleton gave the joint (index = JointState: 0 NotTracked, 1 Inferred, 2 Tracked):
+  /// joints scored and their mean error (NaN without any), m.
+  std::array<std::size_t, 3> state_joints{};
+  std::array<double, 3> state_mean_error_m{};
 };
 
 struct SkeletonEvalResult {
