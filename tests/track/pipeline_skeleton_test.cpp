@@ -191,9 +191,11 @@ TEST(PipelineSkeletons, ShippedModelJointErrors) {
   ASSERT_GT(joints, 100);
   const double mean = sum / joints;
   std::printf("[ skel    ] shipped model in tracking: %d tracked joints, mean error %.3f m\n", joints, mean);
-  // Measured with the shipped forest (15000 views, 45.5 % held-out pixel accuracy): 0.164 m; the
-  // bound guards against regressions of the model or of the pipeline's masks.
-  EXPECT_LT(mean, 0.19);
+  // Measured with the shipped forest (15000 views, 45.5 % held-out pixel accuracy) and the estimator
+  // of commit a153785: 0.086 m over 740 Tracked joints (0.164 m before the side-agnostic proposals,
+  // the region-centre offsets and the root choice); the bound guards against regressions of the
+  // model, the estimator or the pipeline's masks.
+  EXPECT_LT(mean, 0.12);
 }
 
 // A standing person 3 m in front of the camera (camera optical frame: y down).
