@@ -25,6 +25,7 @@ void SimSkeletonOptions::validate() const {
   need(finite(extremity_noise_factor) && extremity_noise_factor >= 0, "extremity_noise_factor", "must not be negative");
   need(finite(inferred_noise_factor) && inferred_noise_factor >= 0, "inferred_noise_factor", "must not be negative");
   need(finite(noise_correlation_time) && noise_correlation_time >= 0, "noise_correlation_time", "must not be negative");
+  need(finite(bias_noise) && bias_noise >= 0, "bias_noise", "must not be negative");
   need(finite(orientation_noise_deg) && orientation_noise_deg >= 0 && orientation_noise_deg <= 90,
        "orientation_noise_deg", "must lie in [0, 90]");
   need(finite(min_range) && min_range >= 0, "min_range", "must not be negative");
@@ -170,7 +171,7 @@ Skeleton flipLeftRight(const Skeleton& in) {
 }
 
 TrackerSkeletonSimulator::TrackerSkeletonSimulator(const SimSkeletonOptions& options, std::uint64_t seed)
-    : options_(options), rng_(seed) {
+    : options_(options), rng_(seed), bias_rng_(seed ^ 0x9e3779b97f4a7c15ULL) {
   options_.validate();
 }
 
@@ -204,6 +205,11 @@ void TrackerSkeletonSimulator::advanceNoise(std::size_t joints, double stamp) {
     for (JointNoise& n : noise_) {
       n.position = draw();
       n.orientation = draw();
+    }
+    // The bias has its own generator (and draws nothing when off), so that the jitter's sequence is the
+    // same with and without it.
+    if (options_.bias_noise > 0) {
+      for (JointNoise& n : noise_) n.bias = Eigen::Vector3d(n01(bias_rng_), n01(bias_rng_), n01(bias_rng_));
     }
   } else {
     const double dt = stamp - *noise_stamp_;
@@ -286,11 +292,14 @@ std::optional<Skeleton> TrackerSkeletonSimulator::observe(const Skeleton& true_c
   const double scale = distanceScale(root_depth);
   const double nite = (set == JointSet::Nite15 && !all_visible) ? options_.nite_partial_noise_factor : 1.0;
   const double orientation_std = options_.orientation_noise_deg * kPi / 180.0;
+  const auto& root_q = true_camera[static_cast<std::size_t>(rootJoint(set))].orientation;
+  const Eigen::Matrix3d root_rotation = root_q ? root_q->normalized().toRotationMatrix() : Eigen::Matrix3d::Identity();
   for (std::size_t j = 0; j < count; ++j) {
     double factor = scale * nite;
     if (isExtremity(set, j)) factor *= options_.extremity_noise_factor;
     if (out[j].state != JointState::Tracked) factor *= options_.inferred_noise_factor;
     out[j].position += options_.position_noise * factor * noise_[j].position;
+    if (options_.bias_noise > 0) out[j].position += options_.bias_noise * factor * (root_rotation * noise_[j].bias);
     if (out[j].orientation)
       out[j].orientation =
           (fromRotationVector(orientation_std * factor * noise_[j].orientation) * *out[j].orientation).normalized();

@@ -123,6 +123,54 @@ TEST(TrackerSkeleton, OrientationsAreJitteredAroundTheTruth) {
   EXPECT_NEAR(std::sqrt(ms / angles.size()), std::sqrt(3.0) * 5.0 * kPi / 180.0, 0.01);
 }
 
+TEST(TrackerSkeleton, BiasIsConstantPerAcquisitionTurnsWithTheBodyAndLeavesTheJitterAlone) {
+  SimSkeletonOptions o = noAcquisition();
+  o.bias_noise = 0.03;
+  SimSkeletonOptions jitter_only = noAcquisition();
+  const std::size_t spine = static_cast<std::size_t>(KinectJoint::Spine);
+  const std::size_t n = trueSkeleton(2.0).size();
+  // The same seed with and without the bias: the difference is the bias alone, the same in every
+  // frame of one acquisition (the jitter's random sequence is untouched).
+  const Skeleton truth = trueSkeleton(2.0);
+  TrackerSkeletonSimulator with(o, 5), without(jitter_only, 5);
+  std::vector<Eigen::Vector3d> bias0(n);
+  for (int i = 0; i < 20; ++i) {
+    const auto a = with.observe(truth, allVisible(truth), 1.0, i / 30.0);
+    const auto b = without.observe(truth, allVisible(truth), 1.0, i / 30.0);
+    ASSERT_TRUE(a && b);
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::Vector3d d = (*a)[j].position - (*b)[j].position;
+      if (i == 0) bias0[j] = d;
+      else EXPECT_LT((d - bias0[j]).norm(), 1e-9) << i << " " << j;
+    }
+  }
+  EXPECT_GT(bias0[spine].norm(), 1e-4);
+  // Its spread matches the option (per axis, Tracked torso joint at 2 m): over many acquisitions.
+  std::vector<double> e;
+  TrackerSkeletonSimulator many(o, 9), plain(jitter_only, 9);
+  for (int k = 0; k < 2000; ++k) {
+    many.reset();
+    plain.reset();
+    const auto a = many.observe(truth, allVisible(truth), 1.0, 0.0);
+    const auto b = plain.observe(truth, allVisible(truth), 1.0, 0.0);
+    ASSERT_TRUE(a && b);
+    for (int ax = 0; ax < 3; ++ax) e.push_back((*a)[spine].position[ax] - (*b)[spine].position[ax]);
+  }
+  EXPECT_NEAR(stddev(e), 0.03, 0.003);
+  // In the person's root frame: the same person turned by 90 degrees has the bias turned with it.
+  const Skeleton turned = trueSkeleton(2.0, 0.0, kPi / 2);
+  TrackerSkeletonSimulator t1(o, 11), t2(jitter_only, 11), t3(o, 11), t4(jitter_only, 11);
+  const auto a = t1.observe(truth, allVisible(truth), 1.0, 0.0), b = t2.observe(truth, allVisible(truth), 1.0, 0.0);
+  const auto c = t3.observe(turned, allVisible(turned), 1.0, 0.0), d = t4.observe(turned, allVisible(turned), 1.0, 0.0);
+  ASSERT_TRUE(a && b && c && d);
+  const std::size_t root = static_cast<std::size_t>(KinectJoint::HipCenter);
+  const Eigen::Matrix3d R0 = truth[root].orientation->toRotationMatrix(), R1 = turned[root].orientation->toRotationMatrix();
+  const Eigen::Vector3d local0 = R0.transpose() * ((*a)[spine].position - (*b)[spine].position);
+  const Eigen::Vector3d local1 = R1.transpose() * ((*c)[spine].position - (*d)[spine].position);
+  EXPECT_LT((local0 - local1).norm(), 1e-9);
+  EXPECT_GT((((*a)[spine].position - (*b)[spine].position) - ((*c)[spine].position - (*d)[spine].position)).norm(), 1e-4);
+}
+
 TEST(TrackerSkeleton, OccludedAndOutOfViewJointsAreInferredOrNotTracked) {
   const Skeleton truth = trueSkeleton(2.5);
   std::vector<JointVisibility> vis = allVisible(truth);
@@ -445,6 +493,7 @@ TEST(TrackerSkeleton, InvalidOptionsAreRejected) {
       {"inferred_noise_factor", [](SimSkeletonOptions& o) { o.inferred_noise_factor = NAN; }},
       {"noise_correlation_time", [](SimSkeletonOptions& o) { o.noise_correlation_time = -0.1; }},
       {"orientation_noise_deg", [](SimSkeletonOptions& o) { o.orientation_noise_deg = 200; }},
+      {"bias_noise", [](SimSkeletonOptions& o) { o.bias_noise = -0.01; }},
       {"max_range", [](SimSkeletonOptions& o) { o.max_range = 0.5; }},
       {"min_range", [](SimSkeletonOptions& o) { o.min_range = -1; }},
       {"min_visible_fraction", [](SimSkeletonOptions& o) { o.min_visible_fraction = 1.5; }},

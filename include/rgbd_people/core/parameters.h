@@ -157,6 +157,11 @@ struct SimSkeletonOptions {
   double noise_correlation_time = 0.15;
   /// Per-axis std of the link-orientation jitter at the reference distance, degrees.
   double orientation_noise_deg = 5.0;
+  /// Per-axis std of a per-joint position bias, m at the reference distance (scaled like the jitter):
+  /// drawn once per acquisition in the person's root frame (it turns with the body), so that frames of
+  /// one sequence share it, as the Kinect SDK's per-person, per-pose error; 0 = none (default: the
+  /// results measured before it existed stay as they were).
+  double bias_noise = 0.0;
   /// Skeleton range of the root joint's depth, m (thesis A.1: Kinect SDK 0.8-4 m).
   double min_range = 0.8;
   double max_range = 4.0;
@@ -187,6 +192,7 @@ struct SimSkeletonOptions {
     v("inferred_noise_factor", inferred_noise_factor, "-", "error multiplier of Inferred / NotTracked joints", "Kinect SDK joint smoothing white paper (inferred joints noisier); value project choice");
     v("noise_correlation_time", noise_correlation_time, "s", "correlation time of the autoregressive joint error", "project choice");
     v("orientation_noise_deg", orientation_noise_deg, "deg", "per-axis link orientation jitter std at the reference distance", "project choice");
+    v("bias_noise", bias_noise, "m", "per-axis std of a per-joint bias drawn once per acquisition (root frame)", "project choice (issue 9: Kinect SDK errors are mostly per-pose bias); 0 = off");
     v("min_range", min_range, "m", "nearest root-joint depth with a skeleton", "thesis A.1 (Kinect SDK 0.8-4 m)");
     v("max_range", max_range, "m", "farthest root-joint depth with a skeleton", "thesis A.1 (Kinect SDK 0.8-4 m)");
     v("min_visible_fraction", min_visible_fraction, "-", "no skeleton below this visible fraction of the body", "project choice (thesis A.1: occlusion)");

@@ -90,6 +90,7 @@ class TrackerSkeletonSimulator {
   struct JointNoise {
     Eigen::Vector3d position{0, 0, 0};     ///< unit-variance AR(1) state
     Eigen::Vector3d orientation{0, 0, 0};  ///< unit-variance AR(1) state
+    Eigen::Vector3d bias{0, 0, 0};         ///< unit-variance bias of this acquisition (root frame)
   };
 
   double distanceScale(double distance) const;
@@ -98,6 +99,7 @@ class TrackerSkeletonSimulator {
 
   SimSkeletonOptions options_;
   std::mt19937_64 rng_;
+  std::mt19937_64 bias_rng_;  ///< the bias's own generator (options().bias_noise > 0 only)
   std::vector<JointNoise> noise_;
   std::optional<double> last_stamp_;   ///< stamp of the previous observe() (monotonic check)
   std::optional<double> noise_stamp_;  ///< stamp of the last noise update (empty: fresh noise next)
