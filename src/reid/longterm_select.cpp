@@ -14,7 +14,8 @@
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/reid/longterm.h"
 
-namespace rgbd_people::reid {
+namespace rgbd_people {
+namespace reid {
 namespace {
 
 using Eigen::Vector3d;
@@ -63,9 +64,11 @@ std::string fmt(double v) {
 
 }  // namespace
 
+}  // namespace reid
+
 void FrameSelectionOptions::validate() const {
   auto check = [](bool ok, const std::string& key, const std::string& problem) {
-    if (!ok) throw Error("reid::FrameSelectionOptions", key + ": " + problem);
+    if (!ok) throw Error("reid_frames", key + ": " + problem);
   };
   check(std::isfinite(max_view_angle_deg) && max_view_angle_deg > 0 && max_view_angle_deg <= 180,
         "max_view_angle_deg", "must be in (0, 180]");
@@ -79,6 +82,8 @@ void FrameSelectionOptions::validate() const {
   check(std::isfinite(max_length_deviation) && max_length_deviation > 0, "max_length_deviation", "must be > 0");
   check(std::isfinite(min_length_tolerance_m) && min_length_tolerance_m >= 0, "min_length_tolerance_m", "must be >= 0");
 }
+
+namespace reid {
 
 FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options) {
   options.validate();
@@ -193,4 +198,5 @@ std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, co
   return out;
 }
 
-}  // namespace rgbd_people::reid
+}  // namespace reid
+}  // namespace rgbd_people

@@ -59,13 +59,13 @@ std::vector<double> boneLengths(const Skeleton& s) {
 // Selection, standard pose (the selected frame nearest the sequence's median bones, with the median
 // lengths) and the
 // per-frame transformation of one sequence's samples (in order).
-SequenceOut prepareSequence(const std::vector<const LongTermSample*>& samples, const LongTermScoreOptions& so,
+SequenceOut prepareSequence(const std::vector<const LongTermSample*>& samples, const FrameSelectionOptions& selection,
                             const LongTermReidOptions& lo) {
   SequenceOut out;
   out.views = samples.size();
   std::vector<Skeleton> skeletons;
   for (const LongTermSample* s : samples) skeletons.push_back(s->skeleton);
-  const std::vector<reid::FrameVerdict> verdicts = reid::selectFrames(skeletons, so.selection);
+  const std::vector<reid::FrameVerdict> verdicts = reid::selectFrames(skeletons, selection);
   std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (verdicts[i].ok && samples[i]->points.size() >= 50) {
@@ -384,7 +384,6 @@ void LongTermScoreOptions::validate() const {
   require(model_frames >= 0, "model frames must be >= 0 (0 = all)");
   require(refine_best >= 0, "refine best must be >= 0 (0 = all)");
   require(jobs >= 1 && jobs <= 64, "jobs must lie in [1, 64]");
-  selection.validate();
 }
 
 LongTermSample longTermSample(const reid::PersonView& view, double voxel) {
@@ -418,6 +417,7 @@ LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const s
   so.validate();
   const LongTermReidOptions& lo = config.reid_longterm;
   lo.validate();
+  config.reid_frames.validate();
   auto log = [&](const std::string& l) {
     if (so.log) so.log(l);
   };
@@ -434,8 +434,8 @@ LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const s
   const auto gseq = bySequence(gallery), pseq = bySequence(probes);
   std::vector<SequenceOut> gout(gseq.size()), pout(pseq.size());
   parallelFor(gseq.size() + pseq.size(), so.jobs, [&](std::size_t i) {
-    if (i < gseq.size()) gout[i] = prepareSequence(gseq[i], so, lo);
-    else pout[i - gseq.size()] = prepareSequence(pseq[i - gseq.size()], so, lo);
+    if (i < gseq.size()) gout[i] = prepareSequence(gseq[i], config.reid_frames, lo);
+    else pout[i - gseq.size()] = prepareSequence(pseq[i - gseq.size()], config.reid_frames, lo);
   });
   std::vector<double> seg, warp, filt;
   for (auto* outs : {&gout, &pout}) {

@@ -945,6 +945,50 @@ struct RosOptions {
   void validate() const;
 };
 
+/// Frame selection of long-term re-identification (thesis 4.2.7: "we discarded the frames with at least
+/// one not tracked joint", kept Kinect frames with a face near the head joint, and NiTE's impossible
+/// poses "are automatically detected by our algorithm and discarded"; docs/reid-longterm.md, "Frame
+/// selection"). The thresholds are project choices: the thesis gives none.
+struct FrameSelectionOptions {
+  /// Every joint must be Tracked (4.2.7).
+  bool require_all_tracked = true;
+  /// Kinect20 only (back views come mirrored, thesis A.1): the skeleton's front within this angle of
+  /// the direction to the camera, deg (stands in for the frontal face detector of the thesis).
+  double max_view_angle_deg = 70.0;
+  /// Kinect20 only: the feet (ankle -> foot, mean of both) must point towards the camera by at least
+  /// this much, m; a mirrored back view keeps its feet where they are, pointing away.
+  double min_feet_towards_camera_m = 0.0;
+  /// A knee may bend backwards (foot in front of the thigh's line) by at most this angle, deg
+  /// (anatomically ~10; the trackers' foot noise, 4 cm on a 45 cm shank, adds up to ~15).
+  double max_knee_hyperextension_deg = 30.0;
+  /// Legs crossing: the left knee or foot at most this far to the right of the right one, m.
+  double max_leg_crossing_m = 0.05;
+  /// Legs interpenetrating: the two shanks (knee-foot) at least this far apart, m.
+  double min_leg_gap_m = 0.02;
+  /// Left and right arm (leg) lengths may differ by at most this share of the longer one.
+  double max_limb_asymmetry = 0.3;
+  /// Sequences: a bone may differ from its median over the sequence's accepted frames by at most
+  /// this share of the median or min_length_tolerance_m, whichever is larger (the trackers' joint
+  /// noise is 2-8 cm per axis: a bone between two extremity joints varies by ~6 cm at one sigma).
+  double max_length_deviation = 0.25;
+  double min_length_tolerance_m = 0.15;
+
+  template <class V>
+  void visit(V& v) {
+    v("require_all_tracked", require_all_tracked, "-", "drop frames with a joint not Tracked", "thesis 4.2.7");
+    v("max_view_angle_deg", max_view_angle_deg, "deg", "Kinect20: the skeleton's front at most this far from the direction to the camera", "thesis 4.2.7 (stands in for the face check); value: project choice");
+    v("min_feet_towards_camera_m", min_feet_towards_camera_m, "m", "Kinect20: the feet (ankle -> foot) point towards the camera by at least this (mirrored back views fail)", "thesis 4.2.7, A.1; value: project choice");
+    v("max_knee_hyperextension_deg", max_knee_hyperextension_deg, "deg", "impossible poses: a knee bent backwards by more is rejected", "thesis 4.2.7; value: project choice");
+    v("max_leg_crossing_m", max_leg_crossing_m, "m", "impossible poses: left knee/foot at most this far right of the right one", "thesis 4.2.7; value: project choice");
+    v("min_leg_gap_m", min_leg_gap_m, "m", "impossible poses: the shanks at least this far apart", "thesis 4.2.7; value: project choice");
+    v("max_limb_asymmetry", max_limb_asymmetry, "-", "left and right arm (leg) lengths differ by at most this share", "project choice");
+    v("max_length_deviation", max_length_deviation, "-", "sequences: a bone at most this share off its median over the accepted frames", "project choice");
+    v("min_length_tolerance_m", min_length_tolerance_m, "m", "sequences: ... or this far, whichever is larger", "project choice (trackers' joint noise)");
+  }
+  /// Throws Error("reid_frames", "<key>: ...") (defined in src/reid/longterm_select.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -958,6 +1002,7 @@ struct Config {
   ReidOptions reid;
   ReidTrackOptions reid_track;
   LongTermReidOptions reid_longterm;
+  FrameSelectionOptions reid_frames;
   SkeletonOptions skeleton;
   SkeletonTrainOptions skeleton_train;
   ActionOptions action;
@@ -976,6 +1021,7 @@ struct Config {
     v.section("reid", reid);
     v.section("reid_track", reid_track);
     v.section("reid_longterm", reid_longterm);
+    v.section("reid_frames", reid_frames);
     v.section("skeleton", skeleton);
     v.section("skeleton_train", skeleton_train);
     v.section("action", action);

@@ -209,34 +209,9 @@ Cloud loadCloudPcd(const std::string& path);
 
 // ---- frame selection (thesis 4.2.7) ----------------------------------------------------------------
 
-/// Which frames are used (thesis 4.2.7: "we discarded the frames with at least one not tracked joint",
-/// kept Kinect frames with a face near the head joint, and NiTE's impossible poses "are automatically
-/// detected by our algorithm and discarded"). Defaults are project choices (the thesis gives none);
-/// they live here, not in the parameter table, until the lead moves them (docs/reid-longterm.md).
-struct FrameSelectionOptions {
-  bool require_all_tracked = true;     ///< every joint Tracked (4.2.7)
-  /// Kinect20 only (back views come mirrored, thesis A.1): the skeleton's front within this angle of
-  /// the direction to the camera, deg (stands in for the frontal face detector of the thesis).
-  double max_view_angle_deg = 70.0;
-  /// Kinect20 only: the feet (ankle -> foot, mean of both) must point towards the camera by at least
-  /// this much, m; a mirrored back view keeps its feet where they are, pointing away.
-  double min_feet_towards_camera_m = 0.0;
-  /// A knee may bend backwards (foot in front of the thigh's line) by at most this angle, deg
-  /// (anatomically ~10; the trackers' foot noise, 4 cm on a 45 cm shank, adds up to ~15).
-  double max_knee_hyperextension_deg = 30.0;
-  /// Legs crossing: the left knee or foot at most this far to the right of the right one, m.
-  double max_leg_crossing_m = 0.05;
-  /// Legs interpenetrating: the two shanks (knee-foot) at least this far apart, m.
-  double min_leg_gap_m = 0.02;
-  /// Left and right arm (leg) lengths may differ by at most this share of the longer one.
-  double max_limb_asymmetry = 0.3;
-  /// selectFrames: a bone may differ from its median over the sequence's accepted frames by at most
-  /// this share of the median or min_length_tolerance_m, whichever is larger (the trackers' joint
-  /// noise is 2-8 cm per axis: a bone between two extremity joints varies by ~6 cm at one sigma).
-  double max_length_deviation = 0.25;
-  double min_length_tolerance_m = 0.15;
-  void validate() const;  ///< Throws Error("reid::FrameSelectionOptions", ...).
-};
+/// Which frames are used (thesis 4.2.7): the thresholds are the parameter table's section
+/// reid_frames (core/parameters.h).
+using FrameSelectionOptions = rgbd_people::FrameSelectionOptions;
 
 struct FrameVerdict {
   bool ok = false;

@@ -55,7 +55,6 @@ struct LongTermScoreOptions {
   /// cascade; 0: all, the thesis's way).
   int refine_best = 0;
   int jobs = 2;
-  reid::FrameSelectionOptions selection;
   std::function<void(const std::string&)> log;
   void validate() const;  ///< Throws Error("reid longterm", ...).
 };
@@ -86,7 +85,8 @@ struct LongTermResult {
   LongTermTimings timings;
 };
 
-/// Scores the long-term methods: frames selected per sequence (reid::selectFrames), each sequence's
+/// Scores the long-term methods: frames selected per sequence (reid::selectFrames with
+/// config.reid_frames), each sequence's
 /// standard pose from its frame whose bones are nearest the sequence's medians, body models of the
 /// gallery (reid::BodyModelBuilder; for pcm-no-warp the frames in the root frame, no part ICP),
 /// every probe frame matched against every model (reid::matchAll) and classified by its skeleton
