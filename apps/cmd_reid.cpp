@@ -172,6 +172,20 @@ std::size_t recordingViews(const std::string& folder, const std::function<void(c
   return views;
 }
 
+// The long-term samples of a recording's person views (clouds voxel-gridded at half
+// reid_longterm.model_voxel_m); a probe's sequences are numbered apart from a gallery's.
+std::vector<suites::LongTermSample> longTermRecordingSamples(const std::string& folder, const Config& config,
+                                                             const std::optional<pose::BodyPartForest>& forest,
+                                                             bool probe) {
+  std::vector<suites::LongTermSample> out;
+  const double voxel = 0.5 * config.reid_longterm.model_voxel_m;
+  recordingViews(folder, [&](const reid::PersonView& v) {
+    out.push_back(suites::longTermSample(v, voxel));
+    if (probe) out.back().sequence = -1 - v.person;  // another sequence than the gallery's
+  }, config, forest);
+  return out;
+}
+
 // Signatures of every usable view of a recording, per method, with the extraction times.
 struct RecordingSignatures {
   std::vector<std::vector<reid::Signature>> sigs;  // [method]
@@ -288,14 +302,8 @@ void addReidEval(CLI::App& reid, Global& global) {
     const std::vector<std::string> methods = resolveMethods(a->methods, global.config.reid.method);
     const auto forest = skeletonForest(a->skeletons, global.config);
     if (longTermMethods(methods)) {  // cmd_reid_longterm.cpp
-      std::vector<suites::LongTermSample> g, p;
-      const double voxel = 0.5 * global.config.reid_longterm.model_voxel_m;
-      recordingViews(a->gallery, [&](const reid::PersonView& v) { g.push_back(suites::longTermSample(v, voxel)); },
-                     global.config, forest);
-      recordingViews(a->probe, [&](const reid::PersonView& v) {
-        p.push_back(suites::longTermSample(v, voxel));
-        p.back().sequence = -1 - v.person;  // another sequence than the gallery's
-      }, global.config, forest);
+      const auto g = longTermRecordingSamples(a->gallery, global.config, forest, false);
+      const auto p = longTermRecordingSamples(a->probe, global.config, forest, true);
       runLongTermEval(g, p, methods, a->lt, {a->json, a->cmc_plot, ""}, a->gallery, a->probe, global);
       return;
     }
@@ -451,6 +459,9 @@ void addReid(CLI::App& app, Global& global) {
   addReidEval(*reid, global);
   addReidEnroll(*reid, global);
   addReidIdentify(*reid, global);
+  addReidModel(*reid, global, [](const std::string& folder, const std::string& skeletons, const Config& config) {
+    return longTermRecordingSamples(folder, config, skeletonForest(skeletons, config), false);
+  });
 }
 
 }  // namespace rgbd_people::cli

@@ -7,12 +7,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "reid_longterm_cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/viz/draw.h"
 
 namespace rgbd_people::cli {
 
@@ -207,6 +210,94 @@ void runLongTermEval(const std::vector<suites::LongTermSample>& gallery, const s
   } else {
     std::cout << md.str();
   }
+}
+
+void addReidModel(CLI::App& reid, Global& global, RecordingSamples recording_samples) {
+  CLI::App* model = reid.add_subcommand("model", "long-term body models (thesis 4.2.3): build them as PCD / PLY, view them as PNG");
+  model->require_subcommand(1);
+
+  CLI::App* build = model->add_subcommand(
+      "build", "build the standard-pose body models of a long-term suite's or a recording's people");
+  struct BuildArgs {
+    std::string suite, recording, output, view, format = "ply", set = "gallery", skeletons = "tracker";
+    std::uint64_t seed = 1;
+    int people = 0, frames = 0, person = -1, model_frames = 0, jobs = 2, size = 400;
+  };
+  auto b = std::make_shared<BuildArgs>();
+  std::string suites_help = "long-term suite:";
+  for (const auto& [name, d] : suites::longTermSuites()) suites_help += " " + name;
+  auto* suite_opt = build->add_option("--suite", b->suite, suites_help);
+  auto* rec_opt = build->add_option("--recording", b->recording, "recording with ground truth (person ids, masks, skeletons)");
+  suite_opt->excludes(rec_opt);
+  build->add_option("--seed", b->seed, "--suite: seed of the synthetic world")->capture_default_str();
+  build->add_option("--people", b->people, "--suite: people (0: the suite's)")->capture_default_str();
+  build->add_option("--frames", b->frames, "--suite: frames per sequence (0: the suite's)")->capture_default_str();
+  build->add_option("--set", b->set, "--suite: the gallery's or the probe's views (gallery | probe)")->capture_default_str();
+  build->add_option("--skeletons", b->skeletons, "--recording: tracker | estimated")->capture_default_str();
+  build->add_option("--person", b->person, "only this person: --output is then the model file");
+  build->add_option("--model-frames", b->model_frames, "frames per model, evenly spaced (0: all selected)")->capture_default_str();
+  build->add_option("--output", b->output, "the model file (.pcd / .ply) with --person, else a folder for person_<id>.<format>")->required();
+  build->add_option("--format", b->format, "file format without --person: ply | pcd")->capture_default_str();
+  build->add_option("--view", b->view, "with --person: also write its picture as this PNG");
+  build->add_option("--size", b->size, "--view: pixels per view")->capture_default_str();
+  build->add_option("--jobs", b->jobs, "threads")->capture_default_str();
+  build->callback([&global, b, recording_samples] {
+    resolveConfig(global);
+    if (b->suite.empty() == b->recording.empty()) throw Error("reid model build", "give --suite or --recording");
+    if (b->format != "ply" && b->format != "pcd") throw Error("--format", "must be ply or pcd (got '" + b->format + "')");
+    if (b->set != "gallery" && b->set != "probe") throw Error("--set", "must be gallery or probe (got '" + b->set + "')");
+    if (!b->view.empty() && b->person < 0) throw Error("--view", "needs --person");
+    std::vector<suites::LongTermSample> samples;
+    if (!b->recording.empty()) {
+      samples = recording_samples(b->recording, b->skeletons, global.config);
+    } else {
+      suites::LongTermSuiteOptions lo;
+      lo.suite = b->suite;
+      lo.seed = b->seed;
+      lo.people = b->people;
+      lo.frames = b->frames;
+      lo.score.jobs = b->jobs;
+      std::vector<suites::LongTermSample> gallery, probes;
+      suites::generateLongTermSamples(lo, global.config, gallery, probes);
+      samples = std::move(b->set == "gallery" ? gallery : probes);
+    }
+    if (b->person >= 0) {
+      std::vector<suites::LongTermSample> mine;
+      for (auto& s : samples)
+        if (s.person == b->person) mine.push_back(std::move(s));
+      if (mine.empty()) throw Error("--person", "no view of person " + std::to_string(b->person));
+      samples = std::move(mine);
+    }
+    suites::LongTermScoreOptions so;
+    so.model_frames = b->model_frames;
+    so.jobs = b->jobs;
+    const std::map<int, reid::BodyModel> models = suites::buildBodyModels(samples, so, global.config);
+    if (b->person < 0) std::filesystem::create_directories(b->output);
+    for (const auto& [person, m] : models) {
+      const std::string path =
+          b->person >= 0 ? b->output : (std::filesystem::path(b->output) / ("person_" + std::to_string(person) + "." + b->format)).string();
+      reid::saveBodyModel(path, m);
+      if (!global.quiet)
+        std::cout << "person " << person << ": " << m.points.size() << " points (" << toString(m.set) << ") -> " << path << "\n";
+    }
+    if (!b->view.empty()) writeAnnotatedPng(b->view, reid::renderBodyModel(models.begin()->second, b->size));
+  });
+
+  CLI::App* view = model->add_subcommand("view", "write a body model (.pcd / .ply) as a PNG: front, left side and back");
+  struct ViewArgs {
+    std::string model, output;
+    int size = 400;
+  };
+  auto v = std::make_shared<ViewArgs>();
+  view->add_option("model", v->model, "the body model file (reid model build)")->required();
+  view->add_option("--output", v->output, "the PNG")->required();
+  view->add_option("--size", v->size, "pixels per view")->capture_default_str();
+  view->callback([&global, v] {
+    resolveConfig(global);
+    const reid::BodyModel m = reid::loadBodyModel(v->model);
+    writeAnnotatedPng(v->output, reid::renderBodyModel(m, v->size));
+    if (!global.quiet) std::cout << v->model << ": " << m.points.size() << " points (" << toString(m.set) << ") -> " << v->output << "\n";
+  });
 }
 
 }  // namespace rgbd_people::cli

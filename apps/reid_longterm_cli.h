@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,13 @@ void runLongTermBench(const suites::ReidSuiteOptions& o, const std::vector<std::
 void runLongTermEval(const std::vector<suites::LongTermSample>& gallery, const std::vector<suites::LongTermSample>& probes,
                      const std::vector<std::string>& methods, const LongTermArgs& args, const LongTermOutputs& out,
                      const std::string& gallery_name, const std::string& probe_name, Global& global);
+
+/// The samples of a recording's person views: (folder, --skeletons, config) -> samples (cmd_reid.cpp).
+using RecordingSamples =
+    std::function<std::vector<suites::LongTermSample>(const std::string&, const std::string&, const Config&)>;
+
+/// `reid model build` (body models of a suite's or a recording's people, as PCD / PLY, thesis 4.2.3)
+/// and `reid model view` (a model as a PNG: front, side and back).
+void addReidModel(CLI::App& reid, Global& global, RecordingSamples recording_samples);
 
 }  // namespace rgbd_people::cli

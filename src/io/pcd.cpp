@@ -15,11 +15,16 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/atomic_file.h"
+#include "text_lines.h"
 
 namespace fs = std::filesystem;
 
 namespace rgbd_people {
 namespace {
+
+using io_detail::shortestFloat;
+using io_detail::splitWords;
+using io_detail::trimmed;
 
 // Limits that reject absurd headers before anything is allocated.
 constexpr std::uint64_t kMaxPoints = std::uint64_t(1) << 28;   // 268 M points
@@ -31,18 +36,6 @@ constexpr std::uint64_t kMaxLzfRatio = 88;  // a 3-byte LZF back-reference yield
 
 // A token of the file shown in a message: printable, short, quoted.
 std::string shown(std::string_view token) { return "'" + printableExcerpt(token, 40) + "'"; }
-
-std::vector<std::string_view> splitWords(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
 
 template <class T>
 bool parseInteger(std::string_view s, T& value) {
@@ -113,7 +106,32 @@ float readAsFloat(const unsigned char* p, const PcdField& f) {
   }
 }
 
+constexpr std::string_view kWriterComment = ".PCD v0.7 - Point Cloud Data file format";
+
+// An integer field's first element (U8 values beyond int64 come back negative: out of range).
+std::int64_t readLabel(const unsigned char* p, const PcdField& f) {
+  auto get = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  if (f.type == 'U') {
+    switch (f.size) {
+      case 1: return get(std::uint8_t());
+      case 2: return get(std::uint16_t());
+      case 4: return get(std::uint32_t());
+      default: return static_cast<std::int64_t>(get(std::uint64_t()));
+    }
+  }
+  switch (f.size) {
+    case 1: return get(std::int8_t());
+    case 2: return get(std::int16_t());
+    case 4: return get(std::int32_t());
+    default: return get(std::int64_t());
+  }
+}
+
 struct Header {
+  std::vector<std::string> comments;
   std::vector<PcdField> fields;
   std::uint64_t width = 0, height = 0, points = 0;
   Pose viewpoint = Pose::Identity();
@@ -137,7 +155,12 @@ Header parseHeader(std::string_view bytes, const std::string& src) {
     pos = next;
     ++line_no;
     const auto words = splitWords(line);
-    if (words.empty() || words[0][0] == '#') continue;
+    if (words.empty()) continue;
+    if (words[0][0] == '#') {
+      const std::string_view text = trimmed(line.substr(line.find('#') + 1));
+      if (text != kWriterComment) h.comments.emplace_back(text);
+      continue;
+    }
     const std::string_view key = words[0];
     const std::string where = "header line " + std::to_string(line_no) + " (" + std::string(key.substr(0, 12)) + "): ";
     auto once = [&](bool& seen) {
@@ -360,14 +383,6 @@ std::int64_t daysFromCivil(std::int64_t y, unsigned m, unsigned d) {
   return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
 }
 
-std::string formatFloat(float v) {
-  if (std::isnan(v)) return "nan";
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact representation
-  (void)ec;
-  return std::string(buf, end);
-}
-
 std::string formatDouble(double v) {
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
@@ -416,6 +431,9 @@ void parsePcdInto(std::string_view bytes, const std::string& source, PcdCloud& c
       if (find(n) < 0) which += std::string(which.empty() ? "" : ", ") + n;
     throw Error(src, "the cloud has no " + which + " field (FIELDS must include x y z)");
   }
+  const int fl = find("label");
+  if (fl >= 0 && h.fields[static_cast<std::size_t>(fl)].type == 'F')
+    throw Error(src, "field 'label' must be an integer (TYPE U or I), not F");
   int fc = find("rgba");
   if (fc < 0) fc = find("rgb");
   if (fc >= 0 && h.fields[static_cast<std::size_t>(fc)].size != 4)
@@ -494,6 +512,18 @@ void parsePcdInto(std::string_view bytes, const std::string& source, PcdCloud& c
     }
   }
   if (fc < 0) cloud.cloud.bgr.clear();
+  cloud.cloud.label.clear();
+  if (fl >= 0) {
+    const PcdField& Fl = h.fields[static_cast<std::size_t>(fl)];
+    cloud.cloud.label.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t v = readLabel(layout.at(static_cast<std::size_t>(fl), i), Fl);
+      if (v < 0 || v > std::int64_t(std::numeric_limits<std::uint32_t>::max()))
+        throw Error(src, "point " + std::to_string(i) + ": label " + std::to_string(v) + " is outside [0, 2^32)");
+      cloud.cloud.label[i] = static_cast<std::uint32_t>(v);
+    }
+  }
+  cloud.comments = h.comments;
 }
 
 PcdCloud readPcdFile(const std::string& path) { return parsePcd(readFile(path), path); }
@@ -662,10 +692,20 @@ std::string encodePcd(const PcdCloud& cloud, PcdEncoding encoding) {
                          " x HEIGHT " + std::to_string(cloud.height));
   const bool colour = !cloud.cloud.bgr.empty();
   if (colour && cloud.cloud.bgr.size() != n) throw Error(src, "cannot write a PCD: colour and point counts differ");
+  const bool label = !cloud.cloud.label.empty();
+  if (label && cloud.cloud.label.size() != n) throw Error(src, "cannot write a PCD: label and point counts differ");
 
   std::ostringstream head;
-  head << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n";
-  head << (colour ? "FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n" : "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n");
+  head << "# " << kWriterComment << "\n";
+  for (const std::string& c : cloud.comments) {
+    if (c.find_first_of("\r\n") != std::string::npos) throw Error(src, "cannot write a PCD: a comment holds a line break");
+    head << "# " << c << "\n";
+  }
+  head << "VERSION 0.7\n";
+  head << "FIELDS x y z" << (colour ? " rgba" : "") << (label ? " label" : "") << "\nSIZE 4 4 4" << (colour ? " 4" : "")
+       << (label ? " 4" : "") << "\nTYPE F F F" << (colour ? " U" : "") << (label ? " U" : "") << "\nCOUNT 1 1 1"
+       << (colour ? " 1" : "") << (label ? " 1" : "") << "\n";
+  const std::size_t step = 12 + (colour ? 4 : 0) + (label ? 4 : 0);
   head << "WIDTH " << cloud.width << "\nHEIGHT " << cloud.height << "\n";
   const Eigen::Vector3d t = cloud.viewpoint.translation();
   Eigen::Quaterniond q(cloud.viewpoint.rotation());
@@ -688,28 +728,32 @@ std::string encodePcd(const PcdCloud& cloud, PcdEncoding encoding) {
     case PcdEncoding::Ascii:
       for (std::size_t i = 0; i < n; ++i) {
         const auto& p = cloud.cloud.xyz[i];
-        out += formatFloat(p.x()) + ' ' + formatFloat(p.y()) + ' ' + formatFloat(p.z());
+        out += shortestFloat(p.x()) + ' ' + shortestFloat(p.y()) + ' ' + shortestFloat(p.z());
         if (colour) out += ' ' + std::to_string(rgba(i));
+        if (label) out += ' ' + std::to_string(cloud.cloud.label[i]);
         out += '\n';
       }
       break;
     case PcdEncoding::Binary:
-      out.reserve(out.size() + n * (colour ? 16 : 12));
+      out.reserve(out.size() + n * step);
       for (std::size_t i = 0; i < n; ++i) {
         const auto& p = cloud.cloud.xyz[i];
         append_float(out, p.x());
         append_float(out, p.y());
         append_float(out, p.z());
         if (colour) appendU32(out, rgba(i));
+        if (label) appendU32(out, cloud.cloud.label[i]);
       }
       break;
     case PcdEncoding::BinaryCompressed: {
       std::string soa;
-      soa.reserve(n * (colour ? 16 : 12));
+      soa.reserve(n * step);
       for (int c = 0; c < 3; ++c)
         for (std::size_t i = 0; i < n; ++i) append_float(soa, cloud.cloud.xyz[i][c]);
       if (colour)
         for (std::size_t i = 0; i < n; ++i) appendU32(soa, rgba(i));
+      if (label)
+        for (std::size_t i = 0; i < n; ++i) appendU32(soa, cloud.cloud.label[i]);
       const std::string packed = lzfCompress(soa);
       if (soa.size() > std::numeric_limits<std::uint32_t>::max() || packed.size() > std::numeric_limits<std::uint32_t>::max())
         throw Error(src, "cloud too large for binary_compressed (over 4 GiB)");

@@ -1,9 +1,13 @@
-// Internal to the io room: splitting a text file into lines for the line-oriented readers.
+// Internal to the io room: splitting a text file into lines and words for the text readers, and
+// exact float text for the writers.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rgbd_people::io_detail {
 
@@ -23,6 +27,35 @@ void forEachNonBlankLine(std::string_view text, Fn&& fn) {
     if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
     fn(line_no, std::string(line));
   }
+}
+
+/// The words of a header line, separated by spaces, tabs or '\r'.
+inline std::vector<std::string_view> splitWords(std::string_view line) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) words.push_back(line.substr(start, i - start));
+  }
+  return words;
+}
+
+/// `text` without leading and trailing spaces, tabs and '\r' (a header comment's text).
+inline std::string_view trimmed(std::string_view text) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
+  return text;
+}
+
+/// The shortest text that reads back as exactly `v` ("nan" for NaN).
+inline std::string shortestFloat(float v) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  (void)ec;
+  return std::string(buf, end);
 }
 
 }  // namespace rgbd_people::io_detail

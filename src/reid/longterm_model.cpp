@@ -1,6 +1,6 @@
 // Long-term re-identification, part 4 (thesis 4.2.3, "Creation of Human Body Models"): body models
-// of freely moving people (transformed clouds merged, voxel grid, per-part local ICP, MLS smoothing)
-// and their PCD files.
+// of freely moving people (transformed clouds merged, voxel grid, per-part local ICP, MLS smoothing);
+// their files and pictures are in longterm_model_io.cpp.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,6 @@
 #include <Eigen/Eigenvalues>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/pcd.h"
 #include "rgbd_people/reid/longterm.h"
 
 namespace rgbd_people::reid {
@@ -132,6 +131,8 @@ Cloud BodyModelBuilder::finish() const {
   return smoothMls(points_, options_.mls_radius_m);
 }
 
+BodyModel BodyModelBuilder::model() const { return {set_, finish(), labels_}; }
+
 Cloud smoothMls(const Cloud& points, double radius) {
   if (!(radius >= 0) || !std::isfinite(radius)) throw Error("reid::smoothMls", "the radius must be >= 0");
   if (radius == 0 || points.empty()) return points;
@@ -157,27 +158,6 @@ Cloud smoothMls(const Cloud& points, double radius) {
     const Eigen::Vector3d n = eig.eigenvectors().col(0);  // smallest eigenvalue: the normal
     const Eigen::Vector3d p = points[i].cast<double>();
     out[i] = (p - n.dot(p - c) * n).cast<float>();
-  }
-  return out;
-}
-
-void saveCloudPcd(const std::string& path, const Cloud& points) {
-  if (points.empty()) throw Error(path, "cannot save an empty body model");
-  PcdCloud pcd;
-  pcd.source = path;
-  pcd.fields = {{"x", 4, 'F', 1}, {"y", 4, 'F', 1}, {"z", 4, 'F', 1}};
-  pcd.width = static_cast<int>(points.size());
-  pcd.height = 1;
-  pcd.cloud.xyz = points;
-  writePcd(path, pcd, PcdEncoding::Binary);
-}
-
-Cloud loadCloudPcd(const std::string& path) {
-  const PcdCloud pcd = readPcdFile(path);
-  Cloud out;
-  out.reserve(pcd.size());
-  for (const auto& p : pcd.cloud.xyz) {
-    if (p.allFinite()) out.push_back(p);
   }
   return out;
 }

@@ -202,18 +202,26 @@ struct SubjectModels {
   std::size_t points = 0;
 };
 
-SubjectModels buildModels(const std::vector<const Prepared*>& frames, JointSet set, int max_frames,
-                          const LongTermReidOptions& lo, bool need_rigid) {
-  std::vector<const Prepared*> use = frames;
-  if (max_frames > 0 && int(use.size()) > max_frames) {
-    std::vector<const Prepared*> even;
-    for (int k = 0; k < max_frames; ++k) even.push_back(use[std::size_t(k) * use.size() / std::size_t(max_frames)]);
-    use = even;
-  }
-  SubjectModels m;
+// At most max_frames of `frames` (0: all), evenly spaced.
+std::vector<const Prepared*> evenlySpaced(const std::vector<const Prepared*>& frames, int max_frames) {
+  if (max_frames <= 0 || int(frames.size()) <= max_frames) return frames;
+  std::vector<const Prepared*> even;
+  for (int k = 0; k < max_frames; ++k) even.push_back(frames[std::size_t(k) * frames.size() / std::size_t(max_frames)]);
+  return even;
+}
+
+// The standard-pose body model of one subject's frames.
+reid::BodyModel warpedModel(const std::vector<const Prepared*>& use, JointSet set, const LongTermReidOptions& lo) {
   reid::BodyModelBuilder warped(set, lo);
   for (const Prepared* p : use) warped.add(p->standard, p->labels);
-  reid::Cloud wp = warped.finish();
+  return warped.model();
+}
+
+SubjectModels buildModels(const std::vector<const Prepared*>& frames, JointSet set, int max_frames,
+                          const LongTermReidOptions& lo, bool need_rigid) {
+  const std::vector<const Prepared*> use = evenlySpaced(frames, max_frames);
+  SubjectModels m;
+  reid::Cloud wp = warpedModel(use, set, lo).points;
   m.points = wp.size();
   m.warped = reid::CloudModel(std::move(wp), lo.grid_cell_m);
   if (need_rigid) {
@@ -540,6 +548,33 @@ LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const s
   return result;
 }
 
+std::map<int, reid::BodyModel> buildBodyModels(const std::vector<LongTermSample>& samples,
+                                               const LongTermScoreOptions& so, const Config& config) {
+  so.validate();
+  const LongTermReidOptions& lo = config.reid_longterm;
+  lo.validate();
+  config.reid_frames.validate();
+  require(!samples.empty(), "no view to build body models from");
+  const JointSet set = samples.front().skeleton.jointSet();
+  for (const LongTermSample& s : samples) require(s.skeleton.jointSet() == set, "the skeletons must share one joint set");
+  const auto seqs = bySequence(samples);
+  std::vector<SequenceOut> outs(seqs.size());
+  parallelFor(seqs.size(), so.jobs, [&](std::size_t i) { outs[i] = prepareSequence(seqs[i], config.reid_frames, lo); });
+  std::map<int, std::vector<const Prepared*>> frames;
+  for (const SequenceOut& o : outs)
+    for (const Prepared& p : o.frames) frames[p.person].push_back(&p);
+  require(!frames.empty(), "no frame survives the frame selection");
+  std::vector<int> subjects;
+  for (const auto& [person, f] : frames) subjects.push_back(person);
+  std::vector<reid::BodyModel> models(subjects.size());
+  parallelFor(subjects.size(), so.jobs, [&](std::size_t i) {
+    models[i] = warpedModel(evenlySpaced(frames.at(subjects[i]), so.model_frames), set, lo);
+  });
+  std::map<int, reid::BodyModel> out;
+  for (std::size_t i = 0; i < subjects.size(); ++i) out[subjects[i]] = std::move(models[i]);
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> longTermSuites() {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [name, d] : reidSuites()) {
@@ -549,7 +584,8 @@ std::vector<std::pair<std::string, std::string>> longTermSuites() {
   return out;
 }
 
-LongTermSuiteResult runLongTermSuite(const LongTermSuiteOptions& options, const Config& config) {
+void generateLongTermSamples(const LongTermSuiteOptions& options, const Config& config,
+                             std::vector<LongTermSample>& gallery, std::vector<LongTermSample>& probes) {
   options.score.validate();
   bool known = false;
   std::string list;
@@ -566,12 +602,16 @@ LongTermSuiteResult runLongTermSuite(const LongTermSuiteOptions& options, const 
   ro.jobs = options.score.jobs;
   ro.log = options.score.log;
   ro.progress = options.progress;
-  std::vector<LongTermSample> gallery, probes;
   // Clouds at half the model voxel: fine enough for the 1 cm models, 4-8x fewer points to keep.
   const double voxel = config.reid_longterm.model_voxel_m > 0 ? 0.5 * config.reid_longterm.model_voxel_m : 0.005;
   generateReidViews(ro, config, [&](const reid::PersonView& v, bool is_gallery) {
     (is_gallery ? gallery : probes).push_back(longTermSample(v, voxel));
   });
+}
+
+LongTermSuiteResult runLongTermSuite(const LongTermSuiteOptions& options, const Config& config) {
+  std::vector<LongTermSample> gallery, probes;
+  generateLongTermSamples(options, config, gallery, probes);
   LongTermSuiteResult r;
   r.suite = options.suite;
   r.seed = options.seed;

@@ -1,11 +1,14 @@
 // End-to-end tests of `rgbd-people reid bench` / `reid eval` with the long-term methods (pcm,
-// pcm-no-warp, skeleton, pcm+skeleton): JSON shaped like Tables 4.2 / 4.4, the plots, one-line errors.
+// pcm-no-warp, skeleton, pcm+skeleton): JSON shaped like Tables 4.2 / 4.4, the plots, one-line errors;
+// `reid model build / view` (body models as PLY / PCD and PNG).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "cli_run.h"
@@ -53,6 +56,42 @@ TEST(ReidLongTermCli, BadArgumentsGiveOneLineErrors) {
     EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+TEST(ReidLongTermCli, ModelBuildWritesModelsAndViewRendersThem) {
+  const std::string dir = rgbd_people::test::tempDir();
+  const std::string ply = dir + "/person2.ply", png = dir + "/person2.png", png2 = dir + "/person2_view.png";
+  std::string args = std::string(kSmall) + " reid model build --suite ias-like-a --people 2 --frames 12 --person 2 --output " +
+                     ply + " --view " + png + " --size 120";
+  CliRun r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  ASSERT_TRUE(fs::exists(ply));
+  EXPECT_GT(fs::file_size(ply), 10000u);
+  EXPECT_TRUE(fs::exists(png));
+  args = "-q reid model view " + ply + " --output " + png2 + " --size 100";
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  EXPECT_TRUE(fs::exists(png2));
+  // All people into a folder as PCD.
+  args = std::string(kSmall) + " reid model build --suite ias-like-a --people 2 --frames 12 --format pcd --output " + dir + "/models";
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/models/person_2.pcd"));
+  EXPECT_TRUE(fs::exists(dir + "/models/person_1.pcd"));
+  // A truncated model is a one-line error naming the file.
+  const std::string cut = dir + "/cut.ply";
+  fs::copy_file(ply, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, fs::file_size(ply) / 2);
+  for (const auto& [a, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"reid model view " + cut + " --output " + dir + "/x.png", "truncated"},
+           {"reid model view " + dir + "/none.pcd --output " + dir + "/x.png", "none.pcd"},
+           {"reid model build --output " + dir + "/x.ply", "give --suite or --recording"},
+           {"reid model build --suite ias-like-a --people 2 --frames 2 --person 7 --output " + dir + "/x.ply", "no view of person 7"}}) {
+    r = run(a);
+    EXPECT_EQ(r.status, 1) << a << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << a << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << a << "\n" << r.err;
   }
 }
 

@@ -1,7 +1,8 @@
-// Cross-check of the project's PCD reader/writer against PCL's own pcl::io (the baseline).
+// Cross-check of the project's PCD (and PLY) reader/writer against PCL's own pcl::io (the baseline).
 #include <gtest/gtest.h>
 
 #include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -10,6 +11,7 @@
 #include <random>
 
 #include "rgbd_people/io/pcd.h"
+#include "rgbd_people/io/ply.h"
 #include "support/test_support.h"
 
 using namespace rgbd_people;
@@ -163,3 +165,55 @@ TEST(PcdCrossCheck, PclXyzRgbFloatPackedColour) {
 INSTANTIATE_TEST_SUITE_P(Encodings, PcdWrittenForPcl,
                          ::testing::Values(PcdEncoding::Ascii, PcdEncoding::Binary, PcdEncoding::BinaryCompressed),
                          [](const auto& info) { return std::string(pcdEncodingName(info.param)); });
+
+// Labelled clouds (the long-term body models): PCL's PointXYZRGBL reads our PCD and PLY files, and we
+// read PCL's.
+TEST(PcdCrossCheck, LabelledCloudsBothWays) {
+  PointCloudXYZRGB c;
+  for (int i = 0; i < 50; ++i) {
+    c.xyz.emplace_back(0.01f * i, -0.5f + 0.003f * i, 2.0f - 0.007f * i);
+    c.bgr.emplace_back(uint8_t(5 * i), uint8_t(255 - 3 * i), uint8_t(i));
+    c.label.push_back(std::uint32_t(i % 21));
+  }
+  const std::string dir = test::tempDir();
+  PcdCloud pcd;
+  pcd.cloud = c;
+  pcd.width = 50;
+  pcd.height = 1;
+  pcd.comments = {"a comment"};
+  writePcd(dir + "/labelled.pcd", pcd, PcdEncoding::Binary);
+  PlyCloud ply;
+  ply.cloud = c;
+  writePly(dir + "/labelled.ply", ply);
+  pcl::PointCloud<pcl::PointXYZRGBL> from_pcd, from_ply;
+  ASSERT_EQ(pcl::io::loadPCDFile(dir + "/labelled.pcd", from_pcd), 0);
+  ASSERT_EQ(pcl::io::loadPLYFile(dir + "/labelled.ply", from_ply), 0);
+  for (const auto* theirs : {&from_pcd, &from_ply}) {
+    ASSERT_EQ(theirs->size(), c.xyz.size());
+    for (std::size_t i = 0; i < c.xyz.size(); ++i) {
+      const auto& p = (*theirs)[i];
+      EXPECT_EQ(Eigen::Vector3f(p.x, p.y, p.z), c.xyz[i]) << i;
+      EXPECT_EQ(cv::Vec3b(p.b, p.g, p.r), c.bgr[i]) << i;
+      EXPECT_EQ(p.label, c.label[i]) << i;
+    }
+  }
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(dir + "/pcl_labelled.pcd", from_pcd), 0);
+  ASSERT_EQ(pcl::io::savePLYFileBinary(dir + "/pcl_labelled.ply", from_pcd), 0);
+  ASSERT_EQ(pcl::io::savePLYFileASCII(dir + "/pcl_labelled_ascii.ply", from_pcd), 0);
+  const PcdCloud back_pcd = readPcdFile(dir + "/pcl_labelled.pcd");
+  EXPECT_EQ(back_pcd.cloud.xyz, c.xyz);
+  EXPECT_EQ(back_pcd.cloud.bgr, c.bgr);
+  EXPECT_EQ(back_pcd.cloud.label, c.label);
+  for (const char* name : {"/pcl_labelled.ply", "/pcl_labelled_ascii.ply"}) {
+    SCOPED_TRACE(name);
+    const PlyCloud back = readPlyFile(dir + name);
+    ASSERT_EQ(back.cloud.xyz.size(), c.xyz.size());
+    for (std::size_t i = 0; i < c.xyz.size(); ++i) {
+      EXPECT_NEAR((back.cloud.xyz[i] - c.xyz[i]).norm(), 0.0f, 1e-6f) << i;  // PCL's ascii writes rounded floats
+      EXPECT_EQ(back.cloud.label[i], c.label[i]) << i;
+    }
+    if (!back.cloud.bgr.empty()) {
+      EXPECT_EQ(back.cloud.bgr, c.bgr);
+    }
+  }
+}

@@ -1,6 +1,8 @@
 // Long-term re-identification: body models of moving people (thesis 4.2.3): merging, voxel grid,
-// per-part local ICP, MLS smoothing, PCD files; radius queries of the model index.
+// per-part local ICP, MLS smoothing, PCD / PLY files and pictures; radius queries of the model index.
 #include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +12,9 @@
 
 #include "longterm_fixture.h"
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/io/pcd.h"
+#include "rgbd_people/io/ply.h"
 #include "support/test_support.h"
 
 namespace rgbd_people::reid {
@@ -125,15 +130,130 @@ TEST(LongTermBodyModel, MlsSmoothsANoisyPlane) {
   EXPECT_THROW(smoothMls(plane, -1.0), Error);
 }
 
-TEST(LongTermBodyModel, PcdRoundTrip) {
-  const Cloud c = {{0.1f, -0.2f, 0.3f}, {1e-3f, 2.5f, -0.75f}, {0.0f, 0.0f, 1.0f}};
-  const std::string path = rgbd_people::test::tempDir() + "/longterm_model.pcd";
-  saveCloudPcd(path, c);
-  const Cloud back = loadCloudPcd(path);
-  ASSERT_EQ(back.size(), c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(back[i], c[i]);
-  EXPECT_THROW(saveCloudPcd(path, Cloud{}), Error);
-  EXPECT_THROW(loadCloudPcd(rgbd_people::test::tempDir() + "/no_such_model.pcd"), Error);
+// A small model of a generated person: two warped frames.
+BodyModel smallModel(JointSet set) {
+  const LongTermReidOptions o;
+  const sim::BodyShape shape = sim::BodyShape::standard();
+  StandardPose pose;
+  const auto v0 = test::renderBody(shape, test::placed(test::bentAngles(0.2), 2.4, 0.0, test::kPi), 0.5);
+  const Skeleton s0 = set == JointSet::Kinect20 ? v0.skeleton : v0.skeleton.toJointSet(set);
+  pose = StandardPose::fromSkeleton(withLinkOrientations(s0, o), o);
+  BodyModelBuilder builder(set, o);
+  for (double heading : {test::kPi, test::kPi + 0.5}) {
+    const auto v = test::renderBody(shape, test::placed(test::bentAngles(0.7), 2.5, 0.1, heading), 0.5);
+    const Skeleton s = withLinkOrientations(set == JointSet::Kinect20 ? v.skeleton : v.skeleton.toJointSet(set), o);
+    std::vector<int> kept;
+    const Cloud c = toStandardPose(v.points, segmentBody(v.points, s, o), s, pose, o, &kept);
+    builder.add(c, kept);
+  }
+  return builder.model();
+}
+
+TEST(LongTermBodyModel, FilesKeepPointsAndPartLabels) {
+  for (JointSet set : {JointSet::Kinect20, JointSet::Nite15}) {
+    const BodyModel m = smallModel(set);
+    ASSERT_GT(m.points.size(), 1000u);
+    ASSERT_EQ(m.labels.size(), m.points.size());
+    for (const char* ext : {".pcd", ".ply", ".PLY"}) {
+      const std::string path = rgbd_people::test::tempDir() + "/longterm_model" + ext;
+      saveBodyModel(path, m);
+      const BodyModel back = loadBodyModel(path);
+      EXPECT_EQ(back.set, set) << ext;
+      EXPECT_EQ(back.points, m.points) << ext;
+      EXPECT_EQ(back.labels, m.labels) << ext;
+    }
+  }
+}
+
+// Loads `path` expecting one line naming the file and containing `needle`.
+void expectLoadError(const std::string& path, const std::string& needle) {
+  try {
+    loadBodyModel(path);
+    ADD_FAILURE() << "no error for " << path << " (" << needle << ")";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find(needle), std::string::npos) << "expected '" << needle << "' in: " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
+TEST(LongTermBodyModel, BadFilesGiveOneLineErrors) {
+  const std::string dir = rgbd_people::test::tempDir();
+  const BodyModel m = smallModel(JointSet::Nite15);
+  expectLoadError(dir + "/no_such_model.ply", "no_such_model.ply");
+  expectLoadError(dir + "/model.xyz", "must end in .pcd or .ply");
+  for (const char* ext : {".pcd", ".ply"}) {
+    const std::string good = dir + "/good" + ext, cut = dir + "/truncated" + ext;
+    saveBodyModel(good, m);
+    const std::string bytes = readFile(good);
+    writeFileAtomic(cut, bytes.substr(0, bytes.size() - 100));
+    expectLoadError(cut, "truncated");
+  }
+  // A plain cloud (no comment, no labels), another joint set's labels, a foreign file.
+  PcdCloud plain;
+  plain.cloud.xyz = m.points;
+  plain.width = int(m.points.size());
+  plain.height = 1;
+  writePcd(dir + "/plain.pcd", plain);
+  expectLoadError(dir + "/plain.pcd", "not a body model: no '# rgbd_people body_model");
+  plain.comments = {"rgbd_people body_model joints nite15 links 16"};
+  writePcd(dir + "/unlabelled.pcd", plain);
+  expectLoadError(dir + "/unlabelled.pcd", "no label field");
+  plain.comments = {"rgbd_people body_model joints nite15 links 21"};
+  writePcd(dir + "/links.pcd", plain);
+  expectLoadError(dir + "/links.pcd", "does not give the 16 links");
+  BodyModel kinect = smallModel(JointSet::Kinect20);
+  PlyCloud ply;
+  ply.cloud.xyz = kinect.points;
+  for (int l : kinect.labels) ply.cloud.label.push_back(std::uint32_t(l));
+  ply.comments = {"rgbd_people body_model joints nite15 links 16"};
+  writePly(dir + "/wrong_set.ply", ply);
+  expectLoadError(dir + "/wrong_set.ply", "is not a link of nite15 (0-15)");
+  writeFileAtomic(dir + "/text.ply", "hello\n");
+  expectLoadError(dir + "/text.ply", "not a PLY file");
+  // Saving: wrong extension, empty, mismatched labels.
+  EXPECT_THROW(saveBodyModel(dir + "/m.txt", m), Error);
+  EXPECT_THROW(saveBodyModel(dir + "/m.ply", BodyModel{}), Error);
+  BodyModel odd = m;
+  odd.labels.pop_back();
+  EXPECT_THROW(saveBodyModel(dir + "/m.ply", odd), Error);
+  odd = m;
+  odd.labels[0] = 16;
+  EXPECT_THROW(saveBodyModel(dir + "/m.pcd", odd), Error);
+}
+
+TEST(LongTermBodyModel, PictureShowsThreeViewsInThePartColours) {
+  const BodyModel m = smallModel(JointSet::Kinect20);
+  const cv::Mat img = renderBodyModel(m, 200);
+  ASSERT_EQ(img.rows, 200);
+  ASSERT_EQ(img.cols, 600);
+  ASSERT_EQ(img.type(), CV_8UC3);
+  // Every view covers a body-sized share of its panel; the head's colour is in the top of the front view.
+  for (int v = 0; v < 3; ++v) {
+    cv::Mat panel = img(cv::Rect(v * 200, 0, 200, 200)), gray;
+    cv::cvtColor(panel, gray, cv::COLOR_BGR2GRAY);
+    const double covered = double(cv::countNonZero(gray > 70)) / (200.0 * 200.0);
+    EXPECT_GT(covered, v == 1 ? 0.03 : 0.06) << v;
+    EXPECT_LT(covered, 0.5) << v;
+  }
+  int head_link = -1;
+  for (std::size_t l = 0; l < bodyLinks(JointSet::Kinect20).size(); ++l)
+    if (bodyLinks(JointSet::Kinect20)[l].child == int(KinectJoint::Head)) head_link = int(l);
+  ASSERT_GE(head_link, 0);
+  const cv::Vec3b head = bodyLinkColor(JointSet::Kinect20, head_link);
+  int near_head = 0;
+  for (int r = 0; r < 60; ++r)
+    for (int c = 0; c < 200; ++c) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(r, c);
+      // the same hue, any shade: proportional to the link colour
+      const double k = double(p[0] + p[1] + p[2]) / std::max(1, head[0] + head[1] + head[2]);
+      if (k > 0.3 && std::abs(p[0] - k * head[0]) < 12 && std::abs(p[1] - k * head[1]) < 12 && std::abs(p[2] - k * head[2]) < 12)
+        ++near_head;
+    }
+  EXPECT_GT(near_head, 100);
+  EXPECT_THROW(renderBodyModel(BodyModel{}, 200), Error);
+  EXPECT_THROW(renderBodyModel(m, 8), Error);
 }
 
 }  // namespace

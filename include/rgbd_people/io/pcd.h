@@ -33,10 +33,12 @@ struct PcdField {
 struct PointCloudXYZRGB {
   std::vector<Eigen::Vector3f> xyz;  ///< as stored in the file (NaN for missing points)
   std::vector<cv::Vec3b> bgr;        ///< same length as xyz, or empty when the file has no colour
+  /// The `label` field (PCL's PointXYZL / PointXYZRGBL: U 4): same length as xyz, or empty.
+  std::vector<std::uint32_t> label;
 };
 
-/// A parsed PCD file. Only x, y, z and the colour (`rgb` or `rgba`) are kept; other fields are
-/// listed in `fields` but their values are dropped.
+/// A parsed PCD file. Only x, y, z, the colour (`rgb` or `rgba`) and `label` are kept; other fields
+/// are listed in `fields` but their values are dropped.
 struct PcdCloud {
   std::string source;             ///< file name (or buffer name) for messages
   std::vector<PcdField> fields;   ///< FIELDS/SIZE/TYPE/COUNT of the header
@@ -45,9 +47,13 @@ struct PcdCloud {
   Pose viewpoint = Pose::Identity();  ///< VIEWPOINT (tx ty tz qw qx qy qz) as a pose
   PcdEncoding encoding = PcdEncoding::Binary;  ///< DATA kind the file used
   PointCloudXYZRGB cloud;         ///< width * height points
+  /// Header comment lines (the text after '#', trimmed), in order; the writer's own first line
+  /// ("# .PCD v0.7 - Point Cloud Data file format") is not one of them.
+  std::vector<std::string> comments;
 
   bool organized() const { return height > 1; }
   bool hasColor() const { return !cloud.bgr.empty(); }
+  bool hasLabel() const { return !cloud.label.empty(); }
   std::size_t size() const { return cloud.xyz.size(); }
 };
 
@@ -82,7 +88,8 @@ std::optional<double> pcdStampFromName(const std::string& path);
 /// write or the colour size does not match.
 PcdCloud frameToPcd(const Frame& frame);
 
-/// Encodes a cloud as PCD v0.7 bytes: FIELDS x y z [rgba] (F F F [U], 4 bytes each).
+/// Encodes a cloud as PCD v0.7 bytes: FIELDS x y z [rgba] [label] (F F F [U] [U], 4 bytes each),
+/// the comments after the first header line.
 /// Floats are written exactly (ascii uses 9 significant digits, "nan" for NaN).
 std::string encodePcd(const PcdCloud& cloud, PcdEncoding encoding);
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -166,6 +167,14 @@ std::vector<double> matchAll(const Cloud& test, const std::vector<CloudModel>& m
 
 // ---- body models (thesis 4.2.3, "Creation of Human Body Models") ------------------------------
 
+/// A body model: its points in the person's standard frame and the body link of each point (an
+/// index into bodyLinks(set)).
+struct BodyModel {
+  JointSet set = JointSet::Kinect20;
+  Cloud points;
+  std::vector<int> labels;
+};
+
 /// A person's body model built from the frames of a sequence, each already transformed to the
 /// person's standard pose: the first frame is taken as it is; every later frame's body parts (each
 /// limb link; the torso links together as one rigid part) are registered to the same part of the
@@ -188,6 +197,8 @@ class BodyModelBuilder {
   const std::vector<int>& labels() const { return labels_; }
   /// The model: points() smoothed by MLS. Throws when no frame was added.
   Cloud finish() const;
+  /// finish() with labels() and the joint set.
+  BodyModel model() const;
 
  private:
   JointSet set_;
@@ -202,10 +213,26 @@ class BodyModelBuilder {
 /// Throws Error("reid::smoothMls", ...) for a negative or non-finite radius.
 Cloud smoothMls(const Cloud& points, double radius);
 
-/// A model as a PCD file (FIELDS x y z, binary; io/pcd.h) and back (non-finite points dropped).
-/// Throw Error(path, ...) for an empty cloud / unreadable or invalid file.
-void saveCloudPcd(const std::string& path, const Cloud& points);
-Cloud loadCloudPcd(const std::string& path);
+/// The colour of a body link in saved and rendered models (BGR; left parts warm, right parts cool).
+cv::Vec3b bodyLinkColor(JointSet set, int link);
+
+/// Saves a model as PCD (path ending .pcd: FIELDS x y z rgba label, binary; io/pcd.h) or PLY (.ply:
+/// float x y z, uchar red green blue, uint label, binary little-endian; io/ply.h): the label is the
+/// link, the colour the link's (bodyLinkColor), and a header comment "rgbd_people body_model
+/// joints <kinect20|nite15> links <n>" records the joint set. Any PCD / PLY viewer shows the parts.
+/// Throws Error(path, ...) for another extension, an empty model, mismatched sizes or labels out of
+/// range.
+void saveBodyModel(const std::string& path, const BodyModel& model);
+
+/// Loads a model saved by saveBodyModel (.pcd or .ply). Throws Error(path, "...") with one line for a
+/// missing, truncated or invalid file, a file without the body-model comment or a label field,
+/// labels outside the joint set's links, or no finite point. Non-finite points are dropped.
+BodyModel loadBodyModel(const std::string& path);
+
+/// A picture of a model: three orthographic views side by side (front, the person's left side,
+/// back), each `size` x `size` pixels, points splatted with a depth buffer in their link's colour,
+/// shaded by depth. Throws Error("reid::renderBodyModel", ...) for an empty model or size < 32.
+cv::Mat renderBodyModel(const BodyModel& model, int size = 400);
 
 // ---- frame selection (thesis 4.2.7) ----------------------------------------------------------------
 

@@ -96,6 +96,13 @@ struct LongTermResult {
 LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const std::vector<LongTermSample>& probes,
                              const LongTermScoreOptions& options, const Config& config);
 
+/// The standard-pose body model of every subject of `samples`, built as scoreLongTerm builds the
+/// gallery's for pcm: frames selected per sequence (config.reid_frames), each sequence's standard
+/// pose, reid::BodyModelBuilder on at most options.model_frames kept frames per subject (evenly
+/// spaced). Throws Error("reid longterm", ...) when no frame survives the selection.
+std::map<int, reid::BodyModel> buildBodyModels(const std::vector<LongTermSample>& samples,
+                                               const LongTermScoreOptions& options, const Config& config);
+
 struct LongTermSuiteOptions {
   /// biwi-like-longterm-still | biwi-like-longterm-walking | ias-like-a | ias-like-b
   std::string suite = "biwi-like-longterm-walking";
@@ -115,7 +122,13 @@ struct LongTermSuiteResult {
   LongTermResult result;
 };
 
-/// Generates the suite's views (suites::generateReidViews) and scores them (scoreLongTerm).
+/// The suite's views (suites::generateReidViews) as samples (longTermSample, clouds voxel-gridded at
+/// half reid_longterm.model_voxel_m), appended to `gallery` and `probes`. Throws Error("reid
+/// longterm", ...) for an unknown suite or invalid options.
+void generateLongTermSamples(const LongTermSuiteOptions& options, const Config& config,
+                             std::vector<LongTermSample>& gallery, std::vector<LongTermSample>& probes);
+
+/// Generates the suite's views (generateLongTermSamples) and scores them (scoreLongTerm).
 LongTermSuiteResult runLongTermSuite(const LongTermSuiteOptions& options, const Config& config);
 
 /// Fig. 4.18: the mean rank of each probe subject per method (test set), as a PNG.
