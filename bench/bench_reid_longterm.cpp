@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <functional>
 #include <memory>
 #include <random>
 #include <vector>
@@ -102,11 +103,23 @@ const char* variantName(int v) {
 
 std::size_t refineOf(int v) { return v >= 5 ? 10 : 0; }
 
-double rank1(const LongTermReidOptions& o, std::size_t refine) {
+// Share of the people whose own model scores best; `match` gives a test cloud's fitness per model.
+double rank1(const std::function<std::vector<double>(const Cloud&)>& match) {
   const World& w = world();
   int right = 0;
-  for (int i = 0; i < kPeople; ++i) right += argmin(matchAll(w.people[std::size_t(i)].test_standard, w.models, o, refine)) == i;
+  for (int i = 0; i < kPeople; ++i) right += argmin(match(w.people[std::size_t(i)].test_standard)) == i;
   return double(right) / kPeople;
+}
+double rank1(const LongTermReidOptions& o, std::size_t refine) {
+  return rank1([&](const Cloud& c) { return matchAll(c, world().models, o, refine); });
+}
+
+// The counters of a benchmark that matches one test cloud against the 50 models per iteration.
+void matchCounters(benchmark::State& state) {
+  state.counters["ms_per_50"] = benchmark::Counter(double(state.iterations()) * 1e-3,
+                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["x_thesis"] = benchmark::Counter(double(state.iterations()) * kThesisMatchMs * 1e-3,
+                                                  benchmark::Counter::kIsRate);
 }
 
 #ifdef RGBDP_BENCH_PCL
@@ -185,10 +198,7 @@ void BM_MatchAgainst50Models(benchmark::State& state) {
     benchmark::DoNotOptimize(matchAll(w.people[i % kPeople].test_standard, w.models, o, refineOf(v)));
     ++i;
   }
-  state.counters["ms_per_50"] = benchmark::Counter(double(state.iterations()) * 1e-3,
-                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["x_thesis"] = benchmark::Counter(double(state.iterations()) * kThesisMatchMs * 1e-3,
-                                                  benchmark::Counter::kIsRate);
+  matchCounters(state);
 #ifdef RGBDP_BENCH_PCL
   state.counters["x_pcl"] = benchmark::Counter(double(state.iterations()) * pclMs() * 1e-3, benchmark::Counter::kIsRate);
 #endif
@@ -204,16 +214,8 @@ void BM_PclIcpAgainst50Models(benchmark::State& state) {
   state.SetLabel("PCL IterativeClosestPoint + KdTreeFLANN, same options and clouds");
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(pclMatchAll(w.people[i++ % kPeople].test_standard, o));
-  state.counters["ms_per_50"] = benchmark::Counter(double(state.iterations()) * 1e-3,
-                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["x_thesis"] = benchmark::Counter(double(state.iterations()) * kThesisMatchMs * 1e-3,
-                                                  benchmark::Counter::kIsRate);
-  int right = 0;
-  for (int k = 0; k < kPeople; ++k) {
-    const std::vector<double> f = pclMatchAll(w.people[std::size_t(k)].test_standard, o);
-    right += int(std::min_element(f.begin(), f.end()) - f.begin()) == k;
-  }
-  state.counters["rank1"] = double(right) / kPeople;
+  matchCounters(state);
+  state.counters["rank1"] = rank1([&](const Cloud& c) { return pclMatchAll(c, o); });
 }
 BENCHMARK(BM_PclIcpAgainst50Models)->Unit(benchmark::kMillisecond);
 #endif
