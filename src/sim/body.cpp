@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace rgbd_people::sim {
@@ -494,7 +495,13 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose&
   capsule(BodyPart::Neck, c.skin, O(J::Neck), at(J::Neck, Vector3d(0, 0, s.neck_length + 0.02 * H)),
           s.neck_radius);
   const Vector3d head_radii(0.5 * s.head_depth, 0.5 * s.head_width, 0.5 * s.head_height);
-  ellipsoid(BodyPart::Head, c.skin, J::Neck, Vector3d(0.005 * H, 0, s.neck_head), head_radii);
+  Material face = c.skin;
+  if (c.face) {
+    face.texture = 4;
+    face.face = faceFeatures(s);
+    face.bgr2 = c.hair.bgr;  // brows and eyes dark as the hair (irises a little darker, render.cpp)
+  }
+  ellipsoid(BodyPart::Head, face, J::Neck, Vector3d(0.005 * H, 0, s.neck_head), head_radii);
   if (c.hair_style == 1) {  // long: falls down the back of the head
     ellipsoid(BodyPart::Head, c.hair, J::Neck, Vector3d(-0.012 * H, 0, s.neck_head - 0.02 * H),
               Vector3d(head_radii.x() * 1.02, head_radii.y() * 1.12, head_radii.z() * 1.12));
@@ -537,6 +544,24 @@ void appendBodyPrimitives(const BodyShape& s, const Clothing& c, const BodyPose&
   capsule(BodyPart::ThighRight, c.lower, O(J::HipRight), O(J::KneeRight), s.thigh_radius);
   capsule(BodyPart::ShinRight, shin_mat, O(J::KneeRight), O(J::AnkleRight), s.shank_radius);
   shoe(BodyPart::FootRight, J::AnkleRight);
+}
+
+std::array<float, 6> faceFeatures(const BodyShape& shape) {
+  // A hash of the dimensions seeds the draws (no random state of the world is consumed).
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (double d : {shape.height, shape.upper_arm, shape.thigh, shape.head_width, shape.head_depth, shape.shoulder_width,
+                   shape.hip_width, shape.chest_width}) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    h ^= bits + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  }
+  std::mt19937 rng(static_cast<std::uint32_t>(h ^ (h >> 32)));
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  const Material defaults;
+  std::array<float, 6> f = defaults.face;
+  const float spread[6] = {0.03f, 0.03f, 0.02f, 0.02f, 0.03f, 0.05f};
+  for (int i = 0; i < 6; ++i) f[std::size_t(i)] += spread[i] * u(rng);
+  return f;
 }
 
 std::vector<Primitive> bodyPrimitives(const BodyShape& shape, const Clothing& clothing,

@@ -70,6 +70,33 @@ cv::Vec3b albedo(const Material& m, double s, double t, double w, double stripe_
   }
 }
 
+/// Albedo of a face (texture 4) at the point q of an ellipsoid of radii `rad` (its own frame: x
+/// forward, y across, z up): skin (bgr) with eyes and brows (bgr2, irises darker), darker eye
+/// sockets and nose sides, nostrils and a reddish mouth at the material's face features; the back
+/// half is plain skin. Drawn to be seen by a frontal-face detector (dark eyes and brows over lighter
+/// cheeks, a lighter nose bridge), not to look real.
+cv::Vec3b faceAlbedo(const Material& m, const Eigen::Vector3d& q, const Eigen::Vector3d& rad) {
+  if (q.x() <= 0) return m.bgr;
+  const double u = std::abs(q.y() / rad.y()), v = q.z() / rad.z();
+  const auto& f = m.face;
+  const double eye_u = f[0], eye_v = f[1], eye_r = f[2], brow_v = f[3], mouth_v = f[4], mouth_r = f[5];
+  auto inside = [](double a, double b) { return a * a + b * b < 1.0; };
+  const cv::Vec3d skin(m.bgr[0], m.bgr[1], m.bgr[2]);
+  const cv::Vec3d dark(0.5 * m.bgr2[0] + 20, 0.5 * m.bgr2[1] + 18, 0.5 * m.bgr2[2] + 18);
+  cv::Vec3d c = skin;
+  const double eu = (u - eye_u) / eye_r, ev = (v - eye_v) / (0.47 * eye_r);
+  if (inside(eu, ev)) {
+    c = inside(eu / 0.45, ev) ? 0.6 * dark : dark;  // iris and pupil, the eye
+  } else if (inside((u - eye_u) / (1.6 * eye_r), (v - eye_v - 0.02) / (1.22 * eye_r))) {
+    c = 0.78 * skin;  // the socket around it
+  }
+  if (std::abs(v - brow_v) < 0.045 && std::abs(u - eye_u) < 1.15 * eye_r) c = dark;
+  if (inside((u - 0.09) / 0.05, (v - (mouth_v + 0.25)) / 0.035)) c = cv::Vec3d(0.4 * skin[0], 0.35 * skin[1], 0.35 * skin[2]);
+  if (u > 0.07 && u < 0.13 && v > mouth_v + 0.27 && v < eye_v - 0.04) c = 0.85 * skin;  // nose sides
+  if (inside(u / mouth_r, (v - mouth_v) / 0.055)) c = cv::Vec3d(0.5 * skin[0], 0.45 * skin[1], 0.62 * skin[2]);
+  return {cv::saturate_cast<std::uint8_t>(c[0]), cv::saturate_cast<std::uint8_t>(c[1]), cv::saturate_cast<std::uint8_t>(c[2])};
+}
+
 /// Nearest intersection depth of the ray z * d with a capsule (a, b, r); +inf when missed.
 inline double hitCapsule(const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                          double r) {
@@ -512,7 +539,9 @@ void render(const std::vector<Primitive>& primitives, const std::vector<Plane>& 
                                   .normalized();
           if (n.dot(d) > 0) n = -n;
           shade = lambert(n);
-          alb = mat->texture == 0 ? mat->bgr : albedo(*mat, q.x(), q.y(), q.z(), q.z());
+          alb = mat->texture == 0   ? mat->bgr
+                : mat->texture == 4 ? faceAlbedo(*mat, q, rad)
+                                    : albedo(*mat, q.x(), q.y(), q.z(), q.z());
         }
         prow[u] = static_cast<std::uint16_t>(p.person);
         lrow[u] = static_cast<std::uint8_t>(p.part);

@@ -83,6 +83,9 @@ struct Clothing {
   bool long_sleeves = true;
   bool long_legs = true;         ///< false: shorts (skin on the shins)
   int hair_style = 0;            ///< 0 short, 1 long, 2 none (bald)
+  /// Draw a face on the head (Material texture 4; its features person-specific, from the body's
+  /// dimensions: faceFeatures). Off by default: the suites that need faces turn it on.
+  bool face = false;
 
   /// Random garments (colours from a palette of common garment colours plus jitter, 30 % textured),
   /// skin and hair tones, deterministic from the generator.
@@ -155,6 +158,11 @@ inline Skeleton skeletonNite15(const BodyShape& shape, const BodyPose& pose) {
 
 /// Number of primitives bodyPrimitives() produces (19).
 constexpr std::size_t kBodyPrimitiveCount = 19;
+
+/// A person's face features (Material::face, texture 4), deterministic from the body's dimensions
+/// (every BodyShape::sample person has their own): eye spacing +-0.03, eye height +-0.03, eye size
+/// +-0.02, brow height +-0.02, mouth height +-0.03 and width +-0.05 around the defaults.
+std::array<float, 6> faceFeatures(const BodyShape& shape);
 
 /// The renderable body: ellipsoids for head, hair, chest, abdomen and pelvis, capsules for the
 /// shoulder girdle, neck and limbs, ellipsoids for the hands, boxes for the shoes; each labelled

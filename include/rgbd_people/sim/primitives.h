@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <opencv2/core/matx.hpp>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -12,13 +13,18 @@ namespace rgbd_people::sim {
 /// Surface appearance of a primitive.
 struct Material {
   cv::Vec3b bgr{128, 128, 128};  ///< albedo, 8-bit BGR
-  /// Simple texture: 0 none, 1 horizontal stripes, 2 checks, 3 noise; scale in metres.
+  /// Simple texture: 0 none, 1 horizontal stripes, 2 checks, 3 noise; scale in metres; 4 a face on
+  /// the front (+x) half of an ellipsoid (eyes, brows, nostrils, mouth at `face`; bgr2 the eyes' and
+  /// brows' colour), for the face baseline of long-term re-identification (docs/simulator.md).
   int texture = 0;
   double texture_scale = 0.05;
   cv::Vec3b bgr2{64, 64, 64};    ///< second texture colour
   /// Near-infrared reflectivity in [0, 1]: below the sensor's threshold the Kinect returns no depth
   /// (very dark or shiny surfaces, thesis 2.4.1).
   double ir_reflectivity = 1.0;
+  /// texture 4: the face's features in the ellipsoid's frame normalised by its radii (u = y / r_y
+  /// across, v = z / r_z up): eye centre |u|, eye v, eye half width, brow v, mouth v, mouth half width.
+  std::array<float, 6> face{0.36f, 0.02f, 0.16f, 0.2f, -0.55f, 0.3f};
 };
 
 /// Body part labels (for the part-label image and skeleton training), 0 = not a body.
