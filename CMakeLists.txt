@@ -101,7 +101,7 @@ endif()
 # ---- re-identification (thesis ch. 4; docs/reid.md) ---------------------------------------------
 # The 3D descriptors (PFH, PFHRGB, FPFH, SHOT, SHOTRGB) come from PCL: with PCL their sources
 # (src/reid3d, PCL in .cpp files only) join the room, privately; without it those methods are absent.
-rgbdp_room(reid DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_features2d opencv_flann)
+rgbdp_room(reid DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_features2d opencv_flann opencv_objdetect)
 if(PCL_FOUND)
   file(GLOB reid3d_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/reid3d/*.cpp)
   if(reid3d_srcs)

@@ -989,6 +989,46 @@ struct FrameSelectionOptions {
   void validate() const;
 };
 
+/// The face search of long-term re-identification's face baseline (thesis 4.2.7 and A.1, Fig. A.3:
+/// "the search region is limited to a small neighborhood of the 2D location of the head, as provided
+/// by the skeletal tracker"; Viola-Jones [119]; docs/reid-longterm.md, "Faces").
+struct FaceOptions {
+  /// OpenCV's frontal-face Haar cascade (Debian package opencv-data).
+  std::string cascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+  /// A nominal head width that sizes the search window from the head joint's depth, m (project
+  /// choice: 0.088 of a 1.8 m stature).
+  double head_width_m = 0.16;
+  /// The search window: a square this many head widths wide centred on the projected head joint
+  /// (project choice; the thesis gives no size).
+  double search_head_widths = 3.0;
+  /// The window is scaled so that a head is this many pixels wide before the cascade runs (its
+  /// windows start at 24 px; heads at 3.5 m are about 25 px wide in VGA; project choice).
+  double scaled_head_px = 72.0;
+  /// Cascade: scale step between window sizes (OpenCV's default).
+  double scale_factor = 1.1;
+  /// Cascade: overlapping detections needed for a face (OpenCV's default).
+  int min_neighbors = 3;
+  /// Cascade: smallest face, pixels of the scaled window (project choice: 30 of a 72 px head).
+  int min_face_px = 30;
+  /// A face counts only when its centre is at most this many head widths from the head joint
+  /// (project choice).
+  double max_offset_head_widths = 0.5;
+
+  template <class V>
+  void visit(V& v) {
+    v("cascade", cascade, "-", "Viola-Jones frontal-face cascade file", "thesis 4.2.7 [119]; Debian opencv-data");
+    v("head_width_m", head_width_m, "m", "nominal head width sizing the search window from the head joint's depth", "project choice");
+    v("search_head_widths", search_head_widths, "-", "face search window: this many head widths around the projected head joint", "thesis 4.2.7, A.1; size: project choice");
+    v("scaled_head_px", scaled_head_px, "px", "the window is scaled so that a head is this wide before the cascade", "project choice (cascade windows start at 24 px)");
+    v("scale_factor", scale_factor, "-", "cascade: scale step between window sizes", "OpenCV default");
+    v("min_neighbors", min_neighbors, "-", "cascade: overlapping detections needed for a face", "OpenCV default");
+    v("min_face_px", min_face_px, "px", "cascade: smallest face in the scaled window", "project choice");
+    v("max_offset_head_widths", max_offset_head_widths, "-", "a face's centre at most this many head widths from the head joint", "project choice");
+  }
+  /// Throws Error("reid_face", "<key>: ...") (defined in src/reid/longterm_face.cpp).
+  void validate() const;
+};
+
 /// The whole configuration: one section per component. Later components add their section here.
 struct Config {
   IoOptions io;
@@ -1003,6 +1043,7 @@ struct Config {
   ReidTrackOptions reid_track;
   LongTermReidOptions reid_longterm;
   FrameSelectionOptions reid_frames;
+  FaceOptions reid_face;
   SkeletonOptions skeleton;
   SkeletonTrainOptions skeleton_train;
   ActionOptions action;
@@ -1022,6 +1063,7 @@ struct Config {
     v.section("reid_track", reid_track);
     v.section("reid_longterm", reid_longterm);
     v.section("reid_frames", reid_frames);
+    v.section("reid_face", reid_face);
     v.section("skeleton", skeleton);
     v.section("skeleton_train", skeleton_train);
     v.section("action", action);

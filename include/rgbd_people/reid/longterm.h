@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "rgbd_people/core/ground_plane.h"
+#include "rgbd_people/core/intrinsics.h"
 #include "rgbd_people/core/parameters.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/reid/signature.h"
@@ -254,6 +255,34 @@ FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions&
 /// frameVerdict of every frame of a sequence, then the accepted frames whose bone lengths differ from
 /// the sequence's median (over the accepted frames, when at least 3) by more than max_length_deviation.
 std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options = {});
+
+// ---- faces (thesis 4.2.7, A.1: the face baseline) ------------------------------------------------
+
+/// Viola-Jones face detection guided by the skeleton (thesis A.1, Fig. A.3): the face is searched in
+/// a square window of options.search_head_widths nominal head widths around the head joint's
+/// projection only, scaled so that a head is options.scaled_head_px wide. Not thread-safe (the
+/// cascade keeps state): one FaceFinder per thread.
+class FaceFinder {
+ public:
+  /// Loads options.cascade. Throws Error("reid_face", ...) for invalid options and Error(<cascade
+  /// path>, ...) when the file is missing or not a cascade.
+  explicit FaceFinder(const FaceOptions& options);
+  ~FaceFinder();
+  FaceFinder(FaceFinder&&) noexcept;
+  FaceFinder& operator=(FaceFinder&&) noexcept;
+
+  /// The search window (image pixels, clipped to the image; empty when the head joint is behind the
+  /// camera or projects outside the image) for a head joint at `head` (colour camera frame, m).
+  cv::Rect window(const Eigen::Vector3d& head, const Intrinsics& intrinsics, cv::Size image) const;
+  /// The face nearest the head joint's projection, in image pixels, when the cascade finds one in the
+  /// window within options.max_offset_head_widths of it; an empty rect otherwise. `bgr`: CV_8UC3.
+  /// Throws Error("reid::FaceFinder", ...) for another image type.
+  cv::Rect find(const cv::Mat& bgr, const Intrinsics& intrinsics, const Eigen::Vector3d& head);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // ---- skeleton descriptor (thesis 4.2.4) -----------------------------------------------------------
 

@@ -1,0 +1,96 @@
+// Long-term re-identification, the face baseline (thesis 4.2.7 and A.1, Fig. A.3): Viola-Jones face
+// detection in a window around the skeleton's head joint (docs/reid-longterm.md, "Faces").
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/longterm.h"
+
+namespace rgbd_people {
+
+void FaceOptions::validate() const {
+  auto check = [](bool ok, const std::string& key, const std::string& problem) {
+    if (!ok) throw Error("reid_face", key + ": " + problem);
+  };
+  check(!cascade.empty(), "cascade", "must name a cascade file");
+  check(std::isfinite(head_width_m) && head_width_m >= 0.05 && head_width_m <= 0.5, "head_width_m", "must be in [0.05, 0.5] m");
+  check(std::isfinite(search_head_widths) && search_head_widths >= 1 && search_head_widths <= 20, "search_head_widths",
+        "must be in [1, 20]");
+  check(std::isfinite(scaled_head_px) && scaled_head_px >= 24 && scaled_head_px <= 1000, "scaled_head_px",
+        "must be in [24, 1000] px");
+  check(std::isfinite(scale_factor) && scale_factor > 1.001 && scale_factor <= 2, "scale_factor", "must be in (1.001, 2]");
+  check(min_neighbors >= 0 && min_neighbors <= 100, "min_neighbors", "must be in [0, 100]");
+  check(min_face_px >= 1 && min_face_px <= 1000, "min_face_px", "must be in [1, 1000] px");
+  check(std::isfinite(max_offset_head_widths) && max_offset_head_widths > 0, "max_offset_head_widths", "must be > 0");
+}
+
+namespace reid {
+
+struct FaceFinder::Impl {
+  FaceOptions options;
+  cv::CascadeClassifier cascade;
+};
+
+FaceFinder::FaceFinder(const FaceOptions& options) : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  impl_->options = options;
+  if (!std::filesystem::is_regular_file(options.cascade))
+    throw Error(options.cascade, "no such face cascade (Debian: apt-get install opencv-data; or set reid_face.cascade)");
+  bool loaded = false;
+  try {
+    loaded = impl_->cascade.load(options.cascade);
+  } catch (const cv::Exception&) {
+    loaded = false;
+  }
+  if (!loaded || impl_->cascade.empty()) throw Error(options.cascade, "not an OpenCV cascade classifier file");
+}
+
+FaceFinder::~FaceFinder() = default;
+FaceFinder::FaceFinder(FaceFinder&&) noexcept = default;
+FaceFinder& FaceFinder::operator=(FaceFinder&&) noexcept = default;
+
+cv::Rect FaceFinder::window(const Eigen::Vector3d& head, const Intrinsics& K, cv::Size image) const {
+  if (!head.allFinite() || head.z() <= 0.05) return {};
+  const Eigen::Vector2d c = K.project(head);
+  const double side = impl_->options.search_head_widths * K.fx * impl_->options.head_width_m / head.z();
+  const cv::Rect w(int(std::lround(c.x() - 0.5 * side)), int(std::lround(c.y() - 0.5 * side)), int(std::lround(side)),
+                   int(std::lround(side)));
+  return w & cv::Rect(0, 0, image.width, image.height);
+}
+
+cv::Rect FaceFinder::find(const cv::Mat& bgr, const Intrinsics& K, const Eigen::Vector3d& head) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("reid::FaceFinder", "the colour image must be CV_8UC3 (BGR)");
+  const FaceOptions& o = impl_->options;
+  const cv::Rect w = window(head, K, bgr.size());
+  if (w.width < 8 || w.height < 8) return {};
+  const double head_px = K.fx * o.head_width_m / head.z();
+  const double scale = o.scaled_head_px / head_px;
+  cv::Mat scaled, gray;
+  cv::resize(bgr(w), scaled, {}, scale, scale, scale > 1 ? cv::INTER_LINEAR : cv::INTER_AREA);
+  // No histogram equalisation: on dark backgrounds it turns hair and plain skin into faces
+  // (docs/reid-longterm.md, "Faces").
+  cv::cvtColor(scaled, gray, cv::COLOR_BGR2GRAY);
+  std::vector<cv::Rect> faces;
+  impl_->cascade.detectMultiScale(gray, faces, o.scale_factor, o.min_neighbors, 0, cv::Size(o.min_face_px, o.min_face_px));
+  const Eigen::Vector2d c = K.project(head);
+  cv::Rect best;
+  double best_d = o.max_offset_head_widths * head_px;
+  for (const cv::Rect& f : faces) {
+    const double x = w.x + (f.x + 0.5 * f.width) / scale, y = w.y + (f.y + 0.5 * f.height) / scale;
+    const double d = std::hypot(x - c.x(), y - c.y());
+    if (d > best_d) continue;
+    best_d = d;
+    best = cv::Rect(int(std::lround(w.x + f.x / scale)), int(std::lround(w.y + f.y / scale)), int(std::lround(f.width / scale)),
+                    int(std::lround(f.height / scale)));
+  }
+  return best & cv::Rect(0, 0, bgr.cols, bgr.rows);
+}
+
+}  // namespace reid
+}  // namespace rgbd_people

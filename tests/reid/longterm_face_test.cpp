@@ -1,0 +1,133 @@
+// Long-term re-identification, the face baseline's face search (thesis 4.2.7, A.1): Viola-Jones in a
+// window around the projected head joint finds the synthetic world's faces (Clothing::face) in
+// frontal views, not in back views nor on heads without a face; bad options and files give one line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <random>
+
+#include "rgbd_people/core/error.h"
+#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/reid/longterm.h"
+#include "rgbd_people/sim/body.h"
+#include "rgbd_people/sim/motion.h"
+#include "rgbd_people/sim/render.h"
+#include "rgbd_people/sim/sensor.h"
+#include "rgbd_people/sim/tracker_skeleton.h"
+#include "support/test_support.h"
+
+namespace rgbd_people::reid {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct HeadView {
+  cv::Mat color;
+  Eigen::Vector3d head;  // the head joint, camera frame
+};
+
+// One person standing at distance d in front of a camera 1.1 m up (heading pi: facing it), VGA.
+HeadView renderHead(const sim::BodyShape& shape, const sim::Clothing& clothing, double d, double heading) {
+  SensorOptions so;
+  so.mount_height = 1.1;
+  const Pose T = sim::cameraPoseOnRobot(Pose::Identity(), so);
+  sim::BodyPose pose = sim::poseFromAngles(sim::JointAngles{});
+  pose.position = Eigen::Vector2d(d, 0.05);
+  pose.heading = heading;
+  sim::RenderOutput out;
+  sim::render(sim::bodyPrimitives(shape, clothing, pose, 1), {}, sim::Light(), Intrinsics::kinectV1(), T, out);
+  const Skeleton s =
+      sim::toFrame(sim::bodySkeleton(shape, pose, JointSet::Kinect20, 1), T.inverse(), "camera_optical");
+  return {out.color, s[std::size_t(KinectJoint::Head)].position};
+}
+
+bool haveCascade() { return std::filesystem::exists(FaceOptions().cascade); }
+
+TEST(LongTermFace, FoundNearTheHeadJointInFrontalViewsOnly) {
+  if (!haveCascade()) GTEST_SKIP() << FaceOptions().cascade << " missing (Debian package opencv-data)";
+  FaceFinder finder{FaceOptions()};
+  const Intrinsics K = Intrinsics::kinectV1();
+  std::mt19937 rng(21);
+  int frontal = 0, found = 0, turned_found = 0, side_found = 0, back_found = 0, plain_found = 0;
+  for (int person = 0; person < 8; ++person) {
+    const sim::BodyShape shape = sim::BodyShape::sample(rng);
+    sim::Clothing clothing = sim::Clothing::sample(rng);
+    clothing.face = true;
+    sim::Clothing plain = clothing;
+    plain.face = false;
+    for (double d : {2.0, 2.8, 3.6}) {
+      ++frontal;
+      const HeadView v = renderHead(shape, clothing, d, kPi);
+      const cv::Rect f = finder.find(v.color, K, v.head);
+      if (!f.empty()) {
+        ++found;
+        // The box is the face: about a head wide, centred near the head joint's projection.
+        const double head_px = K.fx * shape.head_width / v.head.z();
+        const Eigen::Vector2d c = K.project(v.head);
+        EXPECT_GT(f.width, 0.6 * head_px) << person << " " << d;
+        EXPECT_LT(f.width, 1.9 * head_px) << person << " " << d;
+        EXPECT_LT(std::hypot(f.x + 0.5 * f.width - c.x(), f.y + 0.5 * f.height - c.y()), 0.4 * head_px) << person << " " << d;
+        EXPECT_TRUE((f & finder.window(v.head, K, v.color.size())) == f);
+      }
+      const HeadView t = renderHead(shape, clothing, d, kPi + 0.35);
+      turned_found += !finder.find(t.color, K, t.head).empty();
+      const HeadView s = renderHead(shape, clothing, d, kPi + 1.5);
+      side_found += !finder.find(s.color, K, s.head).empty();
+      const HeadView b = renderHead(shape, clothing, d, 0.0);
+      back_found += !finder.find(b.color, K, b.head).empty();
+      const HeadView p = renderHead(shape, plain, d, kPi);
+      plain_found += !finder.find(p.color, K, p.head).empty();
+    }
+  }
+  std::cout << "faces found: frontal " << found << " of " << frontal << ", turned by 20 degrees " << turned_found
+            << ", side views (86 degrees) " << side_found << ", back views " << back_found
+            << ", heads without a face " << plain_found << " (of " << frontal << " each)\n";
+  EXPECT_GE(found, frontal * 9 / 10);
+  EXPECT_GE(turned_found, frontal * 3 / 4);
+  EXPECT_EQ(back_found, 0);
+  EXPECT_EQ(plain_found, 0);
+}
+
+TEST(LongTermFace, WindowFollowsTheHeadJointAndItsDepth) {
+  if (!haveCascade()) GTEST_SKIP() << FaceOptions().cascade << " missing (Debian package opencv-data)";
+  const FaceFinder finder{FaceOptions()};
+  const Intrinsics K = Intrinsics::kinectV1();
+  const cv::Size vga(640, 480);
+  const cv::Rect near = finder.window(K.backproject(320, 100, 2.0), K, vga);
+  const cv::Rect far = finder.window(K.backproject(320, 100, 4.0), K, vga);
+  EXPECT_NEAR(near.width, 3 * 525 * 0.16 / 2.0, 1.0);  // 3 head widths of 0.16 m at 2 m
+  EXPECT_NEAR(far.width, 0.5 * near.width, 1.0);
+  EXPECT_NEAR(near.x + 0.5 * near.width, 320, 1.0);
+  EXPECT_TRUE(finder.window(Eigen::Vector3d(0, 0, -1), K, vga).empty());  // behind the camera
+  EXPECT_TRUE(finder.window(K.backproject(-400, 100, 2.0), K, vga).empty());  // outside the image
+  FaceFinder moved = FaceFinder(FaceOptions());
+  EXPECT_TRUE(moved.find(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), K, K.backproject(320, 100, 2.0)).empty());
+  EXPECT_THROW(moved.find(cv::Mat(480, 640, CV_8UC1), K, K.backproject(320, 100, 2.0)), Error);
+}
+
+TEST(LongTermFace, BadOptionsAndCascadesGiveOneLineErrors) {
+  FaceOptions o;
+  o.scaled_head_px = 10;
+  EXPECT_THROW(FaceFinder{o}, Error);
+  const std::string dir = rgbd_people::test::tempDir();
+  for (const auto& [path, needle] : std::vector<std::pair<std::string, std::string>>{
+           {dir + "/no_such_cascade.xml", "no such face cascade"}, {dir + "/not_a_cascade.xml", "not an OpenCV cascade"}}) {
+    if (needle.rfind("not", 0) == 0) writeFileAtomic(path, "<?xml version=\"1.0\"?>\n<opencv_storage></opencv_storage>\n");
+    o = FaceOptions();
+    o.cascade = path;
+    try {
+      FaceFinder f{o};
+      ADD_FAILURE() << needle;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(path), std::string::npos) << m;
+      EXPECT_NE(m.find(needle), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rgbd_people::reid
