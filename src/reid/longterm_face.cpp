@@ -1,5 +1,6 @@
 // Long-term re-identification, the face baseline (thesis 4.2.7 and A.1, Fig. A.3): Viola-Jones face
-// detection in a window around the skeleton's head joint (docs/reid-longterm.md, "Faces").
+// detection in a window around the skeleton's head joint and the descriptor at facial points
+// (docs/reid-longterm.md, "Faces").
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
@@ -90,6 +91,31 @@ cv::Rect FaceFinder::find(const cv::Mat& bgr, const Intrinsics& K, const Eigen::
                     int(std::lround(f.height / scale)));
   }
   return best & cv::Rect(0, 0, bgr.cols, bgr.rows);
+}
+
+std::vector<double> faceDescriptor(const cv::Mat& bgr, const cv::Rect& face) {
+  const char* source = "reid::faceDescriptor";
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error(source, "the colour image must be CV_8UC3 (BGR)");
+  if (face.width < 8 || face.height < 8 || (face & cv::Rect(0, 0, bgr.cols, bgr.rows)) != face)
+    throw Error(source, "the face box must lie inside the image and be at least 8 x 8 pixels");
+  constexpr int kSide = 64;
+  cv::Mat resized, grey;
+  cv::resize(bgr(face), resized, cv::Size(kSide, kSide), 0, 0, cv::INTER_AREA);
+  cv::cvtColor(resized, grey, cv::COLOR_BGR2GRAY);
+  // The fiducials as fractions of the box (x, y): eye corners, nostrils, mouth corners, lips.
+  static const double kFiducials[10][2] = {{0.22, 0.40}, {0.40, 0.40}, {0.60, 0.40}, {0.78, 0.40}, {0.42, 0.62},
+                                           {0.58, 0.62}, {0.35, 0.76}, {0.65, 0.76}, {0.50, 0.72}, {0.50, 0.82}};
+  static const cv::HOGDescriptor hog(cv::Size(16, 16), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
+  std::vector<cv::Point> at;
+  for (const auto& f : kFiducials) at.emplace_back(int(f[0] * kSide) - 8, int(f[1] * kSide) - 8);
+  std::vector<float> h;
+  hog.compute(grey, h, cv::Size(), cv::Size(), at);
+  std::vector<double> out(h.begin(), h.end());
+  const cv::Scalar cheek = cv::mean(resized(cv::Rect(12, 40, 10, 10))), eye = cv::mean(resized(cv::Rect(14, 22, 12, 6)));
+  for (int c = 0; c < 3; ++c) out.push_back(cheek[c] / 255.0);
+  for (int c = 0; c < 3; ++c) out.push_back(eye[c] / 255.0);
+  if (out.size() != kFaceDescriptorSize) throw Error(source, "HOG gave " + std::to_string(h.size()) + " values");
+  return out;
 }
 
 }  // namespace reid

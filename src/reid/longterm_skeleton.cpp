@@ -286,13 +286,10 @@ double RbfSvm::decision(const std::vector<double>& x) const {
 // ---- one-vs-all -----------------------------------------------------------------------------------
 
 namespace {
-std::vector<double> zscore(const SkeletonDescriptor& d, const SkeletonDescriptor& mean, const SkeletonDescriptor& scale) {
-  std::vector<double> r(kSkeletonFeatureCount);
-  for (std::size_t f = 0; f < kSkeletonFeatureCount; ++f) r[f] = (d[f] - mean[f]) * scale[f];
-  return r;
-}
-void statistics(const std::vector<SkeletonDescriptor>& x, SkeletonDescriptor& mean, SkeletonDescriptor& scale) {
-  for (std::size_t f = 0; f < kSkeletonFeatureCount; ++f) {
+// Mean and 1 / standard deviation (1 where it is ~0) of each of the first `dims` features of rows x.
+template <class Rows, class Out>
+void statistics(const Rows& x, std::size_t dims, Out& mean, Out& scale) {
+  for (std::size_t f = 0; f < dims; ++f) {
     double m = 0, v = 0;
     for (const auto& d : x) m += d[f];
     m /= static_cast<double>(x.size());
@@ -304,19 +301,34 @@ void statistics(const std::vector<SkeletonDescriptor>& x, SkeletonDescriptor& me
 }
 }  // namespace
 
-SkeletonOneVsAllSvm::SkeletonOneVsAllSvm(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels,
-                                         const LongTermReidOptions& options) {
-  const char* source = "reid::SkeletonOneVsAllSvm";
+OneVsAllSvm::OneVsAllSvm(const std::vector<std::vector<double>>& data, const std::vector<int>& labels,
+                         const LongTermReidOptions& options) {
+  const char* source = "reid::OneVsAllSvm";
   options.validate();
-  checkData(descriptors, labels, source);
+  if (data.empty()) throw Error(source, "no training rows");
+  if (data.size() != labels.size())
+    throw Error(source, std::to_string(data.size()) + " rows but " + std::to_string(labels.size()) + " labels");
+  const std::size_t dims = data.front().size();
+  if (dims == 0) throw Error(source, "empty rows");
+  for (const auto& r : data) {
+    if (r.size() != dims) throw Error(source, "rows of different lengths");
+    for (double v : r)
+      if (!std::isfinite(v)) throw Error(source, "a training row is not finite");
+  }
   std::vector<int> index;
   indexLabels(labels, subjects_, index);
   if (subjects_.size() < 2) throw Error(source, "one-vs-all needs at least two subjects");
-  statistics(descriptors, mean_, scale_);
+  mean_.assign(dims, 0.0);
+  scale_.assign(dims, 1.0);
+  statistics(data, dims, mean_, scale_);
   std::vector<std::vector<double>> rows;
-  rows.reserve(descriptors.size());
-  for (const auto& d : descriptors) rows.push_back(zscore(d, mean_, scale_));
-  const double gamma = gammaOf(options);
+  rows.reserve(data.size());
+  for (const auto& d : data) {
+    std::vector<double> r(dims);
+    for (std::size_t f = 0; f < dims; ++f) r[f] = (d[f] - mean_[f]) * scale_[f];
+    rows.push_back(std::move(r));
+  }
+  const double gamma = options.svm_gamma > 0 ? options.svm_gamma : 1.0 / static_cast<double>(dims);
   const std::vector<float> k = kernelMatrix(rows, gamma);
   for (std::size_t s = 0; s < subjects_.size(); ++s) {
     std::vector<int> y(rows.size());
@@ -336,13 +348,34 @@ SkeletonOneVsAllSvm::SkeletonOneVsAllSvm(const std::vector<SkeletonDescriptor>& 
   }
 }
 
-std::vector<double> SkeletonOneVsAllSvm::distances(const SkeletonDescriptor& test) const {
-  checkTest(test, "reid::SkeletonOneVsAllSvm");
-  const std::vector<double> x = zscore(test, mean_, scale_);
+std::vector<double> OneVsAllSvm::distances(const std::vector<double>& test) const {
+  if (test.size() != mean_.size())
+    throw Error("reid::OneVsAllSvm", "a test row of " + std::to_string(test.size()) + " values, not " + std::to_string(mean_.size()));
+  std::vector<double> x(test.size());
+  for (std::size_t f = 0; f < x.size(); ++f) {
+    if (!std::isfinite(test[f])) throw Error("reid::OneVsAllSvm", "the test row is not finite");
+    x[f] = (test[f] - mean_[f]) * scale_[f];
+  }
   std::vector<double> out;
   out.reserve(svms_.size());
   for (const auto& s : svms_) out.push_back(-s.decision(x));
   return out;
+}
+
+SkeletonOneVsAllSvm::SkeletonOneVsAllSvm(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels,
+                                         const LongTermReidOptions& options) {
+  const char* source = "reid::SkeletonOneVsAllSvm";
+  checkData(descriptors, labels, source);
+  std::vector<std::vector<double>> rows;
+  rows.reserve(descriptors.size());
+  for (const auto& d : descriptors) rows.emplace_back(d.begin(), d.end());
+  svm_ = std::make_unique<OneVsAllSvm>(rows, labels, options);
+  subjects_ = svm_->subjects();
+}
+
+std::vector<double> SkeletonOneVsAllSvm::distances(const SkeletonDescriptor& test) const {
+  checkTest(test, "reid::SkeletonOneVsAllSvm");
+  return svm_->distances(std::vector<double>(test.begin(), test.end()));
 }
 
 // ---- generic SVM ----------------------------------------------------------------------------------
@@ -353,7 +386,7 @@ SkeletonGenericSvm::SkeletonGenericSvm(const std::vector<SkeletonDescriptor>& de
   options.validate();
   checkData(descriptors, labels, source);
   SkeletonDescriptor mean{};
-  statistics(descriptors, mean, scale_);
+  statistics(descriptors, kSkeletonFeatureCount, mean, scale_);
   std::vector<int> subjects, index;
   indexLabels(labels, subjects, index);
   if (subjects.size() < 2) throw Error(source, "the generic SVM needs at least two subjects");

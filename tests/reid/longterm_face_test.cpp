@@ -1,6 +1,7 @@
-// Long-term re-identification, the face baseline's face search (thesis 4.2.7, A.1): Viola-Jones in a
-// window around the projected head joint finds the synthetic world's faces (Clothing::face) in
-// frontal views, not in back views nor on heads without a face; bad options and files give one line.
+// Long-term re-identification, the face baseline (thesis 4.2.7, A.1): Viola-Jones in a window around
+// the projected head joint finds the synthetic world's faces (Clothing::face) in frontal views, not in
+// back views nor on heads without a face; the descriptor at facial points with one-vs-all SVMs tells
+// people apart across clothes; bad options and files give one line.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,6 +27,9 @@ constexpr double kPi = 3.14159265358979323846;
 struct HeadView {
   cv::Mat color;
   Eigen::Vector3d head;  // the head joint, camera frame
+  Skeleton skeleton;     // the true skeleton, camera frame
+  Eigen::Vector3d up;    // the ground in the camera frame: height = up . p + offset
+  double offset = 0;
 };
 
 // One person standing at distance d in front of a camera 1.1 m up (heading pi: facing it), VGA.
@@ -40,7 +44,7 @@ HeadView renderHead(const sim::BodyShape& shape, const sim::Clothing& clothing, 
   sim::render(sim::bodyPrimitives(shape, clothing, pose, 1), {}, sim::Light(), Intrinsics::kinectV1(), T, out);
   const Skeleton s =
       sim::toFrame(sim::bodySkeleton(shape, pose, JointSet::Kinect20, 1), T.inverse(), "camera_optical");
-  return {out.color, s[std::size_t(KinectJoint::Head)].position};
+  return {out.color, s[std::size_t(KinectJoint::Head)].position, s, T.linear().row(2).transpose(), T.translation().z()};
 }
 
 bool haveCascade() { return std::filesystem::exists(FaceOptions().cascade); }
@@ -105,6 +109,85 @@ TEST(LongTermFace, WindowFollowsTheHeadJointAndItsDepth) {
   FaceFinder moved = FaceFinder(FaceOptions());
   EXPECT_TRUE(moved.find(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), K, K.backproject(320, 100, 2.0)).empty());
   EXPECT_THROW(moved.find(cv::Mat(480, 640, CV_8UC1), K, K.backproject(320, 100, 2.0)), Error);
+}
+
+// Ten people seen on two "days" in other clothes (the same skin, hair and face), walking about in
+// front of the camera at 2-3.4 m: faces found, described and classified.
+TEST(LongTermFace, DescriptorTellsPeopleApartAcrossClothes) {
+  if (!haveCascade()) GTEST_SKIP() << FaceOptions().cascade << " missing (Debian package opencv-data)";
+  FaceFinder finder{FaceOptions()};
+  const Intrinsics K = Intrinsics::kinectV1();
+  std::mt19937 rng(5);
+  const int people = 10;
+  std::vector<std::vector<double>> gallery, probes, gallery_skel, probes_skel, gallery_both, probes_both;
+  std::vector<int> gallery_id, probe_id;
+  int missed = 0;
+  std::mt19937 noise_rng(9);
+  std::normal_distribution<double> noise(0.0, 0.01);  // 1 cm per joint and axis, as the skeleton tests
+  for (int p = 0; p < people; ++p) {
+    const sim::BodyShape shape = sim::BodyShape::sample(rng);
+    sim::Clothing day1 = sim::Clothing::sample(rng), day2 = sim::Clothing::sample(rng);
+    day1.face = day2.face = true;
+    day2.skin = day1.skin;
+    day2.hair = day1.hair;
+    day2.hair_style = day1.hair_style;
+    for (int k = 0; k < 8; ++k) {
+      const bool probe = k >= 5;
+      const double d = 2.0 + 0.2 * k, heading = kPi + 0.15 * std::cos(2.3 * k);
+      const HeadView v = renderHead(shape, probe ? day2 : day1, d, heading);
+      const cv::Rect f = finder.find(v.color, K, v.head);
+      if (f.empty()) {
+        ++missed;
+        continue;
+      }
+      const std::vector<double> x = faceDescriptor(v.color, f);
+      ASSERT_EQ(x.size(), kFaceDescriptorSize);
+      (probe ? probes : gallery).push_back(x);
+      Skeleton noisy = v.skeleton;
+      for (std::size_t j = 0; j < noisy.size(); ++j) noisy[j].position += Eigen::Vector3d(noise(noise_rng), noise(noise_rng), noise(noise_rng));
+      const SkeletonDescriptor sd = skeletonDescriptor(noisy, v.up, v.offset);
+      std::vector<double> both = x;
+      both.insert(both.end(), sd.begin(), sd.end());
+      (probe ? probes_skel : gallery_skel).emplace_back(sd.begin(), sd.end());
+      (probe ? probes_both : gallery_both).push_back(both);
+      (probe ? probe_id : gallery_id).push_back(p);
+    }
+  }
+  ASSERT_GE(gallery.size(), 40u);
+  ASSERT_GE(probes.size(), 24u);
+  const OneVsAllSvm svm(gallery, gallery_id, LongTermReidOptions());
+  ASSERT_EQ(svm.subjects().size(), std::size_t(people));
+  int svm_right = 0, nn_right = 0;
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    svm_right += svm.subjects()[std::size_t(argmin(svm.distances(probes[i])))] == probe_id[i];
+    double best = 1e300;
+    int who = -1;
+    for (std::size_t j = 0; j < gallery.size(); ++j) {
+      double d2 = 0;
+      for (std::size_t k = 0; k < kFaceDescriptorSize; ++k) d2 += (gallery[j][k] - probes[i][k]) * (gallery[j][k] - probes[i][k]);
+      if (d2 < best) best = d2, who = gallery_id[j];
+    }
+    nn_right += who == probe_id[i];
+  }
+  const double svm_rank1 = double(svm_right) / double(probes.size()), nn_rank1 = double(nn_right) / double(probes.size());
+  // Face + skeleton concatenated (thesis 4.2.7), and the skeleton alone, with the same one-vs-all SVMs.
+  auto rank1 = [&](const std::vector<std::vector<double>>& g, const std::vector<std::vector<double>>& t) {
+    const OneVsAllSvm m(g, gallery_id, LongTermReidOptions());
+    int right = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) right += m.subjects()[std::size_t(argmin(m.distances(t[i])))] == probe_id[i];
+    return double(right) / double(t.size());
+  };
+  const double skel_rank1 = rank1(gallery_skel, probes_skel), both_rank1 = rank1(gallery_both, probes_both);
+  std::cout << "one-vs-all SVM rank-1: skeleton (1 cm joint noise) " << skel_rank1 << ", face + skeleton " << both_rank1 << "\n";
+  std::cout << gallery.size() << " gallery and " << probes.size() << " probe faces (" << missed
+            << " not found): rank-1 one-vs-all SVM " << svm_rank1 << ", nearest neighbour " << nn_rank1 << " (chance "
+            << 1.0 / people << ")\n";
+  EXPECT_GT(svm_rank1, 0.35);
+  EXPECT_GT(both_rank1, skel_rank1);  // the thesis's conclusion: face + skeleton beats the skeleton
+  EXPECT_GT(nn_rank1, 0.35);
+  EXPECT_THROW(faceDescriptor(cv::Mat(480, 640, CV_8UC3), cv::Rect(630, 10, 40, 40)), Error);
+  EXPECT_THROW(faceDescriptor(cv::Mat(480, 640, CV_8UC1), cv::Rect(10, 10, 40, 40)), Error);
+  EXPECT_THROW(svm.distances(std::vector<double>(5, 0.0)), Error);
 }
 
 TEST(LongTermFace, BadOptionsAndCascadesGiveOneLineErrors) {

@@ -284,6 +284,16 @@ class FaceFinder {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The face descriptor (the project's method: the thesis's regression-forest fiducial detector [31]
+/// and its SURF are not available): the face box resampled to 64 x 64 grey pixels; at 10 fixed
+/// fiducial places of the box (eye corners 4, nostrils 2, mouth corners 2, upper and lower lip; the
+/// mean layout of a frontal face) a HOG block of 16 x 16 pixels (2 x 2 cells of 8, 9 orientation
+/// bins, L2-Hys; OpenCV's HOGDescriptor); then the mean BGR of the left cheek and of the left eye
+/// region / 255 (skin and brow tones): 10 x 36 + 6 = 366 values. Throws
+/// Error("reid::faceDescriptor", ...) for a colour image that is not CV_8UC3 or a box not inside it.
+constexpr std::size_t kFaceDescriptorSize = 10 * 36 + 6;
+std::vector<double> faceDescriptor(const cv::Mat& bgr, const cv::Rect& face);
+
 // ---- skeleton descriptor (thesis 4.2.4) -----------------------------------------------------------
 
 constexpr std::size_t kSkeletonFeatureCount = 13;
@@ -335,14 +345,30 @@ class RbfSvm {
   std::size_t supportVectors() const { return sv_.size(); }
 
  private:
-  friend class SkeletonOneVsAllSvm;  // trains its machines on one shared kernel matrix
+  friend class OneVsAllSvm;  // trains its machines on one shared kernel matrix
   std::vector<std::vector<double>> sv_;
   std::vector<double> coef_;  // alpha_i y_i
   double b_ = 0, gamma_ = 1;
 };
 
-/// One-vs-all SVMs (one per subject, its descriptors positive, the others' negative) on z-scored
-/// descriptors: distance = -decision value.
+/// One-vs-all RBF SVMs (one per subject, its rows positive, the others' negative) on z-scored rows
+/// of any fixed length (faces, face + skeleton; options.svm_c, svm_gamma with 0 = 1 / length):
+/// distance = -decision value, per subject in ascending order. Throws Error("reid::OneVsAllSvm", ...)
+/// for no data, mismatched sizes or lengths, a non-finite value or fewer than two subjects.
+class OneVsAllSvm {
+ public:
+  OneVsAllSvm(const std::vector<std::vector<double>>& rows, const std::vector<int>& labels,
+              const LongTermReidOptions& options);
+  const std::vector<int>& subjects() const { return subjects_; }
+  std::vector<double> distances(const std::vector<double>& test) const;
+
+ private:
+  std::vector<int> subjects_;
+  std::vector<double> mean_, scale_;
+  std::vector<RbfSvm> svms_;
+};
+
+/// One-vs-all SVMs (OneVsAllSvm) on the skeleton descriptors.
 class SkeletonOneVsAllSvm : public SkeletonClassifier {
  public:
   SkeletonOneVsAllSvm(const std::vector<SkeletonDescriptor>& descriptors, const std::vector<int>& labels,
@@ -350,8 +376,7 @@ class SkeletonOneVsAllSvm : public SkeletonClassifier {
   std::vector<double> distances(const SkeletonDescriptor& test) const override;
 
  private:
-  SkeletonDescriptor mean_{}, scale_{};
-  std::vector<RbfSvm> svms_;
+  std::unique_ptr<OneVsAllSvm> svm_;
 };
 
 /// The Generic SVM (eqs. 4.12-4.13): one SVM that tells whether |d1 - d2| comes from the same person;
