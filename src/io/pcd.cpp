@@ -157,7 +157,11 @@ Header parseHeader(std::string_view bytes, const std::string& src) {
     const auto words = splitWords(line);
     if (words.empty()) continue;
     if (words[0][0] == '#') {
-      const std::string_view text = trimmed(line.substr(line.find('#') + 1));
+      // A carriage return inside the line becomes a space, so that every comment read can be written
+      // again on one line (a CRLF ending is trimmed).
+      std::string raw(line.substr(line.find('#') + 1));
+      std::replace(raw.begin(), raw.end(), '\r', ' ');
+      const std::string_view text = trimmed(raw);
       if (text != kWriterComment) h.comments.emplace_back(text);
       continue;
     }

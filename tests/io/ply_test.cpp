@@ -149,6 +149,11 @@ TEST(PcdLabels, ReadsIntegerLabelsAndRejectsOthers) {
   const PcdCloud ok = parsePcd(head + "U" + tail + "65535\n", "ok.pcd");
   EXPECT_EQ(ok.cloud.label, (std::vector<std::uint32_t>{7, 65535}));
   EXPECT_EQ(ok.comments, std::vector<std::string>{"hand made"});
+  // A carriage return inside a comment line (the fuzzer's find) is kept as a space, so that the comment
+  // can be written again; a CRLF line ending is not part of the comment.
+  const PcdCloud cr = parsePcd("#\rhand\rmade \r\n" + head.substr(12) + "U" + tail + "1\n", "cr.pcd");
+  EXPECT_EQ(cr.comments, std::vector<std::string>{"hand made"});
+  EXPECT_EQ(parsePcd(encodePcd(cr, PcdEncoding::Ascii), "again.pcd").comments, cr.comments);
   for (const auto& [bytes, needle] : std::vector<std::pair<std::string, std::string>>{
            {"VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F" + tail + "1\n", "field 'label' must be an integer"},
            {head + "I" + tail + "-3\n", "label -3 is outside"}}) {
