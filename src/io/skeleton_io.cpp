@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "rgbd_people/core/error.h"
+#include "text_lines.h"
 
 namespace rgbd_people {
 
@@ -39,14 +40,7 @@ void forEachLine(const std::string& text, F&& f) {
     if (end == std::string_view::npos) end = all.size();
     ++number;
     const std::string_view line = all.substr(pos, end - pos);
-    tokens.clear();
-    std::size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      const std::size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-      if (i > start) tokens.push_back(line.substr(start, i - start));
-    }
+    io_detail::splitWords(line, tokens);
     if (!tokens.empty()) f(number, line, tokens);
     pos = end + 1;
   }

@@ -29,16 +29,23 @@ void forEachNonBlankLine(std::string_view text, Fn&& fn) {
   }
 }
 
-/// The words of a header line, separated by spaces, tabs or '\r'.
-inline std::vector<std::string_view> splitWords(std::string_view line) {
-  std::vector<std::string_view> words;
+/// The words of a line, separated by spaces, tabs or '\r', into `out` (cleared first; a reader that
+/// splits many lines reuses one vector).
+inline void splitWords(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
     const std::size_t start = i;
     while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
+    if (i > start) out.push_back(line.substr(start, i - start));
   }
+}
+
+/// The words of a header line, separated by spaces, tabs or '\r'.
+inline std::vector<std::string_view> splitWords(std::string_view line) {
+  std::vector<std::string_view> words;
+  splitWords(line, words);
   return words;
 }
 
