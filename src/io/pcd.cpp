@@ -22,9 +22,9 @@ namespace fs = std::filesystem;
 namespace rgbd_people {
 namespace {
 
+using io_detail::commentText;
 using io_detail::shortestFloat;
 using io_detail::splitWords;
-using io_detail::trimmed;
 
 // Limits that reject absurd headers before anything is allocated.
 constexpr std::uint64_t kMaxPoints = std::uint64_t(1) << 28;   // 268 M points
@@ -157,12 +157,8 @@ Header parseHeader(std::string_view bytes, const std::string& src) {
     const auto words = splitWords(line);
     if (words.empty()) continue;
     if (words[0][0] == '#') {
-      // A carriage return inside the line becomes a space, so that every comment read can be written
-      // again on one line (a CRLF ending is trimmed).
-      std::string raw(line.substr(line.find('#') + 1));
-      std::replace(raw.begin(), raw.end(), '\r', ' ');
-      const std::string_view text = trimmed(raw);
-      if (text != kWriterComment) h.comments.emplace_back(text);
+      const std::string text = commentText(line.substr(line.find('#') + 1));
+      if (text != kWriterComment) h.comments.push_back(text);
       continue;
     }
     const std::string_view key = words[0];

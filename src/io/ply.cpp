@@ -16,9 +16,9 @@
 namespace rgbd_people {
 namespace {
 
+using io_detail::commentText;
 using io_detail::shortestFloat;
 using io_detail::splitWords;
-using io_detail::trimmed;
 
 constexpr std::uint64_t kMaxItems = std::uint64_t(1) << 28;  // per element
 constexpr std::size_t kMaxProperties = 1024;
@@ -86,7 +86,7 @@ Header parseHeader(std::string_view bytes, const std::string& src) {
     const std::string_view key = words[0];
     const std::string where = "header line " + std::to_string(line_no) + " (" + std::string(key.substr(0, 12)) + "): ";
     if (key == "comment") {
-      h.comments.emplace_back(trimmed(line.substr(line.find("comment") + 7)));
+      h.comments.push_back(commentText(line.substr(line.find("comment") + 7)));
     } else if (key == "obj_info") {
       continue;
     } else if (key == "format") {

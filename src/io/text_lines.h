@@ -2,6 +2,7 @@
 // exact float text for the writers.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -54,6 +55,15 @@ inline std::string_view trimmed(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) text.remove_suffix(1);
   return text;
+}
+
+/// A header comment's text (what follows its keyword or '#' on the line): a carriage return inside it
+/// becomes a space, so that every comment read can be written again on one line, and the ends are
+/// trimmed (a CRLF ending included).
+inline std::string commentText(std::string_view raw) {
+  std::string text(raw);
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return std::string(trimmed(text));
 }
 
 /// The shortest text that reads back as exactly `v` ("nan" for NaN).

@@ -122,6 +122,16 @@ TEST(Ply, BadFilesGiveOneLineErrors) {
   EXPECT_THROW(encodePly(odd, PlyEncoding::Ascii), Error);
 }
 
+TEST(Ply, CarriageReturnInACommentIsKeptAsASpace) {
+  // The fuzzer's find: a '\r' inside a comment line was kept, so encodePly refused the comment it had
+  // read ('a comment holds a line break'). Now it becomes a space (one at either end is trimmed).
+  const std::string path = std::string(RGBDP_SOURCE_DIR) + "/fuzz/regressions/ply/comment_with_carriage_return.ply";
+  const PlyCloud c = readPlyFile(path);
+  EXPECT_EQ(c.comments, std::vector<std::string>{"rgbd_people body_model"});
+  for (PlyEncoding e : {PlyEncoding::Ascii, PlyEncoding::BinaryLittleEndian, PlyEncoding::BinaryBigEndian})
+    EXPECT_EQ(parsePly(encodePly(c, e), "again.ply").comments, c.comments);
+}
+
 TEST(PcdLabels, LabelAndCommentsRoundTripInEveryEncoding) {
   PcdCloud c;
   c.source = "generated";
