@@ -1,6 +1,7 @@
 // PLY 1.0 point-cloud reader and writer (include/rgbd_people/io/ply.h, docs/formats-pcd.md "PLY").
 #include "rgbd_people/io/ply.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -245,13 +246,21 @@ PlyCloud parsePly(std::string_view bytes, const std::string& source) {
   const bool colour = ir >= 0 || ig >= 0 || ib >= 0;
   if (colour && (ir < 0 || ig < 0 || ib < 0)) throw Error(src, "the vertex element needs all of red, green and blue, or none");
 
-  Reader reader(bytes.substr(h.data_offset), h.encoding, src);
-  const std::size_t n = static_cast<std::size_t>(vertex->count);
-  out.cloud.xyz.resize(n);
-  if (colour) out.cloud.bgr.resize(n);
-  if (il >= 0) out.cloud.label.resize(n);
+  const std::string_view body = bytes.substr(h.data_offset);
+  Reader reader(body, h.encoding, src);
+  // Room for as many vertices as the data can hold, not for what the header claims (a count of 2^28
+  // over a few bytes must not allocate gigabytes): a vertex takes at least one byte per value in
+  // ascii, its scalars' and list counts' bytes in binary.
+  std::size_t vertex_bytes = 0;
+  for (const Property& p : vertex->properties)
+    vertex_bytes += h.encoding == PlyEncoding::Ascii ? 1 : std::size_t(p.list ? p.count_type.size : p.type.size);
+  const std::size_t room = static_cast<std::size_t>(std::min<std::uint64_t>(vertex->count, body.size() / vertex_bytes));
+  out.cloud.xyz.reserve(room);
+  if (colour) out.cloud.bgr.reserve(room);
+  if (il >= 0) out.cloud.label.reserve(room);
   std::vector<double> values;
   for (const Element& e : h.elements) {
+    if (e.properties.empty()) continue;  // its items hold no data (2^28 of them must not take seconds)
     values.assign(e.properties.size(), 0.0);
     for (std::uint64_t item = 0; item < e.count; ++item) {
       const std::string what = e.name + " " + std::to_string(item);
@@ -267,18 +276,17 @@ PlyCloud parsePly(std::string_view bytes, const std::string& source) {
         for (std::int64_t j = 0; j < std::int64_t(len); ++j) reader.next(p.type, what);
       }
       if (&e != vertex) continue;
-      const std::size_t i = static_cast<std::size_t>(item);
-      out.cloud.xyz[i] = Eigen::Vector3f(float(values[std::size_t(ix)]), float(values[std::size_t(iy)]), float(values[std::size_t(iz)]));
+      out.cloud.xyz.emplace_back(float(values[std::size_t(ix)]), float(values[std::size_t(iy)]), float(values[std::size_t(iz)]));
       if (colour) {
         const double c[3] = {values[std::size_t(ib)], values[std::size_t(ig)], values[std::size_t(ir)]};
         for (int a = 0; a < 3; ++a)
           if (c[a] < 0 || c[a] > 255) throw Error(src, what + ": colour " + std::to_string(std::int64_t(c[a])) + " is outside 0-255");
-        out.cloud.bgr[i] = cv::Vec3b(std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2]));
+        out.cloud.bgr.emplace_back(std::uint8_t(c[0]), std::uint8_t(c[1]), std::uint8_t(c[2]));
       }
       if (il >= 0) {
         const double l = values[std::size_t(il)];
         if (l < 0) throw Error(src, what + ": label " + std::to_string(std::int64_t(l)) + " is negative");
-        out.cloud.label[i] = static_cast<std::uint32_t>(l);
+        out.cloud.label.push_back(static_cast<std::uint32_t>(l));
       }
     }
     if (&e == vertex) break;  // later elements (faces) are not needed
