@@ -1,20 +1,13 @@
 // Fuzzes the PCD reader: parsePcd, then pcdToFrame for organized clouds. Invariants checked:
 // a returned frame validates, and a small parsed cloud survives an encode / parse round trip in
-// every encoding bit for bit.
+// every encoding bit for bit (labels included).
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
-#include <string>
 #include <string_view>
 
+#include "cloud_round_trip.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/pcd.h"
-
-namespace {
-
-bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rgbd_people;
@@ -43,12 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (cloud.size() <= 4096) {
     for (PcdEncoding e : {PcdEncoding::Ascii, PcdEncoding::Binary, PcdEncoding::BinaryCompressed}) {
       const PcdCloud again = parsePcd(encodePcd(cloud, e), "fuzz-roundtrip.pcd");  // must not throw
-      if (again.size() != cloud.size() || again.cloud.bgr != cloud.cloud.bgr) __builtin_trap();
-      for (std::size_t i = 0; i < cloud.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-          const float a = cloud.cloud.xyz[i][k], b = again.cloud.xyz[i][k];
-          if (!(a != a && b != b) && !sameBits(a, b)) __builtin_trap();  // NaN payloads may differ in ascii
-        }
+      if (!fuzz::sameCloud(cloud.cloud, again.cloud)) __builtin_trap();
     }
   }
   return 0;
