@@ -205,7 +205,7 @@ PersonScript readPerson(const Reader& r, const YAML::Node& n, const std::string&
 Scenario buildScenario(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
   const Reader r(source);
   if (!root.IsMap()) r.fail("", "a scenario file must be a YAML mapping");
-  r.keys(root, "", {"name", "description", "room", "light", "duration", "outfit", "skeleton", "sensor", "robot", "people"});
+  r.keys(root, "", {"name", "description", "room", "light", "duration", "outfit", "faces", "skeleton", "sensor", "robot", "people"});
   Scenario s;
   s.name = root["name"] ? r.text(root["name"], "name") : std::string("scenario");
   if (root["description"]) s.description = r.text(root["description"], "description");
@@ -220,6 +220,9 @@ Scenario buildScenario(const YAML::Node& root, const std::string& source, const 
     const double o = r.number(root["outfit"], "outfit");
     if (o != std::floor(o) || o < 0 || o > 1000) r.fail("outfit", "must be an integer in [0, 1000]");
     s.outfit = int(o);
+  }
+  if (const YAML::Node f = root["faces"]) {
+    if (!f.IsScalar() || !YAML::convert<bool>::decode(f, s.faces)) r.fail("faces", "expected true or false");
   }
   if (root["skeleton"]) {
     const std::string k = r.text(root["skeleton"], "skeleton");
@@ -305,6 +308,7 @@ std::string scenarioToYaml(const Scenario& s) {
   }
   e << YAML::Key << "duration" << YAML::Value << s.duration;
   e << YAML::Key << "outfit" << YAML::Value << s.outfit;
+  if (s.faces) e << YAML::Key << "faces" << YAML::Value << true;
   e << YAML::Key << "skeleton" << YAML::Value << (s.skeleton == JointSet::Kinect20 ? "kinect20" : "nite15");
   if (!s.sensor.empty()) {
     e << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
@@ -594,6 +598,7 @@ Scenario reidSession(char session, std::uint64_t, int people) {
   s.room = lab ? "lab" : "office";
   if (!lab) s.light = Light{Eigen::Vector3d(-0.6, -0.2, 1.0), 0.5, 0.45};
   s.outfit = session == 'c' ? 1 : 0;
+  s.faces = true;  // faces for the long-term face baseline and its Kinect frame selection
   s.robot.start = lab ? kRobotStart : Vector2d(-0.5, 0.0);
   const Vector2d in = lab ? Vector2d(6.5, -1.0) : Vector2d(5.0, -1.6);
   const Vector2d near = lab ? Vector2d(3.0, -0.3) : Vector2d(1.8, -0.9);

@@ -238,6 +238,15 @@ World::World(Scenario scenario, const Config& config, std::uint64_t seed, std::s
     }
     std::mt19937 rc = rngFor(seed, 2, body * 1009 + std::uint64_t(scenario_.outfit));
     w.clothing = Clothing::sample(rc);
+    if (scenario_.faces) {
+      // The face, skin and hair are the person's, not the outfit's: those of outfit 0.
+      std::mt19937 r0 = rngFor(seed, 2, body * 1009);
+      const Clothing own = Clothing::sample(r0);
+      w.clothing.skin = own.skin;
+      w.clothing.hair = own.hair;
+      w.clothing.hair_style = own.hair_style;
+      w.clothing.face = true;
+    }
     people_.push_back(w);
     impl_->animators.emplace_back(p, w.shape, scenario_.duration, unsigned(mix(seed, 3, body) & 0xffff),
                                   mix(seed, 4, std::uint64_t(p.id)));

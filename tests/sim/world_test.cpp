@@ -77,6 +77,7 @@ TEST(Scenario, YamlRoundTripOfEveryBuiltin) {
     ASSERT_EQ(back.people.size(), s.people.size());
     EXPECT_NEAR(back.duration, s.duration, 1e-4);
     EXPECT_EQ(back.robot.motion, s.robot.motion);
+    EXPECT_EQ(back.faces, s.faces) << name;
     for (std::size_t i = 0; i < s.people.size(); ++i) {
       EXPECT_EQ(back.people[i].steps.size(), s.people[i].steps.size());
       EXPECT_EQ(back.people[i].leave, s.people[i].leave);
@@ -96,6 +97,9 @@ TEST(Scenario, FileErrorsNameTheFileAndTheKey) {
   EXPECT_EQ(err("robot: {motion: fly}"), "my.yaml: robot.motion: expected still, translation, rotation or arc, got 'fly'");
   EXPECT_EQ(err("people: [{script: [{walk: [[1, .nan]]}]}]"), "my.yaml: people[0].script[0].walk[0][1]: must be finite, got '.nan'");
   EXPECT_NE(err("people: [").find("not valid YAML"), std::string::npos);
+  EXPECT_EQ(err("faces: maybe"), "my.yaml: faces: expected true or false");
+  EXPECT_TRUE(parseScenario("faces: true", "my.yaml").faces);
+  EXPECT_TRUE(builtinScenario("reid-a", 1).faces);
   EXPECT_EQ(errorOf([] { loadScenario("/nonexistent/x.yaml"); }), "/nonexistent/x.yaml: cannot open scenario file");
   // The example file of docs/simulator.md parses.
   const Scenario ex = loadScenario(test::sourcePath("data/scenarios/example.yaml"));
@@ -374,6 +378,19 @@ TEST(World, ReidSessionsKeepBodiesAndChangeClothesOnlyWhenAsked) {
     EXPECT_EQ(a.people()[i].clothing.upper.bgr, b.people()[i].clothing.upper.bgr);
     EXPECT_FALSE(a.people()[i].clothing.upper.bgr == cc.people()[i].clothing.upper.bgr &&
                  a.people()[i].clothing.lower.bgr == cc.people()[i].clothing.lower.bgr);
+    // The sessions draw faces (Scenario::faces): skin, hair and face stay the person's in other clothes.
+    EXPECT_TRUE(cc.people()[i].clothing.face);
+    EXPECT_EQ(a.people()[i].clothing.skin.bgr, cc.people()[i].clothing.skin.bgr);
+    EXPECT_EQ(a.people()[i].clothing.hair.bgr, cc.people()[i].clothing.hair.bgr);
+    EXPECT_EQ(a.people()[i].clothing.hair_style, cc.people()[i].clothing.hair_style);
+  }
+  // Without faces every outfit draws skin and hair anew, as before (the short-term suites' worlds).
+  Scenario plain = builtinScenario("reid-c", 8, 3);
+  plain.faces = false;
+  const World p(plain, c, 8, 1);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_FALSE(p.people()[i].clothing.face);
+    EXPECT_EQ(p.people()[i].clothing.upper.bgr, cc.people()[i].clothing.upper.bgr);
   }
   EXPECT_NE(a.scene().name, b.scene().name);
   EXPECT_NE(b.scene().light.direction, a.scene().light.direction);

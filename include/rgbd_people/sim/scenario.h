@@ -64,6 +64,10 @@ struct Scenario {
   std::optional<Light> light;        ///< overrides the room's light ("another day")
   double duration = 20.0;            ///< s
   int outfit = 0;                    ///< clothing set: another number = everybody changed clothes
+  /// Draw faces on the heads (Clothing::face; the long-term re-identification suites' face baseline).
+  /// With faces on, a person keeps the skin, hair and hair style of outfit 0 in every outfit (a change
+  /// of clothes leaves the face alone); off, every outfit draws them anew.
+  bool faces = false;
   JointSet skeleton = JointSet::Kinect20;  ///< joint set of the ground-truth skeletons
   /// sensor.* parameter overrides ("mount_height" -> "1.2"), applied over the configuration.
   std::vector<std::pair<std::string, std::string>> sensor;
