@@ -16,7 +16,7 @@ case "$action" in demo|test|build) ;; *) echo "usage: scripts/setup.sh demo|test
 # Debian 12 packages the build and the tests need (docs/architecture.md says what each is for).
 packages=(
   cmake g++ make pkg-config
-  libeigen3-dev libopencv-dev libpcl-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  libeigen3-dev libopencv-dev opencv-data libpcl-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   # ROS 1 (docs/ros.md): the nodes, nodelets, bags and the tests' rosmaster; iproute2 for the

@@ -1,5 +1,5 @@
 // Long-term re-identification, frame selection (thesis 4.2.7): all joints tracked, the Kinect-like
-// tracker's back views dropped (the thesis's face test; here the feet, see frameVerdict), impossible
+// tracker's back views dropped (the thesis's face test, or the skeleton's front and feet), impossible
 // poses of a NiTE-like tracker rejected (bone lengths, knees bent backwards, legs crossing or
 // interpenetrating, hips turned against the shoulders), and frames whose bones disagree with the
 // rest of their sequence.
@@ -70,6 +70,8 @@ void FrameSelectionOptions::validate() const {
   auto check = [](bool ok, const std::string& key, const std::string& problem) {
     if (!ok) throw Error("reid_frames", key + ": " + problem);
   };
+  check(kinect_view_check == "face" || kinect_view_check == "pose", "kinect_view_check",
+        "must be face or pose (got '" + kinect_view_check + "')");
   check(std::isfinite(max_view_angle_deg) && max_view_angle_deg > 0 && max_view_angle_deg <= 180,
         "max_view_angle_deg", "must be in (0, 180]");
   check(std::isfinite(min_feet_towards_camera_m), "min_feet_towards_camera_m", "must be finite");
@@ -85,7 +87,7 @@ void FrameSelectionOptions::validate() const {
 
 namespace reid {
 
-FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options) {
+FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options, FaceCheck face) {
   options.validate();
   if (!skeleton.finite()) return {false, "a joint is not finite"};
   if (options.require_all_tracked && skeleton.trackedCount() != skeleton.size()) {
@@ -137,11 +139,14 @@ FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions&
     if (off.dot(front) > sin_max * shank.norm()) return {false, "knee bent backwards"};
   }
 
-  if (skeleton.jointSet() == JointSet::Kinect20) {
-    // The Kinect tracker mirrors people seen from the back (thesis A.1); the thesis keeps frames
-    // with a face near the head joint. Stand-in without a face detector: the skeleton must face the
-    // camera (at the origin) within max_view_angle_deg, and the feet (ankle -> foot, which a mirrored
-    // skeleton keeps where they are) must point towards the camera.
+  if (skeleton.jointSet() == JointSet::Kinect20 && options.kinect_view_check == "face" && face != FaceCheck::NotSearched) {
+    // The Kinect tracker mirrors people seen from the back (thesis A.1); the thesis keeps the frames
+    // with a face near the head joint.
+    if (face == FaceCheck::Missing) return {false, "no face near the head joint (a back or side view)"};
+  } else if (skeleton.jointSet() == JointSet::Kinect20) {
+    // Without a face search: the skeleton must face the camera (at the origin) within
+    // max_view_angle_deg, and the feet (ankle -> foot, which a mirrored skeleton keeps where they
+    // are) must point towards the camera.
     const Skeleton& s = skeleton;
     const Vector3d root = s[K::HipCenter].position;
     Vector3d to_cam = -root;
@@ -160,11 +165,15 @@ FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions&
   return {true, ""};
 }
 
-std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options) {
+std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options,
+                                       const std::vector<FaceCheck>& faces) {
   options.validate();
+  if (!faces.empty() && faces.size() != sequence.size())
+    throw Error("reid::selectFrames", std::to_string(faces.size()) + " face checks for " + std::to_string(sequence.size()) + " frames");
   std::vector<FrameVerdict> out;
   out.reserve(sequence.size());
-  for (const Skeleton& s : sequence) out.push_back(frameVerdict(s, options));
+  for (std::size_t i = 0; i < sequence.size(); ++i)
+    out.push_back(frameVerdict(sequence[i], options, faces.empty() ? FaceCheck::NotSearched : faces[i]));
   // Bones of the accepted frames against their median over the sequence.
   const auto& bones = Skeleton::bones(JointSet::Nite15);
   std::vector<std::vector<double>> lengths(bones.size());

@@ -142,6 +142,35 @@ TEST(LongTermFrameSelection, SequenceRejectsFramesOffTheMedianBones) {
   }
 }
 
+TEST(LongTermFrameSelection, KinectFramesNeedAFaceWhenFacesWereSearched) {
+  // Thesis 4.2.7: Kinect frames are kept only with a face near the head joint.
+  const sim::BodyShape shape = sim::BodyShape::standard(1.75);
+  const Skeleton front = cameraSkeleton(shape, test::bentAngles(0.5), test::kPi, JointSet::Kinect20);
+  const Skeleton back = sim::flipLeftRight(cameraSkeleton(shape, test::bentAngles(0.5), 0.0, JointSet::Kinect20));
+  EXPECT_TRUE(frameVerdict(front, {}, FaceCheck::Found).ok);
+  const FrameVerdict missing = frameVerdict(front, {}, FaceCheck::Missing);
+  EXPECT_FALSE(missing.ok);
+  EXPECT_NE(missing.reason.find("no face near the head joint"), std::string::npos) << missing.reason;
+  // The face decides, not the feet: a found face keeps even a frame the pose test would drop.
+  EXPECT_FALSE(frameVerdict(back).ok);
+  EXPECT_TRUE(frameVerdict(back, {}, FaceCheck::Found).ok);
+  // "pose": the faces are ignored.
+  FrameSelectionOptions pose;
+  pose.kinect_view_check = "pose";
+  EXPECT_TRUE(frameVerdict(front, pose, FaceCheck::Missing).ok);
+  EXPECT_FALSE(frameVerdict(back, pose, FaceCheck::Found).ok);
+  // NiTE-like skeletons do not need a face (no flipped back views).
+  const Skeleton nite = cameraSkeleton(shape, test::bentAngles(0.5), 0.0, JointSet::Nite15);
+  EXPECT_TRUE(frameVerdict(nite, {}, FaceCheck::Missing).ok);
+  // Per frame in a sequence; the checks must match the frames.
+  const std::vector<FrameVerdict> v = selectFrames({front, front, front}, {}, {FaceCheck::Found, FaceCheck::Missing, FaceCheck::NotSearched});
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_TRUE(v[0].ok);
+  EXPECT_FALSE(v[1].ok);
+  EXPECT_TRUE(v[2].ok);  // not searched: the pose test, which a frontal view passes
+  EXPECT_THROW(selectFrames({front, front}, {}, {FaceCheck::Found}), Error);
+}
+
 TEST(LongTermFrameSelection, InvalidOptionsThrow) {
   FrameSelectionOptions o;
   o.max_view_angle_deg = 0;
@@ -150,6 +179,14 @@ TEST(LongTermFrameSelection, InvalidOptionsThrow) {
   o = {};
   o.max_length_deviation = -1;
   EXPECT_THROW(selectFrames({s}, o), Error);
+  o = {};
+  o.kinect_view_check = "feet";
+  try {
+    frameVerdict(s, o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kinect_view_check"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -952,10 +952,14 @@ struct RosOptions {
 struct FrameSelectionOptions {
   /// Every joint must be Tracked (4.2.7).
   bool require_all_tracked = true;
-  /// Kinect20 only (back views come mirrored, thesis A.1): the skeleton's front within this angle of
-  /// the direction to the camera, deg (stands in for the frontal face detector of the thesis).
+  /// Kinect20 only (back views come mirrored, thesis A.1): how back views are dropped. "face": a frame
+  /// is kept only with a face found near the head joint (the thesis's test; reid::FaceFinder, section
+  /// reid_face), when the views were searched for faces (views without colour fall back to "pose");
+  /// "pose": the skeleton must face the camera (max_view_angle_deg) with its feet pointing towards it.
+  std::string kinect_view_check = "face";
+  /// Kinect20, "pose" check: the skeleton's front within this angle of the direction to the camera, deg.
   double max_view_angle_deg = 70.0;
-  /// Kinect20 only: the feet (ankle -> foot, mean of both) must point towards the camera by at least
+  /// Kinect20, "pose" check: the feet (ankle -> foot, mean of both) must point towards the camera by at least
   /// this much, m; a mirrored back view keeps its feet where they are, pointing away.
   double min_feet_towards_camera_m = 0.0;
   /// A knee may bend backwards (foot in front of the thigh's line) by at most this angle, deg
@@ -976,8 +980,9 @@ struct FrameSelectionOptions {
   template <class V>
   void visit(V& v) {
     v("require_all_tracked", require_all_tracked, "-", "drop frames with a joint not Tracked", "thesis 4.2.7");
-    v("max_view_angle_deg", max_view_angle_deg, "deg", "Kinect20: the skeleton's front at most this far from the direction to the camera", "thesis 4.2.7 (stands in for the face check); value: project choice");
-    v("min_feet_towards_camera_m", min_feet_towards_camera_m, "m", "Kinect20: the feet (ankle -> foot) point towards the camera by at least this (mirrored back views fail)", "thesis 4.2.7, A.1; value: project choice");
+    v("kinect_view_check", kinect_view_check, "-", "Kinect20: drop back views by a face near the head joint (face) or by the skeleton's front and feet (pose)", "thesis 4.2.7 (face); pose: project choice");
+    v("max_view_angle_deg", max_view_angle_deg, "deg", "Kinect20, pose check: the skeleton's front at most this far from the direction to the camera", "project choice");
+    v("min_feet_towards_camera_m", min_feet_towards_camera_m, "m", "Kinect20, pose check: the feet (ankle -> foot) point towards the camera by at least this (mirrored back views fail)", "thesis A.1; value: project choice");
     v("max_knee_hyperextension_deg", max_knee_hyperextension_deg, "deg", "impossible poses: a knee bent backwards by more is rejected", "thesis 4.2.7; value: project choice");
     v("max_leg_crossing_m", max_leg_crossing_m, "m", "impossible poses: left knee/foot at most this far right of the right one", "thesis 4.2.7; value: project choice");
     v("min_leg_gap_m", min_leg_gap_m, "m", "impossible poses: the shanks at least this far apart", "thesis 4.2.7; value: project choice");
@@ -993,8 +998,10 @@ struct FrameSelectionOptions {
 /// "the search region is limited to a small neighborhood of the 2D location of the head, as provided
 /// by the skeletal tracker"; Viola-Jones [119]; docs/reid-longterm.md, "Faces").
 struct FaceOptions {
-  /// OpenCV's frontal-face Haar cascade (Debian package opencv-data).
-  std::string cascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+  /// OpenCV's frontal-face Haar cascade (Debian package opencv-data). alt2 rather than default: on the
+  /// BIWI-like walking views that pass the pose test it finds 32 faces of 60 against 24, with no false
+  /// face in 48 back views for either (docs/results.md, "Faces in the benchmarks").
+  std::string cascade = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
   /// A nominal head width that sizes the search window from the head joint's depth, m (project
   /// choice: 0.088 of a 1.8 m stature).
   double head_width_m = 0.16;

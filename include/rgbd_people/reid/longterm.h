@@ -246,15 +246,29 @@ struct FrameVerdict {
   std::string reason;  ///< why the frame was rejected (empty when ok)
 };
 
+/// What a face search near the head joint (FaceFinder) gave for a frame.
+enum class FaceCheck : std::uint8_t {
+  NotSearched,  ///< no colour image, or no search made
+  Found,
+  Missing
+};
+
 /// One frame on its own: every joint tracked; every NiTE bone (Kinect20 converted) within a human
 /// range; left/right limbs of similar length; hips not flipped against the shoulders; legs neither
-/// crossed nor interpenetrating; knees not bent backwards; for Kinect20 skeletons also facing the
-/// camera (which sits at the origin of the skeleton's frame) with the feet pointing towards it.
-FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options = {});
+/// crossed nor interpenetrating; knees not bent backwards. Kinect20 skeletons also must not be a
+/// (mirrored) back view: with options.kinect_view_check "face" and a searched frame, a face must have
+/// been found near the head joint (thesis 4.2.7); otherwise ("pose", or `face` NotSearched) the
+/// skeleton must face the camera (which sits at the origin of the skeleton's frame) with the feet
+/// pointing towards it.
+FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions& options = {},
+                          FaceCheck face = FaceCheck::NotSearched);
 
-/// frameVerdict of every frame of a sequence, then the accepted frames whose bone lengths differ from
-/// the sequence's median (over the accepted frames, when at least 3) by more than max_length_deviation.
-std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options = {});
+/// frameVerdict of every frame of a sequence (faces[i]: frame i's face search; empty = none searched),
+/// then the accepted frames whose bone lengths differ from the sequence's median (over the accepted
+/// frames, when at least 3) by more than max_length_deviation. Throws Error("reid::selectFrames", ...)
+/// when `faces` is neither empty nor of the sequence's size.
+std::vector<FrameVerdict> selectFrames(const std::vector<Skeleton>& sequence, const FrameSelectionOptions& options = {},
+                                       const std::vector<FaceCheck>& faces = {});
 
 // ---- faces (thesis 4.2.7, A.1: the face baseline) ------------------------------------------------
 
