@@ -179,8 +179,9 @@ std::vector<suites::LongTermSample> longTermRecordingSamples(const std::string& 
                                                              bool probe) {
   std::vector<suites::LongTermSample> out;
   const double voxel = 0.5 * config.reid_longterm.model_voxel_m;
+  reid::FaceFinder faces(config.reid_face);  // face methods and the Kinect frame selection (4.2.7)
   recordingViews(folder, [&](const reid::PersonView& v) {
-    out.push_back(suites::longTermSample(v, voxel));
+    out.push_back(suites::longTermSample(v, voxel, &faces));
     if (probe) out.back().sequence = -1 - v.person;  // another sequence than the gallery's
   }, config, forest);
   return out;
@@ -240,7 +241,7 @@ void addReidBench(CLI::App& reid, Global& global) {
   cmd->callback([&global, a] {
     resolveConfig(global);
     a->o.methods = resolveMethods(a->methods, global.config.reid.method);
-    if (longTermMethods(a->o.methods)) {  // pcm, pcm-no-warp, skeleton, pcm+skeleton (cmd_reid_longterm.cpp)
+    if (longTermMethods(a->o.methods)) {  // pcm, pcm-no-warp, skeleton, pcm+skeleton, face, face+skeleton (cmd_reid_longterm.cpp)
       runLongTermBench(a->o, a->o.methods, a->lt, {a->json, a->cmc_plot, a->report}, global);
       return;
     }

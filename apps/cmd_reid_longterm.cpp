@@ -73,8 +73,9 @@ json resultJson(const suites::LongTermResult& r, json head) {
 // Tables 4.2 / 4.4: cross validation and test, rank-1, nAUC, R1 multi.
 std::string tableMarkdown(const suites::LongTermResult& r, const std::string& test_name) {
   std::ostringstream o;
-  o << "| method | CV rank-1 % | CV nAUC % | CV R1 multi % | " << test_name << " rank-1 % | nAUC % | R1 multi % | match ms |\n";
-  o << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  o << "| method | CV rank-1 % | CV nAUC % | CV R1 multi % | " << test_name << " rank-1 % | nAUC % | R1 multi % | match ms | gallery / "
+    << test_name << " frames |\n";
+  o << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char buf[320];
   for (const auto& m : r.methods) {
     std::string cv = "- | - | -";
@@ -82,8 +83,9 @@ std::string tableMarkdown(const suites::LongTermResult& r, const std::string& te
       std::snprintf(buf, sizeof buf, "%.1f | %.1f | %.1f", 100 * m.cv.rank1, 100 * m.cv.nauc, 100 * m.cv.rank1_multi);
       cv = buf;
     }
-    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.1f | %.1f | %.2f |\n", m.method.c_str(), cv.c_str(),
-                  100 * m.test.rank1, 100 * m.test.nauc, 100 * m.test.rank1_multi, m.match_ms);
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.1f | %.1f | %.2f | %zu / %zu |\n", m.method.c_str(), cv.c_str(),
+                  100 * m.test.rank1, 100 * m.test.nauc, 100 * m.test.rank1_multi, m.match_ms, m.gallery_frames,
+                  m.probe_frames);
     o << buf;
   }
   return o.str();
@@ -152,7 +154,7 @@ bool longTermMethods(const std::vector<std::string>& methods) {
   std::size_t n = 0;
   for (const std::string& m : methods) n += suites::isLongTermMethod(m);
   if (n != 0 && n != methods.size())
-    throw Error("--method", "long-term methods (pcm, pcm-no-warp, skeleton, pcm+skeleton) cannot be mixed with short-term ones");
+    throw Error("--method", "long-term methods (pcm, pcm-no-warp, skeleton, pcm+skeleton, face, face+skeleton) cannot be mixed with short-term ones");
   return n != 0;
 }
 

@@ -24,7 +24,7 @@ struct LongTermArgs {
 /// Adds --folds, --model-frames, --refine-best, --skeleton-classifier, --ranking-plot to a subcommand.
 void addLongTermOptions(CLI::App& cmd, LongTermArgs& args);
 
-/// True when every method is a long-term one (pcm, pcm-no-warp, skeleton, pcm+skeleton); false
+/// True when every method is a long-term one (pcm, pcm-no-warp, skeleton, pcm+skeleton, face, face+skeleton); false
 /// when none is; throws Error("--method", ...) for a mix.
 bool longTermMethods(const std::vector<std::string>& methods);
 

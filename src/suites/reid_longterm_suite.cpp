@@ -38,6 +38,7 @@ struct Prepared {
   std::vector<int> labels;          // their links
   reid::Cloud root;                 // the same points in the root frame (no warp)
   reid::SkeletonDescriptor descriptor{};
+  std::vector<double> face;         // the face descriptor (empty: no face found)
 };
 
 struct SequenceOut {
@@ -64,8 +65,12 @@ SequenceOut prepareSequence(const std::vector<const LongTermSample*>& samples, c
   SequenceOut out;
   out.views = samples.size();
   std::vector<Skeleton> skeletons;
-  for (const LongTermSample* s : samples) skeletons.push_back(s->skeleton);
-  const std::vector<reid::FrameVerdict> verdicts = reid::selectFrames(skeletons, selection);
+  std::vector<reid::FaceCheck> faces;
+  for (const LongTermSample* s : samples) {
+    skeletons.push_back(s->skeleton);
+    faces.push_back(s->face_check);
+  }
+  const std::vector<reid::FrameVerdict> verdicts = reid::selectFrames(skeletons, selection, faces);
   std::vector<std::size_t> kept;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (verdicts[i].ok && samples[i]->points.size() >= 50) {
@@ -176,6 +181,7 @@ SequenceOut prepareSequence(const std::vector<const LongTermSample*>& samples, c
       continue;
     }
     p.descriptor = reid::skeletonDescriptor(s.skeleton, s.up, s.offset);
+    p.face = s.face;
     out.frames.push_back(std::move(p));
     } catch (const Error& e) {
       out.rejected.push_back(std::string("transformation failed: ") + e.what());
@@ -267,8 +273,51 @@ struct EvalOut {
   std::vector<std::vector<eval::ReidProbe>> probes;  // [method]
   std::vector<double> match_ms, pcm_ms;
   double model_points = 0;
-  std::size_t train_frames = 0;
+  std::size_t train_frames = 0, face_train_frames = 0;
 };
+
+bool isFaceMethod(const std::string& m) { return m == "face" || m == "face+skeleton"; }
+
+// The face methods' one-vs-all SVMs (face, face + skeleton concatenated) on the training frames
+// with a face; empty when fewer than two subjects have one.
+struct FaceClassifiers {
+  std::unique_ptr<reid::OneVsAllSvm> face, both;
+  std::size_t frames = 0;
+  // Distances in the order of `subjects`: a subject without a training face ranks last.
+  std::vector<double> distances(const reid::OneVsAllSvm& svm, const std::vector<double>& row,
+                                const std::vector<int>& subjects) const {
+    const std::vector<double> d = svm.distances(row);
+    std::vector<double> out(subjects.size(), 1e300);
+    for (std::size_t i = 0; i < svm.subjects().size(); ++i) {
+      const auto it = std::lower_bound(subjects.begin(), subjects.end(), svm.subjects()[i]);
+      if (it != subjects.end() && *it == svm.subjects()[i]) out[std::size_t(it - subjects.begin())] = d[i];
+    }
+    return out;
+  }
+};
+
+std::vector<double> faceAndSkeleton(const Prepared& p) {
+  std::vector<double> row = p.face;
+  row.insert(row.end(), p.descriptor.begin(), p.descriptor.end());
+  return row;
+}
+
+FaceClassifiers trainFaces(const std::vector<const Prepared*>& train, bool face, bool both, const LongTermReidOptions& lo) {
+  FaceClassifiers c;
+  std::vector<std::vector<double>> rows_face, rows_both;
+  std::vector<int> y;
+  for (const Prepared* p : train) {
+    if (p->face.empty()) continue;
+    if (face) rows_face.push_back(p->face);
+    if (both) rows_both.push_back(faceAndSkeleton(*p));
+    y.push_back(p->person);
+  }
+  c.frames = y.size();
+  if (std::set<int>(y.begin(), y.end()).size() < 2) return c;
+  if (face) c.face = std::make_unique<reid::OneVsAllSvm>(rows_face, y, lo);
+  if (both) c.both = std::make_unique<reid::OneVsAllSvm>(rows_both, y, lo);
+  return c;
+}
 
 EvalOut evaluate(const std::vector<const Prepared*>& train, const std::vector<const Prepared*>& test,
                  const std::vector<int>& subjects, JointSet set, const LongTermScoreOptions& so,
@@ -278,8 +327,10 @@ EvalOut evaluate(const std::vector<const Prepared*>& train, const std::vector<co
   const bool need_pcm = has("pcm") || has("pcm+skeleton");
   const bool need_rigid = has("pcm-no-warp");
   const bool need_skel = has("skeleton") || has("pcm+skeleton");
+  const FaceClassifiers faces = trainFaces(train, has("face"), has("face+skeleton"), lo);
   EvalOut out;
   out.train_frames = train.size();
+  out.face_train_frames = faces.frames;
   // Models per subject (in parallel).
   std::vector<SubjectModels> models(subjects.size());
   if (need_pcm || need_rigid) {
@@ -324,6 +375,9 @@ EvalOut evaluate(const std::vector<const Prepared*>& train, const std::vector<co
       if (m == "pcm") s.per_method.push_back(f_pcm);
       else if (m == "pcm-no-warp") s.per_method.push_back(f_rigid);
       else if (m == "skeleton") s.per_method.push_back(d_skel);
+      else if (m == "face") s.per_method.push_back(faces.face && !p.face.empty() ? faces.distances(*faces.face, p.face, subjects) : std::vector<double>{});
+      else if (m == "face+skeleton")
+        s.per_method.push_back(faces.both && !p.face.empty() ? faces.distances(*faces.both, faceAndSkeleton(p), subjects) : std::vector<double>{});
       else {
         // Eq. 4.11 multiplies the two; the SVMs' distances (minus decision values) are shifted to be
         // positive first so that the product keeps its order (the NN distances already are).
@@ -339,8 +393,10 @@ EvalOut evaluate(const std::vector<const Prepared*>& train, const std::vector<co
   });
   out.probes.resize(methods.size());
   for (std::size_t i = 0; i < test.size(); ++i) {
-    for (std::size_t m = 0; m < methods.size(); ++m)
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      if (isFaceMethod(methods[m]) && scores[i].per_method[m].empty()) continue;  // no face: not a face probe
       out.probes[m].push_back(rankOf(scores[i].per_method[m], subjects, test[i]->person, test[i]->sequence));
+    }
     out.match_ms.push_back(scores[i].match_ms);
     if (need_pcm) out.pcm_ms.push_back(pcm_ms[i]);
   }
@@ -363,7 +419,7 @@ std::vector<std::vector<const LongTermSample*>> bySequence(const std::vector<Lon
 }  // namespace
 
 const std::vector<std::string>& longTermMethods() {
-  static const std::vector<std::string> m{"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton"};
+  static const std::vector<std::string> m{"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton", "face", "face+skeleton"};
   return m;
 }
 
@@ -394,7 +450,7 @@ void LongTermScoreOptions::validate() const {
   require(jobs >= 1 && jobs <= 64, "jobs must lie in [1, 64]");
 }
 
-LongTermSample longTermSample(const reid::PersonView& view, double voxel) {
+LongTermSample longTermSample(const reid::PersonView& view, double voxel, reid::FaceFinder* faces) {
   const Frame& f = view.frame;
   require(f.sensor_pose.has_value(), "frame " + std::to_string(f.index) + " has no sensor pose (needed for the ground plane)");
   require(!view.mask.empty() && view.mask.size() == f.depth.size() && view.mask.type() == CV_8U,
@@ -417,6 +473,12 @@ LongTermSample longTermSample(const reid::PersonView& view, double voxel) {
   const Pose& T = *f.sensor_pose;
   s.up = T.linear().row(2).transpose();
   s.offset = T.translation().z();
+  const Eigen::Vector3d head = view.skeleton[std::size_t(view.skeleton.jointSet() == JointSet::Kinect20 ? int(KinectJoint::Head) : int(NiteJoint::Head))].position;
+  if (faces && !f.color.empty() && f.color.type() == CV_8UC3 && f.color_intrinsics.valid() && head.allFinite()) {
+    const cv::Rect box = faces->find(f.color, f.color_intrinsics, head);
+    s.face_check = box.empty() ? reid::FaceCheck::Missing : reid::FaceCheck::Found;
+    if (!box.empty()) s.face = reid::faceDescriptor(f.color, box);
+  }
   return s;
 }
 
@@ -531,8 +593,8 @@ LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const s
     for (std::size_t m = 0; m < so.methods.size(); ++m) {
       LongTermMethodResult& r = result.methods[m];
       r.test = eval::scoreReid(e.probes[m], subjects);
-      r.gallery_frames = train.size();
-      r.probe_frames = test.size();
+      r.gallery_frames = isFaceMethod(r.method) ? e.face_train_frames : train.size();
+      r.probe_frames = e.probes[m].size();
       r.match_ms = median(e.match_ms);
       char buf[200];
       std::snprintf(buf, sizeof buf, "%s: test rank-1 %.1f %%, nAUC %.1f %%, R1 multi %.1f %%", r.method.c_str(),
@@ -602,10 +664,12 @@ void generateLongTermSamples(const LongTermSuiteOptions& options, const Config& 
   ro.jobs = options.score.jobs;
   ro.log = options.score.log;
   ro.progress = options.progress;
+  ro.faces = true;
+  reid::FaceFinder finder(config.reid_face);  // the sink is called one view at a time
   // Clouds at half the model voxel: fine enough for the 1 cm models, 4-8x fewer points to keep.
   const double voxel = config.reid_longterm.model_voxel_m > 0 ? 0.5 * config.reid_longterm.model_voxel_m : 0.005;
   generateReidViews(ro, config, [&](const reid::PersonView& v, bool is_gallery) {
-    (is_gallery ? gallery : probes).push_back(longTermSample(v, voxel));
+    (is_gallery ? gallery : probes).push_back(longTermSample(v, voxel, &finder));
   });
 }
 

@@ -256,10 +256,11 @@ Resolved resolve(const ReidSuiteOptions& o) {
 // With `forest` (ReidSuiteOptions::skeletons "estimated"), the skeleton of each frame where the person is
 // seen is the project's own estimate (pose::SkeletonEstimator on the true person mask, the person's
 // height as the bone-length prior as a detector would measure it) instead of the tracker-like one.
-void renderSequence(const Job& job, std::uint64_t seed, int frames, const Config& config,
+void renderSequence(const Job& job, std::uint64_t seed, int frames, bool faces, const Config& config,
                     const std::function<void(const reid::PersonView&)>& view,
                     const pose::BodyPartForest* forest = nullptr) {
-  const sim::Scenario sc = sequenceScenario(job.kind, job.subject, seed, frames);
+  sim::Scenario sc = sequenceScenario(job.kind, job.subject, seed, frames);
+  sc.faces = faces;
   const int id = sc.people.front().id;
   // The skeletal tracker's acquisition delay is counted in frames (of 30 Hz video): the same time
   // at this sequence's frame rate.
@@ -329,7 +330,7 @@ void generateReidViews(const ReidSuiteOptions& options, const Config& config,
   std::mutex m;
   std::size_t done = 0;
   parallelFor(jobs.size(), options.jobs, [&](std::size_t i) {
-    renderSequence(jobs[i], options.seed, r.frames, config, [&](const reid::PersonView& v) {
+    renderSequence(jobs[i], options.seed, r.frames, options.faces, config, [&](const reid::PersonView& v) {
       reid::PersonView copy = v;  // the world reuses its buffers: the sink may keep the view
       copy.frame.color = v.frame.color.clone();
       copy.frame.depth = v.frame.depth.clone();
@@ -423,7 +424,7 @@ ReidSuiteResult runReidSuite(const ReidSuiteOptions& options, const Config& conf
       JobOut& out = outs[i];
       out.sigs.resize(nm);
       out.ms.resize(nm);
-      renderSequence(jobs[i], options.seed, r.frames, config, [&](const reid::PersonView& v) {
+      renderSequence(jobs[i], options.seed, r.frames, options.faces, config, [&](const reid::PersonView& v) {
         ++out.views;
         if (!reid::usableView(v, config.reid)) return;
         ++out.usable;

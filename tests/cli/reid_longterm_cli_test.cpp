@@ -1,5 +1,5 @@
 // End-to-end tests of `rgbd-people reid bench` / `reid eval` with the long-term methods (pcm,
-// pcm-no-warp, skeleton, pcm+skeleton): JSON shaped like Tables 4.2 / 4.4, the plots, one-line errors;
+// pcm-no-warp, skeleton, pcm+skeleton, face, face+skeleton): JSON shaped like Tables 4.2 / 4.4, the plots, one-line errors;
 // `reid model build / view` (body models as PLY / PCD and PNG).
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ TEST(ReidLongTermCli, BenchPrintsTablesAndWritesPlots) {
   const std::string cmc = dir + "/cmc.png", rank = dir + "/rank.png";
   const std::string args = std::string(kSmall) +
                            " reid bench --suite ias-like-a --method pcm --method pcm-no-warp --method skeleton "
-                           "--method pcm+skeleton --people 3 --frames 10 --json --cmc-plot " + cmc +
+                           "--method pcm+skeleton --method face --method face+skeleton --people 3 --frames 10 --json --cmc-plot " + cmc +
                            " --ranking-plot " + rank;
   const CliRun r = run(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
@@ -41,6 +41,13 @@ TEST(ReidLongTermCli, BenchPrintsTablesAndWritesPlots) {
     EXPECT_LE(t["rank1"].get<double>(), 1.0);
     EXPECT_EQ(t["cmc"].size(), 3u);
     EXPECT_TRUE(j["methods"][m]["cross_validation"].is_object()) << m;
+  }
+  // The face methods score the selected frames with a face only (at QVGA few or none: the small
+  // heads; ReidLongTermSuite.FaceMethodsScoreTheFramesWithAFace runs them at VGA).
+  for (const char* m : {"face", "face+skeleton"}) {
+    ASSERT_TRUE(j["methods"].contains(m)) << m;
+    EXPECT_LE(j["methods"][m]["probe_frames"].get<int>(), j["methods"]["skeleton"]["probe_frames"].get<int>()) << m;
+    EXPECT_LE(j["methods"][m]["gallery_frames"].get<int>(), j["methods"]["skeleton"]["gallery_frames"].get<int>()) << m;
   }
   EXPECT_GT(j["timings"]["fps"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(cmc));

@@ -23,7 +23,9 @@ namespace rgbd_people::suites {
 
 /// The long-term methods: pcm (Point Cloud Matching in the standard pose), pcm-no-warp (the same with
 /// the rough alignment alone, Fig. 4.17's ablation), skeleton (the descriptor of 4.2.4), pcm+skeleton
-/// (eq. 4.11).
+/// (eq. 4.11), face (the face descriptor at facial points, one-vs-all SVMs; 4.2.7) and face+skeleton
+/// (the two descriptors concatenated, the same SVMs). The face methods use the selected frames whose
+/// face was found only.
 const std::vector<std::string>& longTermMethods();
 bool isLongTermMethod(const std::string& method);
 
@@ -34,12 +36,18 @@ struct LongTermSample {
   Skeleton skeleton;       ///< camera frame
   Eigen::Vector3d up{0, -1, 0};  ///< ground plane in the camera frame: height = up . p + offset
   double offset = 0;
+  /// The face search near the head joint (reid::FaceFinder) and, when Found, the face descriptor
+  /// (reid::faceDescriptor, reid::kFaceDescriptorSize values; empty otherwise).
+  reid::FaceCheck face_check = reid::FaceCheck::NotSearched;
+  std::vector<double> face;
 };
 
 /// The sample of a view: the points under the mask (Frame::pointAt), voxel-gridded at `voxel` m
-/// (0: all), the ground from the frame's sensor pose (world z up, floor at z = 0). Throws
+/// (0: all), the ground from the frame's sensor pose (world z up, floor at z = 0); with `faces`, the
+/// face search at the skeleton's head joint in the colour image (colour intrinsics; NotSearched when
+/// the view has no colour image or no finite head joint) and the face's descriptor. Throws
 /// Error("reid longterm", ...) for a frame without a sensor pose or a mask of the wrong size.
-LongTermSample longTermSample(const reid::PersonView& view, double voxel);
+LongTermSample longTermSample(const reid::PersonView& view, double voxel, reid::FaceFinder* faces = nullptr);
 
 struct LongTermScoreOptions {
   std::vector<std::string> methods{"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton"};
@@ -86,12 +94,13 @@ struct LongTermResult {
 };
 
 /// Scores the long-term methods: frames selected per sequence (reid::selectFrames with
-/// config.reid_frames), each sequence's
+/// config.reid_frames and the samples' face checks), each sequence's
 /// standard pose from its frame whose bones are nearest the sequence's medians, body models of the
 /// gallery (reid::BodyModelBuilder; for pcm-no-warp the frames in the root frame, no part ICP),
 /// every probe frame matched against every model (reid::matchAll) and classified by its skeleton
-/// descriptor; eval::scoreReid over the gallery's subjects (sequence = the unit of voting). Probes of
-/// subjects without a gallery frame are left out. Throws Error("reid longterm", ...) when no gallery
+/// descriptor and (face methods, frames with a face) by its face descriptor; eval::scoreReid over the
+/// gallery's subjects (sequence = the unit of voting; a subject without a gallery face ranks last for
+/// the face methods). Probes of subjects without a gallery frame are left out. Throws Error("reid longterm", ...) when no gallery
 /// frame survives the selection.
 LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const std::vector<LongTermSample>& probes,
                              const LongTermScoreOptions& options, const Config& config);
@@ -122,9 +131,10 @@ struct LongTermSuiteResult {
   LongTermResult result;
 };
 
-/// The suite's views (suites::generateReidViews) as samples (longTermSample, clouds voxel-gridded at
-/// half reid_longterm.model_voxel_m), appended to `gallery` and `probes`. Throws Error("reid
-/// longterm", ...) for an unknown suite or invalid options.
+/// The suite's views (suites::generateReidViews, faces drawn) as samples (longTermSample, clouds
+/// voxel-gridded at half reid_longterm.model_voxel_m, faces searched with config.reid_face), appended
+/// to `gallery` and `probes`. Throws Error("reid longterm", ...) for an unknown suite or invalid
+/// options, and the FaceFinder's error for a missing cascade file.
 void generateLongTermSamples(const LongTermSuiteOptions& options, const Config& config,
                              std::vector<LongTermSample>& gallery, std::vector<LongTermSample>& probes);
 

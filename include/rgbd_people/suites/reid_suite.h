@@ -30,6 +30,9 @@ struct ReidSuiteOptions {
   /// datasets) or "estimated" (the project's own skeletal tracker, pose::SkeletonEstimator with
   /// config.skeleton, on the person's pixels: issue 10).
   std::string skeletons = "tracker";
+  /// Draw faces on the heads (sim::Scenario::faces: each person keeps skin and hair across outfits);
+  /// the long-term suites turn it on for the face baseline.
+  bool faces = false;
   std::function<void(const std::string&)> log;  ///< progress lines; may be empty
   /// Called after each rendered sequence (done, total), from the worker threads one at a time; may
   /// throw to stop the run (the exception is rethrown by runReidSuite / generateReidViews). May be empty.
