@@ -524,7 +524,23 @@ LongTermResult scoreLongTerm(const std::vector<LongTermSample>& gallery, const s
   }
   std::set<int> subject_set;
   for (const Prepared* p : train) subject_set.insert(p->person);
-  require(!subject_set.empty(), "no gallery frame survives the frame selection");
+  if (subject_set.empty()) {
+    // Say why, the most frequent reasons first, and how to use Kinect frames without faces.
+    std::map<std::string, std::size_t> why;
+    for (const SequenceOut& o : gout)
+      for (const std::string& r : o.rejected) ++why[reasonKind(r)];
+    std::vector<std::pair<std::size_t, std::string>> order;
+    for (const auto& [k, n] : why) order.emplace_back(n, k);
+    std::sort(order.rbegin(), order.rend());
+    std::string list;
+    for (std::size_t i = 0; i < order.size() && i < 3; ++i)
+      list += (list.empty() ? "" : ", ") + order[i].second + " " + std::to_string(order[i].first);
+    std::string hint;
+    if (why.count("no face near the head joint"))
+      hint = "; Kinect frames without a face found: --set reid_frames.kinect_view_check=pose selects them by the pose";
+    require(false, "no gallery frame survives the frame selection (" + std::to_string(gallery.size()) + " views; rejected: " +
+                       list + ")" + hint);
+  }
   const std::vector<int> subjects(subject_set.begin(), subject_set.end());
   std::size_t unknown = 0;
   std::set<int> probe_subjects;

@@ -54,6 +54,49 @@ TEST(ReidLongTermCli, BenchPrintsTablesAndWritesPlots) {
   EXPECT_TRUE(fs::exists(rank));
 }
 
+TEST(ReidLongTermCli, EvalOnRecordingsSelectsKinectFramesByTheirFaces) {
+  // Two sessions of the same 2 people (reid-a: lab; reid-c: office, other clothes; Kinect-like
+  // skeletons, faces drawn), every long-term method.
+  const std::string dir = rgbd_people::test::tempDir();
+  for (const char* s : {"reid-a", "reid-c"}) {
+    const std::string args = std::string(kSmall) + " simulate --scenario " + s + " --people 2 --seed 4 -o " + dir + "/" + s;
+    const CliRun r = run(args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  }
+  const std::string eval = " reid eval --gallery " + dir + "/reid-a --probe " + dir + "/reid-c --folds 0 --json";
+  std::string args = std::string(kSmall) + eval + " --method pcm --method pcm-no-warp --method skeleton --method pcm+skeleton --method face --method face+skeleton";
+  CliRun r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["rejected"].value("no face near the head joint", 0), 0) << j["rejected"].dump();
+  EXPECT_EQ(j["rejected"].count("feet point away from the camera"), 0u) << j["rejected"].dump();
+  const int frames = j["methods"]["pcm"]["probe_frames"].get<int>();
+  EXPECT_GT(frames, 10);
+  for (const char* m : {"pcm", "pcm-no-warp", "skeleton", "pcm+skeleton", "face", "face+skeleton"}) {
+    // Every selected Kinect frame has a face: all methods score the same frames.
+    EXPECT_EQ(j["methods"][m]["probe_frames"].get<int>(), frames) << m;
+    EXPECT_GE(j["methods"][m]["test"]["rank1"].get<double>(), 0.0) << m;
+  }
+  // 2 people, chance 0.5 (measured: pcm 0.95, skeleton 0.86, face 0.81, face + skeleton 0.87; the
+  // no-warp ablation 0.36).
+  for (const char* m : {"pcm", "skeleton", "face", "face+skeleton"})
+    EXPECT_GT(j["methods"][m]["test"]["rank1"].get<double>(), 0.6) << m;
+  // The pose test instead of the faces.
+  args = std::string(kSmall) + " --set reid_frames.kinect_view_check=pose" + eval + " --method skeleton";
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["rejected"].count("no face near the head joint"), 0u) << j["rejected"].dump();
+  EXPECT_GT(j["rejected"].value("feet point away from the camera", 0), 0) << j["rejected"].dump();
+  // No face found anywhere: one line that says why and how to select without faces.
+  args = std::string(kSmall) + " --set reid_face.min_face_px=1000" + eval + " --method skeleton";
+  r = run(args);
+  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("no face near the head joint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kinect_view_check=pose"), std::string::npos) << r.err;
+}
+
 TEST(ReidLongTermCli, BadArgumentsGiveOneLineErrors) {
   for (const auto& [args, needle] : std::vector<std::pair<std::string, std::string>>{
            {"reid bench --suite nope --method pcm", "unknown long-term suite 'nope'"},
