@@ -475,9 +475,11 @@ LongTermSample longTermSample(const reid::PersonView& view, double voxel, reid::
   s.offset = T.translation().z();
   const Eigen::Vector3d head = view.skeleton[std::size_t(view.skeleton.jointSet() == JointSet::Kinect20 ? int(KinectJoint::Head) : int(NiteJoint::Head))].position;
   if (faces && !f.color.empty() && f.color.type() == CV_8UC3 && f.color_intrinsics.valid() && head.allFinite()) {
-    const cv::Rect box = faces->find(f.color, f.color_intrinsics, head);
-    s.face_check = box.empty() ? reid::FaceCheck::Missing : reid::FaceCheck::Found;
-    if (!box.empty()) s.face = reid::faceDescriptor(f.color, box);
+    // Clipped to the image (the box is rounded back from the scaled search window).
+    const cv::Rect box = faces->find(f.color, f.color_intrinsics, head) & cv::Rect(0, 0, f.color.cols, f.color.rows);
+    const bool found = box.width >= 8 && box.height >= 8;
+    s.face_check = found ? reid::FaceCheck::Found : reid::FaceCheck::Missing;
+    if (found) s.face = reid::faceDescriptor(f.color, box);
   }
   return s;
 }
