@@ -473,7 +473,8 @@ LongTermSample longTermSample(const reid::PersonView& view, double voxel, reid::
   const Pose& T = *f.sensor_pose;
   s.up = T.linear().row(2).transpose();
   s.offset = T.translation().z();
-  const Eigen::Vector3d head = view.skeleton[std::size_t(view.skeleton.jointSet() == JointSet::Kinect20 ? int(KinectJoint::Head) : int(NiteJoint::Head))].position;
+  const Skeleton& sk = view.skeleton;
+  const Eigen::Vector3d head = sk.jointSet() == JointSet::Kinect20 ? sk[KinectJoint::Head].position : sk[NiteJoint::Head].position;
   if (faces && !f.color.empty() && f.color.type() == CV_8UC3 && f.color_intrinsics.valid() && head.allFinite()) {
     // Clipped to the image (the box is rounded back from the scaled search window).
     const cv::Rect box = faces->find(f.color, f.color_intrinsics, head) & cv::Rect(0, 0, f.color.cols, f.color.rows);
