@@ -30,6 +30,7 @@ if(RGBDP_FUZZ_ONLY)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
@@ -53,8 +54,11 @@ function(rgbdp_room name)
   set_target_properties(rgbd_people_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
+# The room graph (docs/architecture.md, checked by the test architecture.include_graph): core below
+# everything; io, viz and the algorithm rooms on core only; sim on core and io; config (the whole
+# configuration) over every room's options; pipeline (what joins io, the world and the algorithms
+# into capabilities) over all of them; suites (benchmarks) on top, outside the rgbd_people target.
 rgbdp_room(core DEPS Eigen3::Eigen opencv_core)
-target_link_libraries(rgbd_people_core PRIVATE yaml-cpp)
 rgbdp_room(io DEPS rgbd_people_core opencv_imgcodecs opencv_imgproc)
 target_link_libraries(rgbd_people_io PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 rgbdp_room(sim DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc yaml-cpp)
@@ -65,17 +69,15 @@ if(RGBDP_FUZZ_ONLY)
   return()
 endif()
 
-rgbdp_room(viz DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs opencv_videoio)
-rgbdp_room(eval DEPS rgbd_people_core rgbd_people_io opencv_imgproc opencv_imgcodecs)
-rgbdp_room(track DEPS rgbd_people_core rgbd_people_io rgbd_people_detect rgbd_people_pose opencv_core opencv_imgproc)
+rgbdp_room(viz DEPS rgbd_people_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+rgbdp_room(eval DEPS rgbd_people_core opencv_imgproc opencv_imgcodecs)
+rgbdp_room(track DEPS rgbd_people_core opencv_core opencv_imgproc)
 # The project's own skeletal tracker (issue 10, docs/skeleton.md); the shipped forest lives in models/.
-rgbdp_room(pose DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc Threads::Threads)
+rgbdp_room(pose DEPS rgbd_people_core opencv_core opencv_imgproc Threads::Threads)
 target_compile_definitions(rgbd_people_pose PRIVATE RGBDP_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
-                           RGBDP_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/share/rgbd_people/models")
+                           RGBDP_INSTALL_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/rgbd_people/models")
 # Action recognition (thesis ch. 5, docs/actions.md).
-rgbdp_room(action DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_imgcodecs opencv_ml Threads::Threads)
-# Evaluation suites on the synthetic world (benchmarks that combine every room).
-rgbdp_room(suites DEPS rgbd_people_sim rgbd_people_pose rgbd_people_action rgbd_people_detect rgbd_people_track rgbd_people_eval rgbd_people_viz opencv_imgproc opencv_imgcodecs Threads::Threads)
+rgbdp_room(action DEPS rgbd_people_core opencv_core opencv_imgproc opencv_imgcodecs opencv_ml Threads::Threads)
 
 # ---- optional room: the PCL baseline (docs/baseline-pcl.md) ------------------------------------
 # PCL's own GroundBasedPeopleDetectionApp behind a PCL-free header (include/rgbd_people/baseline),
@@ -101,7 +103,7 @@ endif()
 # ---- re-identification (thesis ch. 4; docs/reid.md) ---------------------------------------------
 # The 3D descriptors (PFH, PFHRGB, FPFH, SHOT, SHOTRGB) come from PCL: with PCL their sources
 # (src/reid3d, PCL in .cpp files only) join the room, privately; without it those methods are absent.
-rgbdp_room(reid DEPS rgbd_people_core rgbd_people_io opencv_core opencv_imgproc opencv_features2d opencv_flann opencv_objdetect)
+rgbdp_room(reid DEPS rgbd_people_core opencv_core opencv_imgproc opencv_features2d opencv_flann opencv_objdetect)
 if(PCL_FOUND)
   file(GLOB reid3d_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/reid3d/*.cpp)
   if(reid3d_srcs)
@@ -113,15 +115,28 @@ if(PCL_FOUND)
       ${PCL_SEARCH_LIBRARY} ${PCL_KDTREE_LIBRARY} ${PCL_OCTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
   endif()
 endif()
-target_link_libraries(rgbd_people_suites PUBLIC rgbd_people_reid)
 
+# ---- the top of the library: the whole configuration and the pipelines ---------------------------
+rgbdp_room(config DEPS rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect
+           rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action)
+target_link_libraries(rgbd_people_config PRIVATE yaml-cpp)
+rgbdp_room(pipeline DEPS rgbd_people_config rgbd_people_core rgbd_people_io rgbd_people_sim rgbd_people_detect
+           rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action rgbd_people_eval rgbd_people_viz)
+
+# What a user links: every room of the library (the suites and the PCL baseline are not in it).
 add_library(rgbd_people INTERFACE)
-target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action rgbd_people_suites)
+target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd_people_viz rgbd_people_sim
+  rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action
+  rgbd_people_config rgbd_people_pipeline)
+
+# Evaluation suites on the synthetic world (benchmark harnesses: replay, reports, plots), linked by
+# the CLI, the benchmarks and the tests; not part of the rgbd_people target.
+rgbdp_room(suites DEPS rgbd_people opencv_imgproc opencv_imgcodecs Threads::Threads)
 
 # ---- command-line tool -----------------------------------------------------------------------
 file(GLOB app_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(rgbd-people ${app_srcs})
-target_link_libraries(rgbd-people PRIVATE rgbd_people CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(rgbd-people PRIVATE rgbd_people rgbd_people_suites CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}")
 rgbdp_warnings(rgbd-people)
 if(TARGET rgbd_people_baseline)  # PCL's people detector for `rgbd-people bench detect --baseline pcl`

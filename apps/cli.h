@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
+#include "rgbd_people/core/statistics.h"
 #include "rgbd_people/io/frame_source.h"
 #include "rgbd_people/track/tracker.h"
 
@@ -87,8 +88,6 @@ struct TrackRunSummary {
 };
 TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);
 
-/// Median of the values (mean of the two middle ones for an even count; 0 when empty).
-double median(std::vector<double> values);
 /// Depth (and points) at a lower resolution, colour unchanged (what `bench detect --depth` and
 /// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).
 Frame withDepthScale(const Frame& frame, double scale);

@@ -120,13 +120,6 @@ void Progress::update(std::size_t done) {
   std::fflush(stderr);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 Frame withDepthScale(const Frame& f, double scale) {
   if (scale == 1.0) return f;
   Frame out = f;

@@ -15,7 +15,7 @@
 #include "cli.h"
 #include "rgbd_people/action/datasets.h"
 #include "rgbd_people/action/flow_methods.h"
-#include "rgbd_people/action/recording_clips.h"
+#include "rgbd_people/pipeline/action_datasets.h"
 #include "rgbd_people/action/sequence.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"

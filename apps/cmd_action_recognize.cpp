@@ -16,72 +16,16 @@
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/action_eval.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/io/skeleton_io.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/action_datasets.h"
 
 namespace rgbd_people::cli {
 namespace {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
-
-/// A method for online detection: per-frame rows of the stream and how windows are classified.
-struct Method {
-  action::SkeletonDescriber describe;
-  action::ClassifierTrainer train;  ///< empty: trainClipClassifier
-};
-
-Method methodFor(const std::string& method, const ActionOptions& options) {
-  Method m;
-  if (method == "joints") {
-    const double h = options.standard_height;
-    m.describe = [h](const std::vector<Skeleton>& s) { return action::relativeJointDescriptors(s, h); };
-  } else if (action::isSkeletonMethod(method) && action::isClipLevelMethod(method)) {
-    m.describe = [](const std::vector<Skeleton>& s) { return action::rawJointRows(s); };
-    m.train = [method, options](const std::vector<action::ClipFeatures>& clips, int classes) {
-      return action::trainSkeletonWindowClassifier(clips, classes, method, options);
-    };
-  } else if (action::isSkeletonMethod(method)) {
-    m.describe = [method, options](const std::vector<Skeleton>& s) {
-      return action::skeletonClipFeatures(s, method, options, "stream").frames;
-    };
-  } else {
-    std::string names = "joints";
-    for (const std::string& n : action::skeletonMethods()) names += ", " + n;
-    throw Error("action", "unknown skeleton method '" + method + "' for online detection (known: " + names + ")");
-  }
-  return m;
-}
-
-/// Streams of a labelled dataset, the class names (actions, then "none") and the no-action class.
-struct Dataset {
-  std::vector<action::ActionStream> streams;
-  std::vector<std::string> names;  ///< class names; the last is the no-action class
-  int no_action = -1;
-};
-
-Dataset loadDataset(const std::string& dir, const std::string& format, const std::string& label_file,
-                    const action::SkeletonDescriber& describe, const IoOptions& io) {
-  Dataset d;
-  if (format == "utkinect") {
-    if (!fs::is_directory(dir)) throw Error(dir, "not a folder (UTKinect-Action3D: joints_sNN_eMM.txt + actionLabel.txt)");
-    d.streams = action::utkinectStreams(readUtkinectDataset(dir, label_file, io), describe);
-    d.names = utkinectActions();
-  } else if (format == "recording") {
-    if (!isRecording(dir)) throw Error(dir, "not a recording (no recording.yaml)");
-    RecordingSource rec(dir);
-    d.names = action::recordingActionLabels(rec);
-    if (d.names.empty()) throw Error(dir, "recording has no actions (actions.jsonl)");
-    d.streams = action::recordingStreams(rec, d.names, describe, true);
-  } else {
-    throw Error("action", "unknown dataset format '" + format + "' (known: utkinect, recording)");
-  }
-  d.no_action = int(d.names.size());
-  d.names.push_back("none");
-  return d;
-}
 
 std::string labelName(const std::vector<std::string>& names, int label) {
   return label >= 0 && label < int(names.size()) ? names[std::size_t(label)] : "none";
@@ -95,58 +39,6 @@ std::vector<eval::LabelledInterval> intervals(const std::vector<action::Detected
 
 void checkStep(double step) {
   if (!std::isfinite(step) || step <= 0) throw Error("action", "--train-step must be > 0");
-}
-
-// Per-track skeleton streams of any frame input: detection, tracking and the project's skeletal
-// tracker (TrackingPipeline with skeletons on); a track's stream holds the frames where it was given a
-// new skeleton. Tracks with fewer than 2 such frames are left out.
-std::vector<action::ActionStream> estimatedStreams(const std::string& input, const Config& config,
-                                                   const action::SkeletonDescriber& describe, bool quiet) {
-  track::TrackingPipeline pipeline(config);
-  pipeline.enableSkeletons(true);
-  pipeline.setLogger([](const std::string& m) { spdlog::warn("{}", m); });
-  SourceOptions so;
-  so.io = config.io;
-  auto source = openFrameSource(input, so);
-  struct Person {
-    std::vector<Skeleton> skeletons;
-    std::vector<double> stamps;
-    std::vector<std::int64_t> frames;
-  };
-  std::map<int, Person> persons;
-  Frame f;
-  std::size_t n = 0;
-  while (source->next(f)) {
-    ++n;
-    const track::PipelineResult r = pipeline.process(f);
-    for (const Track& t : r.tracks.tracks) {
-      if (t.state != TrackState::Validated || !t.skeleton || t.skeleton->stamp != f.stamp) continue;
-      Person& p = persons[t.id];
-      if (!p.stamps.empty() && !(f.stamp > p.stamps.back())) continue;
-      p.skeletons.push_back(*t.skeleton);
-      p.stamps.push_back(f.stamp);
-      p.frames.push_back(f.index);
-    }
-  }
-  if (n == 0) throw Error(input, "holds no frames");
-  std::vector<action::ActionStream> out;
-  for (auto& [id, p] : persons) {
-    if (p.skeletons.size() < 2) continue;
-    action::ActionStream s;
-    s.name = input + " track " + std::to_string(id);
-    s.subject = id;
-    s.frames = describe(p.skeletons);
-    if (s.frames.rows != int(p.skeletons.size()))
-      throw Error(input, "the descriptor gave " + std::to_string(s.frames.rows) + " rows for " +
-                             std::to_string(p.skeletons.size()) + " skeletons");
-    s.stamps = std::move(p.stamps);
-    s.frame_numbers = std::move(p.frames);
-    out.push_back(std::move(s));
-  }
-  if (!quiet)
-    spdlog::info("{}: {} frames, {} track(s) with estimated skeletons", input, n, out.size());
-  if (out.empty()) throw Error(input, "no tracked person was given skeletons");
-  return out;
 }
 
 void addRecognize(CLI::App& action, Global& global) {
@@ -187,30 +79,22 @@ void addRecognize(CLI::App& action, Global& global) {
     if (!estimated && !is_recording && !fs::is_regular_file(a->input))
       throw Error(a->input, "neither a recording folder nor a UTKinect joints file");
     if (estimated && !fs::exists(a->input)) throw Error(a->input, "no such input");
-    const Method method = methodFor(a->method, o);
+    const action::OnlineMethod method = action::onlineMethod(a->method, o);
     const action::SkeletonDescriber& describe = method.describe;
     std::vector<action::ActionStream> streams;
     if (estimated) {
-      streams = estimatedStreams(a->input, global.config, describe, global.quiet);
-    } else if (is_recording) {
-      RecordingSource rec(a->input);
-      streams = action::recordingStreams(rec, {}, describe, true, false);
+      std::size_t frames = 0;
+      streams = action::estimatedStreams(
+          a->input, global.config, describe, [](const std::string& m) { spdlog::warn("{}", m); }, &frames);
+      if (!global.quiet)
+        spdlog::info("{}: {} frames, {} track(s) with estimated skeletons", a->input, frames, streams.size());
     } else {
-      SkeletonSequence q = readUtkinectJoints(a->input, global.config.io);
-      q.segments.clear();
-      streams = action::utkinectStreams({q}, describe);
-      if (streams.front().subject < 0) streams.front().subject = 1;
+      streams = action::recordedStreams(a->input, describe, global.config.io);
     }
-    const Dataset train = loadDataset(a->train_dataset, a->train_format, a->label_file, describe, global.config.io);
-    std::vector<action::ClipFeatures> clips;
-    for (const action::ActionStream& s : train.streams) {
-      std::vector<action::ClipFeatures> c = action::windowTrainingClips(s, o, train.no_action, a->train_step);
-      clips.insert(clips.end(), c.begin(), c.end());
-    }
-    if (clips.empty()) throw Error(a->train_dataset, "no training windows");
-    std::shared_ptr<const action::ClipClassifier> classifier =
-        method.train ? method.train(clips, int(train.names.size()))
-                     : std::shared_ptr<const action::ClipClassifier>(action::trainClipClassifier(clips, int(train.names.size()), o));
+    const action::LabelledStreams train = action::readLabelledStreams(a->train_dataset, a->train_format, a->label_file, describe, global.config.io);
+    std::size_t windows = 0;
+    const std::shared_ptr<const action::ClipClassifier> classifier = action::trainOnlineClassifier(
+        train.streams, int(train.names.size()), train.no_action, method, o, a->train_step, a->train_dataset, &windows);
     std::unique_ptr<AtomicFile> file;
     if (!a->output.empty()) file = std::make_unique<AtomicFile>(a->output);
     std::size_t count = 0;
@@ -235,7 +119,7 @@ void addRecognize(CLI::App& action, Global& global) {
     if (file) file->commit();
     if (!global.quiet)
       spdlog::info("{} action segment(s) of {} person(s) in {} (classifier trained on {} windows of {})", count,
-                   streams.size(), a->input, clips.size(), a->train_dataset);
+                   streams.size(), a->input, windows, a->train_dataset);
   });
 }
 
@@ -264,8 +148,8 @@ void addDetectEval(CLI::App& action, Global& global) {
     if (step->count() == 0) a->train_step = o.train_step_s;
     if (a->method.empty()) a->method = o.online_method;
     checkStep(a->train_step);
-    const Method method = methodFor(a->method, o);
-    const Dataset d = loadDataset(a->dataset, a->format, a->label_file, method.describe, global.config.io);
+    const action::OnlineMethod method = action::onlineMethod(a->method, o);
+    const action::LabelledStreams d = action::readLabelledStreams(a->dataset, a->format, a->label_file, method.describe, global.config.io);
     std::set<int> subjects;
     for (const action::ActionStream& s : d.streams) subjects.insert(s.subject);
     Progress progress("detecting", subjects.size(), !global.quiet);

@@ -19,7 +19,7 @@
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 #ifdef RGBDP_HAVE_PCL_BASELINE
 #include "rgbd_people/baseline/pcl_people.h"
 #endif
@@ -188,31 +188,18 @@ void addBenchTrack(CLI::App& bench, Global& global) {
         po.sampling_factor = int(std::lround(1.0 / scale));
         baseline::PclPeopleDetector pcl(po);
         pcl.detect(frames.front(), plane.coefficients());  // warm-up, untimed
-        track::Tracker tracker(c.tracker, c.color_classifier);
+        track::TrackingPipeline tracking(c);  // its tracking half only (processDetections)
         std::vector<double> bd, bt, bc, btot;
         std::size_t btracks = 0;
         for (const Frame& f : frames) {
           DetectionFrame pd = pcl.detect(f, plane.coefficients());
           bd.push_back(pcl.lastMilliseconds());
           bc.push_back(pcl.lastConversionMilliseconds());
-          const auto t0 = std::chrono::steady_clock::now();
-          track::TrackerInput in;
-          in.detections = std::move(pd);
-          in.detections.frame = f.index;
-          in.detections.stamp = f.stamp;
-          const std::optional<Pose> pose = track::worldFromCamera(f, plane, c.tracker);
-          TrackFrame tf;
-          if (pose) {
-            in.world_from_camera = *pose;
-            in.min_confidence = po.min_confidence;
-            in.view = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
-            tf = tracker.update(in);
-          } else {
-            tf = tracker.predicted(f.stamp);
-          }
-          bt.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          const track::PipelineResult tr =
+              tracking.processDetections(f, std::move(pd), plane, po.min_confidence, c.detector.min_confidence_depth);
+          bt.push_back(tr.track_ms);
           btot.push_back(bd.back() + bt.back());
-          for (const Track& t : tf.tracks) btracks += t.state == TrackState::Validated;
+          for (const Track& t : tr.tracks.tracks) btracks += t.state == TrackState::Validated;
         }
         row.base_detect_ms = median(bd);
         row.base_track_ms = median(bt);

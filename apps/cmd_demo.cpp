@@ -63,7 +63,7 @@ void addDemo(CLI::App& app, Global& global) {
     const TrackRunSummary s = runTracking(run, global.config, global.quiet);
 
     // 3. Score the tracks against the recording's ground truth (thesis 3.9.1).
-    const std::vector<FrameTruth> truth = eval::readRecordingTruth(rec_dir);
+    const std::vector<FrameTruth> truth = readRecordingTruth(rec_dir);
     const std::vector<TrackFrame> tracks = readTracksJsonl(run.output);
     const std::vector<eval::MotFrame> frames = eval::motFramesFromTracks(tracks, truth, 0.5);
     eval::MotOptions o2, o3;

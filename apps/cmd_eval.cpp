@@ -11,6 +11,7 @@
 #include <set>
 
 #include "cli.h"
+#include "rgbd_people/io/recording.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/detection_eval.h"
 #include "rgbd_people/eval/mot_eval.h"
@@ -98,7 +99,7 @@ void addEval(CLI::App& app, Global& global) {
       throw Error("eval detect", e.problem());
     }
 
-    const std::vector<FrameTruth> truth = eval::readRecordingTruth(a->truth);
+    const std::vector<FrameTruth> truth = readRecordingTruth(a->truth);
     std::vector<Run> runs;
     std::set<std::string> used;
     for (std::size_t i = 0; i < inputs; ++i) {

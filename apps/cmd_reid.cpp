@@ -18,10 +18,11 @@
 #include "reid_longterm_cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/reid_eval.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/reid/signature.h"
+#include "rgbd_people/pipeline/reid_recordings.h"
 #include "rgbd_people/suites/reid_suite.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 
@@ -113,9 +114,6 @@ void writeCmc(const std::string& path, const std::vector<suites::ReidMethodResul
   eval::writeCmcPlot(path, curves, title);
 }
 
-// Person views of a recording: every frame's ground-truth persons with a tracker skeleton, their
-// mask from the person-id image. person = sequence = the truth id. `view` sees each one (the images
-// are valid during the call). Throws Error(folder, ...) for a recording without such views.
 // Skeletons of the views: "tracker" (recorded) or "estimated" (the project's own skeletal tracker on the
 // person's mask; issue 10). Returns the estimator's forest for "estimated", else nothing.
 std::optional<pose::BodyPartForest> skeletonForest(const std::string& skeletons, const Config& config) {
@@ -123,96 +121,6 @@ std::optional<pose::BodyPartForest> skeletonForest(const std::string& skeletons,
   if (skeletons != "estimated") throw Error("--skeletons", "must be tracker or estimated (got '" + skeletons + "')");
   config.skeleton.validate();
   return pose::BodyPartForest::load(config.skeleton.model.empty() ? pose::defaultModelPath() : config.skeleton.model);
-}
-
-std::size_t recordingViews(const std::string& folder, const std::function<void(const reid::PersonView&)>& view,
-                           const Config& config, const std::optional<pose::BodyPartForest>& forest) {
-  if (!isRecording(folder)) throw Error(folder, "not a recording folder (no recording.yaml)");
-  RecordingSource source(folder);
-  if (!source.info().has_groundtruth)
-    throw Error(folder, "recording has no ground truth (reid needs person masks and tracker skeletons, e.g. "
-                        "from rgbd-people simulate)");
-  Frame frame;
-  std::size_t views = 0, masks = 0, skeletons = 0;
-  reid::PersonView v;
-  std::optional<pose::SkeletonEstimator> estimator;
-  if (forest) estimator.emplace(config.skeleton, *forest);
-  while (source.next(frame)) {
-    const FrameTruth* truth = source.truth(std::size_t(frame.index));
-    if (!truth) continue;
-    bool any_skeleton = false;
-    for (const PersonTruth& p : truth->persons)
-      any_skeleton = any_skeleton || p.tracker_skeleton.has_value() || estimator.has_value();
-    skeletons += any_skeleton;
-    if (!any_skeleton || truth->person_mask.empty()) continue;
-    ++masks;
-    const cv::Mat ids = source.loadTruthImage(truth->person_mask);
-    if (ids.type() != CV_16UC1 || ids.size() != frame.depth.size())
-      throw Error(folder + "/" + truth->person_mask, "person mask must be a 16-bit single-channel image of the depth size");
-    for (const PersonTruth& p : truth->persons) {
-      if (!estimator && !p.tracker_skeleton) continue;
-      v.frame = frame;
-      cv::compare(ids, cv::Scalar(p.id), v.mask, cv::CMP_EQ);
-      if (estimator) {
-        std::optional<Skeleton> est = estimator->estimate(frame, v.mask, p.id, std::nullopt, p.height);
-        if (!est) continue;
-        const JointSet set = p.tracker_skeleton ? p.tracker_skeleton->jointSet() : JointSet::Kinect20;
-        v.skeleton = set == JointSet::Kinect20 ? *est : est->toJointSet(set);
-      } else {
-        v.skeleton = *p.tracker_skeleton;
-      }
-      v.person = p.id;
-      v.sequence = p.id;
-      view(v);
-      ++views;
-    }
-  }
-  if (skeletons == 0) throw Error(folder, "no frame has a tracker skeleton in its ground truth");
-  if (masks == 0) throw Error(folder, "no frame with tracker skeletons has a person mask in its ground truth");
-  return views;
-}
-
-// The long-term samples of a recording's person views (clouds voxel-gridded at half
-// reid_longterm.model_voxel_m); a probe's sequences are numbered apart from a gallery's.
-std::vector<suites::LongTermSample> longTermRecordingSamples(const std::string& folder, const Config& config,
-                                                             const std::optional<pose::BodyPartForest>& forest,
-                                                             bool probe) {
-  std::vector<suites::LongTermSample> out;
-  const double voxel = 0.5 * config.reid_longterm.model_voxel_m;
-  reid::FaceFinder faces(config.reid_face);  // face methods and the Kinect frame selection (4.2.7)
-  recordingViews(folder, [&](const reid::PersonView& v) {
-    out.push_back(suites::longTermSample(v, voxel, &faces));
-    if (probe) out.back().sequence = -1 - v.person;  // another sequence than the gallery's
-  }, config, forest);
-  return out;
-}
-
-// Signatures of every usable view of a recording, per method, with the extraction times.
-struct RecordingSignatures {
-  std::vector<std::vector<reid::Signature>> sigs;  // [method]
-  std::vector<std::vector<double>> ms;             // [method]
-  std::size_t views = 0, usable = 0;
-};
-RecordingSignatures recordingSignatures(const std::string& folder,
-                                        const std::vector<std::unique_ptr<reid::Extractor>>& extractors,
-                                        const ReidOptions& filter, const Config& config,
-                                        const std::optional<pose::BodyPartForest>& forest) {
-  RecordingSignatures out;
-  out.sigs.resize(extractors.size());
-  out.ms.resize(extractors.size());
-  out.views = recordingViews(folder, [&](const reid::PersonView& v) {
-    if (!reid::usableView(v, filter)) return;
-    ++out.usable;
-    for (std::size_t m = 0; m < extractors.size(); ++m) {
-      const auto t0 = std::chrono::steady_clock::now();
-      out.sigs[m].push_back(extractors[m]->compute(v));
-      out.ms[m].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-  }, config, forest);
-  if (out.usable == 0)
-    throw Error(folder, "none of its " + std::to_string(out.views) +
-                            " person views is usable (reid.max_range, reid.border_margin, reid.min_tracked_joints)");
-  return out;
 }
 
 void addReidBench(CLI::App& reid, Global& global) {
@@ -303,14 +211,14 @@ void addReidEval(CLI::App& reid, Global& global) {
     const std::vector<std::string> methods = resolveMethods(a->methods, global.config.reid.method);
     const auto forest = skeletonForest(a->skeletons, global.config);
     if (longTermMethods(methods)) {  // cmd_reid_longterm.cpp
-      const auto g = longTermRecordingSamples(a->gallery, global.config, forest, false);
-      const auto p = longTermRecordingSamples(a->probe, global.config, forest, true);
+      const auto g = reid::longTermRecordingSamples(a->gallery, global.config, forest, false);
+      const auto p = reid::longTermRecordingSamples(a->probe, global.config, forest, true);
       runLongTermEval(g, p, methods, a->lt, {a->json, a->cmc_plot, ""}, a->gallery, a->probe, global);
       return;
     }
     const auto extractors = makeExtractors(methods, global.config.reid);
-    RecordingSignatures g = recordingSignatures(a->gallery, extractors, global.config.reid, global.config, forest);
-    RecordingSignatures p = recordingSignatures(a->probe, extractors, global.config.reid, global.config, forest);
+    reid::RecordingSignatures g = reid::recordingSignatures(a->gallery, extractors, global.config.reid, global.config, forest);
+    reid::RecordingSignatures p = reid::recordingSignatures(a->probe, extractors, global.config.reid, global.config, forest);
     std::vector<suites::ReidMethodResult> results;
     for (std::size_t m = 0; m < methods.size(); ++m) {
       ReidOptions o = global.config.reid;
@@ -354,7 +262,7 @@ void addReidEnroll(CLI::App& reid, Global& global) {
     if (!a->method.empty()) o.method = a->method;
     std::vector<std::unique_ptr<reid::Extractor>> ex;
     ex.push_back(reid::makeExtractor(o));
-    RecordingSignatures s = recordingSignatures(a->recording, ex, o, global.config,
+    reid::RecordingSignatures s = reid::recordingSignatures(a->recording, ex, o, global.config,
                                                 skeletonForest(a->skeletons, global.config));
     reid::Gallery gallery(o);
     for (reid::Signature& sig : s.sigs[0]) gallery.add(std::move(sig));
@@ -392,7 +300,7 @@ void addReidIdentify(CLI::App& reid, Global& global) {
     std::vector<std::string> lines;
     std::map<int, std::vector<eval::ReidProbe>> per_sequence;
     std::size_t usable = 0;
-    const std::size_t views = recordingViews(a->recording, [&](const reid::PersonView& v) {
+    const std::size_t views = reid::recordingViews(a->recording, [&](const reid::PersonView& v) {
       if (!reid::usableView(v, global.config.reid)) return;
       ++usable;
       const reid::Signature sig = ex[0]->compute(v);
@@ -461,7 +369,7 @@ void addReid(CLI::App& app, Global& global) {
   addReidEnroll(*reid, global);
   addReidIdentify(*reid, global);
   addReidModel(*reid, global, [](const std::string& folder, const std::string& skeletons, const Config& config) {
-    return longTermRecordingSamples(folder, config, skeletonForest(skeletons, config), false);
+    return reid::longTermRecordingSamples(folder, config, skeletonForest(skeletons, config), false);
   });
 }
 

@@ -1,6 +1,6 @@
 // rgbd-people reid bench / reid eval with the long-term methods (thesis 4.2.7, Tables 4.2 and 4.4;
 // docs/reid-longterm.md, "Benchmarks"). Thin: the suite and the scoring are suites::runLongTermSuite
-// and suites::scoreLongTerm.
+// and reid::scoreLongTerm.
 #include <spdlog/spdlog.h>
 
 #include <nlohmann/json.hpp>
@@ -14,7 +14,8 @@
 
 #include "reid_longterm_cli.h"
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/pipeline/body_model_files.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/viz/draw.h"
 
 namespace rgbd_people::cli {
@@ -37,7 +38,7 @@ json scoresJson(const eval::ReidScores& s) {
   return j;
 }
 
-json resultJson(const suites::LongTermResult& r, json head) {
+json resultJson(const reid::LongTermResult& r, json head) {
   head["gallery_views"] = r.gallery_views;
   head["probe_views"] = r.probe_views;
   head["gallery_selected"] = r.gallery_selected;
@@ -71,7 +72,7 @@ json resultJson(const suites::LongTermResult& r, json head) {
 }
 
 // Tables 4.2 / 4.4: cross validation and test, rank-1, nAUC, R1 multi.
-std::string tableMarkdown(const suites::LongTermResult& r, const std::string& test_name) {
+std::string tableMarkdown(const reid::LongTermResult& r, const std::string& test_name) {
   std::ostringstream o;
   o << "| method | CV rank-1 % | CV nAUC % | CV R1 multi % | " << test_name << " rank-1 % | nAUC % | R1 multi % | match ms | gallery / "
     << test_name << " frames |\n";
@@ -91,7 +92,7 @@ std::string tableMarkdown(const suites::LongTermResult& r, const std::string& te
   return o.str();
 }
 
-std::string summary(const suites::LongTermResult& r) {
+std::string summary(const reid::LongTermResult& r) {
   std::ostringstream o;
   char buf[400];
   std::snprintf(buf, sizeof buf,
@@ -114,7 +115,7 @@ std::string summary(const suites::LongTermResult& r) {
   return o.str();
 }
 
-void writeOutputs(const suites::LongTermResult& r, const LongTermArgs& args, const LongTermOutputs& out,
+void writeOutputs(const reid::LongTermResult& r, const LongTermArgs& args, const LongTermOutputs& out,
                   const std::string& title, const std::string& md) {
   if (!out.cmc_plot.empty()) {
     std::vector<std::pair<std::string, std::vector<double>>> curves;
@@ -125,9 +126,9 @@ void writeOutputs(const suites::LongTermResult& r, const LongTermArgs& args, con
   if (!out.report.empty()) writeFileAtomic(out.report, md);
 }
 
-suites::LongTermScoreOptions scoreOptions(const std::vector<std::string>& methods, const LongTermArgs& args, int jobs,
+reid::LongTermScoreOptions scoreOptions(const std::vector<std::string>& methods, const LongTermArgs& args, int jobs,
                                           Global& global) {
-  suites::LongTermScoreOptions so;
+  reid::LongTermScoreOptions so;
   so.methods = methods;
   so.folds = args.folds;
   so.model_frames = args.model_frames;
@@ -152,7 +153,7 @@ void addLongTermOptions(CLI::App& cmd, LongTermArgs& a) {
 
 bool longTermMethods(const std::vector<std::string>& methods) {
   std::size_t n = 0;
-  for (const std::string& m : methods) n += suites::isLongTermMethod(m);
+  for (const std::string& m : methods) n += reid::isLongTermMethod(m);
   if (n != 0 && n != methods.size())
     throw Error("--method", "long-term methods (pcm, pcm-no-warp, skeleton, pcm+skeleton, face, face+skeleton) cannot be mixed with short-term ones");
   return n != 0;
@@ -194,11 +195,11 @@ void runLongTermBench(const suites::ReidSuiteOptions& o, const std::vector<std::
   }
 }
 
-void runLongTermEval(const std::vector<suites::LongTermSample>& gallery, const std::vector<suites::LongTermSample>& probes,
+void runLongTermEval(const std::vector<reid::LongTermSample>& gallery, const std::vector<reid::LongTermSample>& probes,
                      const std::vector<std::string>& methods, const LongTermArgs& args, const LongTermOutputs& out,
                      const std::string& gallery_name, const std::string& probe_name, Global& global) {
-  const suites::LongTermResult r =
-      suites::scoreLongTerm(gallery, probes, scoreOptions(methods, args, 2, global), global.config);
+  const reid::LongTermResult r =
+      reid::scoreLongTerm(gallery, probes, scoreOptions(methods, args, 2, global), global.config);
   std::ostringstream md;
   md << "gallery " << gallery_name << ", probe " << probe_name << "\n\n" << summary(r) << "\n" << tableMarkdown(r, "probe");
   writeOutputs(r, args, out, probe_name, md.str());
@@ -249,7 +250,7 @@ void addReidModel(CLI::App& reid, Global& global, RecordingSamples recording_sam
     if (b->format != "ply" && b->format != "pcd") throw Error("--format", "must be ply or pcd (got '" + b->format + "')");
     if (b->set != "gallery" && b->set != "probe") throw Error("--set", "must be gallery or probe (got '" + b->set + "')");
     if (!b->view.empty() && b->person < 0) throw Error("--view", "needs --person");
-    std::vector<suites::LongTermSample> samples;
+    std::vector<reid::LongTermSample> samples;
     if (!b->recording.empty()) {
       samples = recording_samples(b->recording, b->skeletons, global.config);
     } else {
@@ -259,21 +260,21 @@ void addReidModel(CLI::App& reid, Global& global, RecordingSamples recording_sam
       lo.people = b->people;
       lo.frames = b->frames;
       lo.score.jobs = b->jobs;
-      std::vector<suites::LongTermSample> gallery, probes;
+      std::vector<reid::LongTermSample> gallery, probes;
       suites::generateLongTermSamples(lo, global.config, gallery, probes);
       samples = std::move(b->set == "gallery" ? gallery : probes);
     }
     if (b->person >= 0) {
-      std::vector<suites::LongTermSample> mine;
+      std::vector<reid::LongTermSample> mine;
       for (auto& s : samples)
         if (s.person == b->person) mine.push_back(std::move(s));
       if (mine.empty()) throw Error("--person", "no view of person " + std::to_string(b->person));
       samples = std::move(mine);
     }
-    suites::LongTermScoreOptions so;
+    reid::LongTermScoreOptions so;
     so.model_frames = b->model_frames;
     so.jobs = b->jobs;
-    const std::map<int, reid::BodyModel> models = suites::buildBodyModels(samples, so, global.config);
+    const std::map<int, reid::BodyModel> models = reid::buildBodyModels(samples, so, global.config);
     if (b->person < 0) std::filesystem::create_directories(b->output);
     for (const auto& [person, m] : models) {
       const std::string path =

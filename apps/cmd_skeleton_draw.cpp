@@ -19,8 +19,8 @@
 #include "cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
-#include "rgbd_people/detect/person_mask.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/pose/person_mask.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/sim/body.h"
@@ -107,7 +107,7 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
       for (std::size_t i = 0; i < r.frame.detections.size() && r.ground.plane; ++i) {
         const Detection& d = r.frame.detections[i];
         const auto t0 = std::chrono::steady_clock::now();
-        const cv::Mat mask = detect::personMask(f, d, *r.ground.plane, c.skeleton);
+        const cv::Mat mask = pose::personMask(f, d, *r.ground.plane, c.skeleton);
         const std::optional<Skeleton> s = estimator.estimate(f, mask, -1, std::nullopt, d.height);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (!s) continue;

@@ -16,8 +16,7 @@
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/io/mot.h"
-#include "rgbd_people/reid/track_linker.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 #include "rgbd_people/viz/draw.h"
 #include "rgbd_people/viz/topview.h"
 #include "rgbd_people/viz/video.h"
@@ -41,12 +40,6 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (!a.video.empty()) video = std::make_unique<VideoWriter>(a.video, config.output);
   MotTrackFilter filter;  // what the MOT file reports: validated tracks, occluded ones included
   filter.include_new = false;
-  // Re-identification of new tracks against lost ones (reid_track; docs/tracking.md): without a
-  // skeletal tracker the signature is the colour histogram of each detection's own samples.
-  ReidOptions link_reid = config.reid;
-  link_reid.method = "global-hist";
-  std::optional<reid::TrackLinker> linker;
-  if (config.reid_track.enabled) linker.emplace(config.reid_track, link_reid);
 
   TrackRunSummary s;
   std::vector<TrackFrame> all;
@@ -56,16 +49,8 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   Progress progress("tracking", std::min(source->frameCount().value_or(0), a.max_frames), !quiet && !a.output.empty());
   Frame f;
   while (s.frames < a.max_frames && source->next(f)) {
+    // Detection, tracking, skeletons and (reid_track.enabled) re-identification of lost tracks.
     track::PipelineResult r = pipeline.process(f);
-    if (linker) {
-      std::map<int, reid::Signature> signatures;  // key: the detection's index in the tracker's input
-      if (r.input)
-        for (std::size_t j = 0; j < r.input->detections.detections.size(); ++j) {
-          const Detection& d = r.input->detections.detections[j];
-          if (!d.colors.empty()) signatures[int(j)] = reid::colorSamplesSignature(d.colors, link_reid);
-        }
-      r.tracks = linker->update(r.tracks, signatures);
-    }
     detect_ms.push_back(r.detect_ms);
     track_ms.push_back(r.track_ms);
     if (a.skeletons) skeleton_ms.push_back(r.skeleton_ms);

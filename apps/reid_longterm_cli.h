@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "rgbd_people/pipeline/reid_longterm.h"
 #include "rgbd_people/suites/reid_longterm_suite.h"
 #include "rgbd_people/suites/reid_suite.h"
 
@@ -39,13 +40,13 @@ void runLongTermBench(const suites::ReidSuiteOptions& o, const std::vector<std::
                       const LongTermArgs& args, const LongTermOutputs& out, Global& global);
 
 /// `reid eval` with long-term methods on samples of recorded views.
-void runLongTermEval(const std::vector<suites::LongTermSample>& gallery, const std::vector<suites::LongTermSample>& probes,
+void runLongTermEval(const std::vector<reid::LongTermSample>& gallery, const std::vector<reid::LongTermSample>& probes,
                      const std::vector<std::string>& methods, const LongTermArgs& args, const LongTermOutputs& out,
                      const std::string& gallery_name, const std::string& probe_name, Global& global);
 
 /// The samples of a recording's person views: (folder, --skeletons, config) -> samples (cmd_reid.cpp).
 using RecordingSamples =
-    std::function<std::vector<suites::LongTermSample>(const std::string&, const std::string&, const Config&)>;
+    std::function<std::vector<reid::LongTermSample>(const std::string&, const std::string&, const Config&)>;
 
 /// `reid model build` (body models of a suite's or a recording's people, as PCD / PLY, thesis 4.2.3)
 /// and `reid model view` (a model as a PNG: front, side and back).

@@ -12,7 +12,7 @@ endif()
 
 # Synthetic-world renderer and sensor model (issue 3: one VGA frame with five people in <= 20 ms).
 add_executable(bench_render bench_render.cpp)
-target_link_libraries(bench_render PRIVATE rgbd_people_sim benchmark::benchmark)
+target_link_libraries(bench_render PRIVATE rgbd_people benchmark::benchmark)
 rgbdp_warnings(bench_render)
 
 # Online colour appearance classifier (issue 5: update <= 60 us, confidence <= 3 us, histogram <= 30 us).

@@ -2,6 +2,7 @@
 // Target (issue 3): one frame in at most 20 ms on one core. Run: bench_render --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"

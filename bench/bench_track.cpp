@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "rgbd_people/core/statistics.h"
 #include "rgbd_people/core/assignment.h"
 #include "rgbd_people/track/tracker.h"
 #include "rgbd_people/track/ukf.h"
@@ -108,11 +109,6 @@ class WalkingCrowd {
   std::int64_t frame_ = 0;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 // Tracker::update with range(0) people and appearance kModes[range(1)], after 90 warm-up frames.
 // Counters: mean live tracks per frame (= people in steady state), tracks created per 1000 timed
@@ -150,13 +146,13 @@ void BM_TrackerUpdate(benchmark::State& state) {
   state.counters["new_per_1k"] = frames ? 1000.0 * double(tracker.stats().tracks_created - created_before) / double(frames) : 0.0;
   // Medians per frame: robust to the other sessions' processes preempting this one (the Time
   // column is the mean, which preemption inflates on the shared machine).
-  state.counters["median_us"] = 1e3 * median(wall);
-  state.counters["total_us"] = 1e3 * median(total);
-  state.counters["other_us"] = 1e3 * median(other);
-  state.counters["predict_us"] = 1e3 * median(predict);
-  state.counters["cost_us"] = 1e3 * median(cost);
-  state.counters["assign_us"] = 1e3 * median(assign);
-  state.counters["update_us"] = 1e3 * median(update);
+  state.counters["median_us"] = 1e3 * upperMedian(wall);
+  state.counters["total_us"] = 1e3 * upperMedian(total);
+  state.counters["other_us"] = 1e3 * upperMedian(other);
+  state.counters["predict_us"] = 1e3 * upperMedian(predict);
+  state.counters["cost_us"] = 1e3 * upperMedian(cost);
+  state.counters["assign_us"] = 1e3 * upperMedian(assign);
+  state.counters["update_us"] = 1e3 * upperMedian(update);
   state.SetLabel(std::to_string(people) + " people, " + kModes[state.range(1)]);
 }
 

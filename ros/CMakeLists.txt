@@ -133,7 +133,7 @@ rgbdp_warnings(rgbd_people_ros_harness)
 # ---- bench_ros: frame rates of the nodes and nodelets against the library (docs/ros.md, "Speed") --
 if(RGBDP_BUILD_BENCH AND TARGET rgbd_people_nodelets)
   add_executable(bench_ros ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_ros.cpp)
-  target_link_libraries(bench_ros PRIVATE rgbd_people_ros rgbd_people_nodelets rgbd_people_ros_harness)
+  target_link_libraries(bench_ros PRIVATE rgbd_people_ros rgbd_people_nodelets rgbd_people_ros_harness rgbd_people_suites)
   target_compile_definitions(bench_ros PRIVATE RGBDP_ROS_BIN_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   rgbdp_warnings(bench_ros)
   add_dependencies(bench_ros rgbd_people_detector rgbd_people_tracker)

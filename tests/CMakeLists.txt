@@ -5,7 +5,7 @@ get_filename_component(RGBDP_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" 
 
 add_library(rgbdp_test_support STATIC support/test_support.cpp)
 target_include_directories(rgbdp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rgbdp_test_support PUBLIC rgbd_people GTest::gtest)
+target_link_libraries(rgbdp_test_support PUBLIC rgbd_people rgbd_people_suites GTest::gtest)
 target_compile_definitions(rgbdp_test_support PUBLIC
   RGBDP_SHARED_DATA="${RGBDP_SHARED_DATA}"
   RGBDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

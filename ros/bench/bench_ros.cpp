@@ -30,8 +30,9 @@
 #include <thread>
 #include <vector>
 
+#include "rgbd_people/core/statistics.h"
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/sim/world.h"
 #include "rgbd_people/suites/tracking_suite.h"
@@ -49,11 +50,6 @@ namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 /// One camera's frames as the messages a driver would publish.
 struct Stream {
@@ -367,7 +363,7 @@ int main(int argc, char** argv) {
   rows.push_back(runNodelets(3));
   if (netns) rows.push_back(runNodes("nodes, 3 detector hosts + 1 tracker host (netns LAN, same 2 cores)", 3, true));
 
-  const double lib_det_ms = 1000.0 / median(lib1.det), node_det_ms = 1000.0 / median(rows[1].det);
+  const double lib_det_ms = 1000.0 / upperMedian(lib1.det), node_det_ms = 1000.0 / upperMedian(rows[1].det);
   std::printf("\n%zu frames per stream at %s, %d repeats (medians), %zu frames in flight per stream, %u cores\n\n", frames,
               scale == 0.5 ? "QVGA" : scale == 1.0 ? "VGA" : "scaled", repeats, window, std::thread::hardware_concurrency());
   std::printf("| set-up | streams | detector fps per stream | detector + tracker fps per stream | thesis Table 3.11 |\n|---|---|---|---|---|\n");
@@ -376,7 +372,7 @@ int main(int argc, char** argv) {
     if (r.setup.rfind("nodes, one host", 0) == 0 && r.streams == 1) thesis = "28 / 26 (PC1), 23 / 19 (PC2)";
     if (r.setup.rfind("nodes, one host", 0) == 0 && r.streams == 3) thesis = "- / 15 (PC2)";
     if (r.setup.rfind("nodes, 3 detector", 0) == 0) thesis = "58 / 31 (4 PCs)";
-    std::printf("| %s | %zu | %.1f | %.1f | %s |\n", r.setup.c_str(), r.streams, median(r.det), median(r.trk), thesis);
+    std::printf("| %s | %zu | %.1f | %.1f | %s |\n", r.setup.c_str(), r.streams, upperMedian(r.det), upperMedian(r.trk), thesis);
   }
   std::printf("\ntransport overhead per frame (one stream, detector node against the library's detector): %.2f ms (%.2f vs %.2f ms)\n",
               node_det_ms - lib_det_ms, node_det_ms, lib_det_ms);

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/pose/person_mask.h"
 #include "rgbd_people/viz/draw.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"
@@ -99,7 +99,7 @@ void DetectorCore::process(Frame& frame) {
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < r.frame.detections.size(); ++k) {
       const Detection& d = r.frame.detections[k];
-      const cv::Mat mask = detect::personMask(frame, d, *r.ground.plane, config_.skeleton);
+      const cv::Mat mask = pose::personMask(frame, d, *r.ground.plane, config_.skeleton);
       const std::optional<Skeleton> s = skeletons_->estimate(frame, mask, -1, std::nullopt, d.height);
       if (s) {
         msg->detections[k].skeleton.push_back(toMessage(*s));

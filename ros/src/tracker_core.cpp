@@ -12,7 +12,7 @@ namespace rgbd_people::ros_adapter {
 
 TrackerCore::TrackerCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : config_(configFromParameters(private_nh)), nh_(nh), pnh_(private_nh), markers_(config_.ros.trajectory_length) {
-  tracker_ = std::make_unique<track::Tracker>(config_.tracker, config_.color_classifier);
+  tracker_ = std::make_unique<track::PeopleTracker>(config_);
   tracker_->setLogger([](const std::string& m) { ROS_WARN_STREAM("tracker: " << m); });
   fuser_ = std::make_unique<track::FrameFuser>(config_.tracker.max_delay);
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));

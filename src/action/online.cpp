@@ -414,83 +414,10 @@ std::shared_ptr<const ClipClassifier> trainSkeletonWindowClassifier(const std::v
   return std::make_shared<SkeletonWindowClassifier>(method, o, trainClipClassifier(described, classes, o));
 }
 
-std::vector<ActionStream> utkinectStreams(const std::vector<SkeletonSequence>& sequences,
-                                          const SkeletonDescriber& describe) {
-  const std::vector<std::string>& names = utkinectActions();
-  std::vector<ActionStream> out;
-  for (const SkeletonSequence& q : sequences) {
-    ActionStream s;
-    s.name = q.name;
-    s.subject = q.subject;
-    std::vector<Skeleton> skeletons;
-    for (const SkeletonFrame& f : q.frames) {
-      if (f.skeletons.empty()) continue;
-      skeletons.push_back(f.skeletons.front());
-      s.stamps.push_back(f.stamp);
-      s.frame_numbers.push_back(f.frame);
-    }
-    if (skeletons.empty()) throw Error(q.source, "sequence has no skeletons");
-    for (const ActionSegment& seg : q.segments) {
-      const auto it = std::find(names.begin(), names.end(), seg.label);
-      if (it == names.end()) throw Error(q.source, "unknown UTKinect action '" + seg.label + "'");
-      s.truth.push_back({int(it - names.begin()), seg.start, seg.end});
-    }
-    s.frames = describeChecked(describe, skeletons, q.source);
-    checkStream(s);
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-std::vector<std::string> recordingActionLabels(const RecordingSource& recording) {
-  std::set<std::string> labels;
-  for (const ActionTruth& a : recording.actions()) labels.insert(a.label);
-  return {labels.begin(), labels.end()};
-}
-
-std::vector<ActionStream> recordingStreams(const RecordingSource& recording, const std::vector<std::string>& classes,
-                                           const SkeletonDescriber& describe, bool tracker, bool with_truth) {
-  const std::string src = recording.name();
-  struct Person {
-    std::vector<Skeleton> skeletons;
-    std::vector<double> stamps;
-    std::vector<std::int64_t> frames;
-  };
-  std::map<int, Person> persons;
-  for (std::size_t i = 0; i < recording.records().size(); ++i) {
-    const FrameTruth* t = recording.truth(i);
-    if (!t) continue;
-    for (const PersonTruth& p : t->persons) {
-      const std::optional<Skeleton>& sk = tracker ? p.tracker_skeleton : p.skeleton;
-      if (!sk) continue;
-      Person& q = persons[p.id];
-      if (!q.stamps.empty() && !(t->stamp > q.stamps.back())) continue;  // repeated stamp: keep the first
-      q.skeletons.push_back(*sk);
-      q.stamps.push_back(t->stamp);
-      q.frames.push_back(t->index);
-    }
-  }
-  if (persons.empty())
-    throw Error(src, std::string("no person has a ") + (tracker ? "tracker skeleton" : "skeleton") +
-                         " in the ground truth");
-  std::vector<ActionStream> out;
-  for (auto& [id, q] : persons) {
-    ActionStream s;
-    s.name = src + " person " + std::to_string(id);
-    s.subject = id;
-    s.stamps = std::move(q.stamps);
-    s.frame_numbers = std::move(q.frames);
-    for (const ActionTruth& a : recording.actions()) {
-      if (a.person != id || !with_truth) continue;
-      const auto it = std::find(classes.begin(), classes.end(), a.label);
-      if (it == classes.end()) throw Error(src, "action '" + a.label + "' is not one of the classifier's classes");
-      s.truth.push_back({int(it - classes.begin()), a.start, a.end});
-    }
-    s.frames = describeChecked(describe, q.skeletons, src);
-    checkStream(s);
-    out.push_back(std::move(s));
-  }
-  return out;
+void describeStream(ActionStream& stream, const SkeletonDescriber& describe, const std::vector<Skeleton>& skeletons,
+                    const std::string& source) {
+  stream.frames = describeChecked(describe, skeletons, source);
+  checkStream(stream);
 }
 
 std::vector<StreamDetections> detectLeaveOnePersonOut(
@@ -526,6 +453,43 @@ std::vector<StreamDetections> detectLeaveOnePersonOut(
   }
   std::sort(out.begin(), out.end(), [](const StreamDetections& a, const StreamDetections& b) { return a.stream < b.stream; });
   return out;
+}
+
+OnlineMethod onlineMethod(const std::string& method, const ActionOptions& options) {
+  OnlineMethod m;
+  if (method == "joints") {
+    const double h = options.standard_height;
+    m.describe = [h](const std::vector<Skeleton>& s) { return relativeJointDescriptors(s, h); };
+  } else if (isSkeletonMethod(method) && isClipLevelMethod(method)) {
+    m.describe = [](const std::vector<Skeleton>& s) { return rawJointRows(s); };
+    m.train = [method, options](const std::vector<ClipFeatures>& clips, int classes) {
+      return trainSkeletonWindowClassifier(clips, classes, method, options);
+    };
+  } else if (isSkeletonMethod(method)) {
+    m.describe = [method, options](const std::vector<Skeleton>& s) {
+      return skeletonClipFeatures(s, method, options, "stream").frames;
+    };
+  } else {
+    std::string names = "joints";
+    for (const std::string& n : skeletonMethods()) names += ", " + n;
+    throw Error("action", "unknown skeleton method '" + method + "' for online detection (known: " + names + ")");
+  }
+  return m;
+}
+
+std::shared_ptr<const ClipClassifier> trainOnlineClassifier(const std::vector<ActionStream>& streams, int classes,
+                                                            int no_action_class, const OnlineMethod& method,
+                                                            const ActionOptions& options, double step_s,
+                                                            const std::string& source, std::size_t* windows) {
+  std::vector<ClipFeatures> clips;
+  for (const ActionStream& s : streams) {
+    std::vector<ClipFeatures> c = windowTrainingClips(s, options, no_action_class, step_s);
+    clips.insert(clips.end(), c.begin(), c.end());
+  }
+  if (clips.empty()) throw Error(source, "no training windows");
+  if (windows) *windows = clips.size();
+  return method.train ? method.train(clips, classes)
+                      : std::shared_ptr<const ClipClassifier>(trainClipClassifier(clips, classes, options));
 }
 
 }  // namespace rgbd_people::action

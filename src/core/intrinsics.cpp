@@ -4,16 +4,11 @@
 #include <sstream>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
 
 namespace rgbd_people {
 
-Intrinsics Intrinsics::kinectV1() { return kinectV1(IoOptions()); }
-
-Intrinsics Intrinsics::kinectV1(const IoOptions& io) {
-  const Intrinsics k{io.kinect_fx, io.kinect_fy, io.kinect_cx, io.kinect_cy, io.kinect_width, io.kinect_height};
-  k.validate("io.kinect_* parameters");
-  return k;
+Intrinsics Intrinsics::kinectV1() {
+  return Intrinsics{kKinectFx, kKinectFy, kKinectCx, kKinectCy, kKinectWidth, kKinectHeight};
 }
 
 bool Intrinsics::valid() const {

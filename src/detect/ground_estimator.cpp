@@ -18,43 +18,9 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-// Parses a list of exactly `count` finite numbers separated by commas and/or white space.
-// Returns an empty string on success, else the problem.
-std::string parseNumbers(const std::string& text, std::size_t count, std::vector<double>& out) {
-  out.clear();
-  std::size_t i = 0;
-  const std::size_t n = text.size();
-  auto isSep = [](char c) { return c == ',' || c == ' ' || c == '\t'; };
-  while (i < n) {
-    while (i < n && (text[i] == ' ' || text[i] == '\t')) ++i;
-    if (i >= n) break;
-    if (text[i] == ',') return "empty value in \"" + printableExcerpt(text) + "\"";
-    std::size_t j = i;
-    while (j < n && !isSep(text[j])) ++j;
-    const std::string token = text.substr(i, j - i);
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      return "\"" + printableExcerpt(token) + "\" is not a finite number";
-    out.push_back(v);
-    i = j;
-    while (i < n && (text[i] == ' ' || text[i] == '\t')) ++i;
-    if (i < n && text[i] == ',') {
-      ++i;
-      std::size_t k = i;
-      while (k < n && (text[k] == ' ' || text[k] == '\t')) ++k;
-      if (k >= n) return "trailing comma in \"" + printableExcerpt(text) + "\"";
-    }
-  }
-  if (out.size() != count)
-    return "expected " + std::to_string(count) + " numbers, got " + std::to_string(out.size());
-  return {};
-}
-
 GroundPlane parseCoefficients(const std::string& text) {
-  std::vector<double> v;
-  const std::string problem = parseNumbers(text, 4, v);
+  std::vector<double> v(4);
+  const std::string problem = parseNumbers(text, 4, v.data());
   if (!problem.empty()) throw Error("ground", "coefficients: " + problem);
   try {
     return GroundPlane(v[0], v[1], v[2], v[3], "ground");
@@ -64,8 +30,8 @@ GroundPlane parseCoefficients(const std::string& text) {
 }
 
 GroundPlane parsePoints(const std::string& text) {
-  std::vector<double> v;
-  const std::string problem = parseNumbers(text, 9, v);
+  std::vector<double> v(9);
+  const std::string problem = parseNumbers(text, 9, v.data());
   if (!problem.empty()) throw Error("ground", "points: " + problem);
   try {
     return GroundPlane::fromPoints({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, "ground");

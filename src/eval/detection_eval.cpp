@@ -11,7 +11,7 @@
 #include <set>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 
 namespace rgbd_people::eval {
 
@@ -394,16 +394,6 @@ void writeDetPlot(const std::string& path, const std::vector<PlotCurve>& curves,
   }
   require(ok, path, "cannot write the plot (OpenCV imwrite failed)");
   file.commit();
-}
-
-std::vector<FrameTruth> readRecordingTruth(const std::string& folder) {
-  RecordingSource source(folder);
-  std::vector<FrameTruth> out;
-  for (const FrameRecord& r : source.records())
-    if (r.index >= 0)
-      if (const FrameTruth* t = source.truth(static_cast<std::size_t>(r.index))) out.push_back(*t);
-  require(!out.empty(), folder, "the recording has no ground truth (groundtruth.jsonl)");
-  return out;
 }
 
 }  // namespace rgbd_people::eval

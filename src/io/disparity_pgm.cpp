@@ -10,7 +10,7 @@
 #include <system_error>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/image_pairs.h"
 
 namespace fs = std::filesystem;
@@ -156,7 +156,7 @@ Frame decodeDisparityPgm(const std::uint8_t* data, std::size_t size, const std::
   } else if (default_intrinsics) {
     camera = *default_intrinsics;
   } else {
-    camera = Intrinsics::kinectV1(options.io);
+    camera = kinectIntrinsics(options.io);
   }
   Frame frame;
   frame.index = 0;

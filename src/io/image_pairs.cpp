@@ -16,7 +16,7 @@
 #include <system_error>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/intrinsics_yaml.h"
 
 namespace fs = std::filesystem;
@@ -160,7 +160,7 @@ cv::Mat decodeBytes(const std::string& bytes, const std::string& source) {
   return image;
 }
 
-Intrinsics kinectDefaults(const IoOptions& io) { return Intrinsics::kinectV1(io); }
+Intrinsics kinectDefaults(const IoOptions& io) { return kinectIntrinsics(io); }
 
 Frame decodePair(const std::string& depth_bytes, const std::string& depth_source, const std::string& color_bytes,
                  const std::string& color_source, const SourceOptions& options,

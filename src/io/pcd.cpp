@@ -14,7 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "text_lines.h"
 
 namespace fs = std::filesystem;
@@ -630,7 +630,7 @@ void pcdToFrameInto(const PcdCloud& cloud, const SourceOptions& options, std::in
       }
     }
     if (!estimated) {
-      k = Intrinsics::kinectV1(options.io).resized(cloud.width, cloud.height);
+      k = kinectIntrinsics(options.io).resized(cloud.width, cloud.height);
     }
   }
   frame.depth_intrinsics = k;

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "text_lines.h"
 
 namespace rgbd_people {

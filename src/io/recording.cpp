@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "text_lines.h"
 
 namespace fs = std::filesystem;
@@ -594,6 +594,16 @@ cv::Mat RecordingSource::loadTruthImage(const std::string& relative) const {
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw Error(path, "cannot read the ground-truth image");
   return m;
+}
+
+std::vector<FrameTruth> readRecordingTruth(const std::string& folder) {
+  RecordingSource source(folder);
+  std::vector<FrameTruth> out;
+  for (const FrameRecord& r : source.records())
+    if (r.index >= 0)
+      if (const FrameTruth* t = source.truth(static_cast<std::size_t>(r.index))) out.push_back(*t);
+  if (out.empty()) throw Error(folder, "the recording has no ground truth (groundtruth.jsonl)");
+  return out;
 }
 
 }  // namespace rgbd_people

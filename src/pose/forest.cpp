@@ -12,7 +12,7 @@
 
 #include "pose/forest_impl.h"
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 
 #ifndef RGBDP_MODEL_DIR
 #define RGBDP_MODEL_DIR "models"

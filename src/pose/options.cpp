@@ -3,7 +3,7 @@
 #include <string>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 
 namespace rgbd_people {
 namespace {

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "rgbd_people/core/parameters.h"
+
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/joint_proposals.h"
 #include "rgbd_people/pose/person_crop.h"

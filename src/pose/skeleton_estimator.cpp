@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/core/statistics.h"
 #include "skeleton_assembly.h"
 
 namespace rgbd_people::pose {
@@ -61,11 +62,6 @@ const std::array<double, detail::kJoints>& proposalRayOffset() {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -233,7 +229,7 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
     for (int j = 1; j < kJoints; ++j) {
       const auto& h = person->lengths[static_cast<std::size_t>(j)];
       if (h.size() >= kMinLengthSamples) {
-        in.expected[static_cast<std::size_t>(j)] = median(std::vector<double>(h.begin(), h.end()));
+        in.expected[static_cast<std::size_t>(j)] = upperMedian(std::vector<double>(h.begin(), h.end()));
         ++known;
       }
     }

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/options.h"
 
 namespace rgbd_people {
 namespace {

@@ -114,7 +114,7 @@ KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
   options_.validate();
   need(std::isfinite(io.disparity_a) && io.disparity_a != 0 && std::isfinite(io.disparity_b), "io.disparity_a/b",
        "must be finite and a non-zero");
-  intrinsics_ = Intrinsics::kinectV1(io);
+  intrinsics_ = kinectIntrinsics(io);
   if (options_.resolution_scale != 1.0) intrinsics_ = intrinsics_.scaled(options_.resolution_scale);
   // Per-pixel noise comes from fixed tables of Gaussian samples read at a fresh random offset for
   // every image row of every frame: marginally N(0, sigma) per pixel, and ~20x cheaper than drawing.

@@ -215,10 +215,14 @@ struct World::Impl {
   std::vector<std::pair<std::size_t, std::size_t>> ranges;  // per person: [begin, end) in primitives
 };
 
-World::World(Scenario scenario, const Config& config, std::uint64_t seed, std::size_t frames)
+World::World(Scenario scenario, const WorldOptions& config, std::uint64_t seed, std::size_t frames)
     : impl_(std::make_unique<Impl>()), scenario_(std::move(scenario)), config_(config), seed_(seed) {
   scenario_.validate();
-  for (const auto& [key, value] : scenario_.sensor) setParameter(config_, "sensor." + key + "=" + value);
+  for (const auto& [key, value] : scenario_.sensor) {
+    std::string problem;
+    if (!setOptionText(config_.sensor, key, value, &problem))
+      throw Error("scenario " + scenario_.name, "sensor." + key + " '" + printableExcerpt(value) + "': " + problem);
+  }
   config_.sensor.seed = int(mix(seed, 7) & 0x7fffffff);
   scene_ = sim::scene(scenario_.room);
   if (scenario_.light) scene_.light = *scenario_.light;
@@ -435,7 +439,7 @@ RecordingInfo World::recordingInfo() const {
 // WorldSource, recordings
 // ---------------------------------------------------------------------------------------------
 
-WorldSource::WorldSource(Scenario scenario, const Config& config, std::uint64_t seed, std::size_t frames)
+WorldSource::WorldSource(Scenario scenario, const WorldOptions& config, std::uint64_t seed, std::size_t frames)
     : world_(std::move(scenario), config, seed, frames) {}
 
 bool WorldSource::next(Frame& frame) {

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/viz/draw.h"
 
 namespace rgbd_people::suites {

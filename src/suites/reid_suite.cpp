@@ -24,7 +24,8 @@
 #include "rgbd_people/reid/matching.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
-#include "suite_util.h"
+#include "rgbd_people/core/parallel.h"
+#include "rgbd_people/core/statistics.h"
 
 namespace rgbd_people::suites {
 

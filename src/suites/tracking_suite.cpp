@@ -17,13 +17,15 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/reid/signature.h"
+#include "rgbd_people/pipeline/people_tracker.h"
 #include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 #include "rgbd_people/track/tracker.h"
 #include "plot.h"
-#include "suite_util.h"
+#include "rgbd_people/core/parallel.h"
+#include "rgbd_people/core/statistics.h"
 
 namespace fs = std::filesystem;
 
@@ -85,7 +87,9 @@ DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64
   DetectedVideo out;
   out.video = v;
   sim::World world(sim::scenario(v.scenario, seed), config, seed, frames);
-  track::TrackingPipeline pipeline(config);
+  Config detect_only = config;  // the tracks are replayed later (replay): no linking here
+  detect_only.reid_track.enabled = false;
+  track::TrackingPipeline pipeline(detect_only);
   sim::WorldFrame wf;
   const int max_samples = config.color_classifier.max_samples;
   std::unique_ptr<reid::Extractor> extractor;
@@ -158,15 +162,14 @@ double thresholdOf(const DetectorOptions& d) {
 // through a fresh reid::TrackLinker (config.reid_track) fed with the cached signatures.
 std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std::vector<double>* track_ms = nullptr,
                                reid::TrackLinkerStats* linker_stats = nullptr) {
-  track::Tracker tracker(config.tracker, config.color_classifier);
-  std::optional<reid::TrackLinker> linker;
-  if (linker_stats) {
-    require(v.signatures.size() == v.inputs.size(), "re-identification needs the signatures of the detections");
-    linker.emplace(config.reid_track, config.reid);
-  }
-  auto link = [&](TrackFrame f, const std::map<int, reid::Signature>& sigs) {
-    return linker ? linker->update(f, sigs) : f;
-  };
+  // The live tracking stage (track::PeopleTracker), its linker on only for the re-identification
+  // variants, comparing the cached signatures (of config.reid.method).
+  Config c = config;
+  c.reid_track.enabled = linker_stats != nullptr;
+  if (linker_stats) require(v.signatures.size() == v.inputs.size(), "re-identification needs the signatures of the detections");
+  track::PeopleTracker people(c, c.reid);
+  track::Tracker& tracker = people.tracker();
+  const bool linking = people.linker() != nullptr;
   const double thr = thresholdOf(config.detector), thr_depth = config.detector.min_confidence_depth;
   std::vector<TrackFrame> out;
   out.reserve(v.inputs.size());
@@ -178,7 +181,7 @@ std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std
       empty.detections.stamp = v.truth[k].stamp;
       TrackFrame f = tracker.update(empty);
       f.frame = index;
-      out.push_back(link(std::move(f), {}));
+      out.push_back(people.link(f, std::map<int, reid::Signature>{}));
       continue;
     }
     track::TrackerInput in = *v.inputs[k];
@@ -192,7 +195,7 @@ std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std
     kept.reserve(d.size());
     for (std::size_t j = 0; j < d.size(); ++j) {
       if (d[j].confidence < (d[j].has_image_confidence ? thr : thr_depth)) continue;
-      if (linker && j < v.signatures[k].size() && v.signatures[k][j]) sigs.emplace(int(kept.size()), *v.signatures[k][j]);
+      if (linking && j < v.signatures[k].size() && v.signatures[k][j]) sigs.emplace(int(kept.size()), *v.signatures[k][j]);
       kept.push_back(std::move(d[j]));
     }
     d = std::move(kept);
@@ -200,9 +203,9 @@ std::vector<TrackFrame> replay(const DetectedVideo& v, const Config& config, std
     TrackFrame f = tracker.update(in);
     if (track_ms) track_ms->push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     f.frame = index;
-    out.push_back(link(std::move(f), sigs));
+    out.push_back(people.link(f, sigs));
   }
-  if (linker) *linker_stats = linker->stats();
+  if (linker_stats) *linker_stats = people.linker()->stats();
   return out;
 }
 

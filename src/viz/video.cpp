@@ -8,7 +8,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 
 namespace rgbd_people {
 namespace {

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "rgbd_people/action/skeleton_descriptor.h"
+#include "rgbd_people/pipeline/action_datasets.h"
 #include "rgbd_people/core/error.h"
 #include "support/test_support.h"
 

@@ -10,6 +10,7 @@
 
 #include "rgbd_people/action/online.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
+#include "rgbd_people/pipeline/action_datasets.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/action_eval.h"
 #include "rgbd_people/io/skeleton_io.h"

@@ -1,6 +1,6 @@
 // Recordings with labelled actions as clip datasets (src/action/recording_clips.cpp): a small generated
 // recording of two actors doing two actions each.
-#include "rgbd_people/action/recording_clips.h"
+#include "rgbd_people/pipeline/action_datasets.h"
 
 #include <gtest/gtest.h>
 

@@ -9,8 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/eval/detection_eval.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
@@ -43,7 +44,7 @@ Fixture makeFixture() {
   config.sensor.resolution_scale = 0.25;
   sim::World world(sim::builtinScenario("ktp-side-by-side-still", 3), config, 3, 40);
   sim::writeWorldRecording(world, f.rec);
-  const std::vector<FrameTruth> truth = eval::readRecordingTruth(f.rec);
+  const std::vector<FrameTruth> truth = readRecordingTruth(f.rec);
   f.perfect = f.dir + "/perfect.jsonl";
   f.corrupted = f.dir + "/corrupted.jsonl";
   DetectionsJsonlWriter good(f.perfect), bad(f.corrupted);

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"

@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/io/mot.h"
 #include "rgbd_people/sim/scenario.h"

@@ -4,7 +4,7 @@
 #include <set>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 #include "support/test_support.h"
 
 using namespace rgbd_people;

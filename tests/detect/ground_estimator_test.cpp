@@ -1,5 +1,6 @@
 // Ground plane estimation and tracking: synthetic point sets with known planes, synthetic world
 // frames, and the real Kinect frames of ../shared/data.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/detect/ground_estimator.h"
 
 #include <gtest/gtest.h>

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/io/frame_source.h"

@@ -1,3 +1,4 @@
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/eval/detection_eval.h"
 
 #include <gtest/gtest.h>
@@ -8,7 +9,7 @@
 #include <random>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"

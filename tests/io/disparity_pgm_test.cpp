@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/disparity_pgm.h"
 #include "support/test_support.h"
 

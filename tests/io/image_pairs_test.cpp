@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/image_pairs.h"
 #include "rgbd_people/io/intrinsics_yaml.h"
 #include "rgbd_people/io/pcd.h"

@@ -14,7 +14,7 @@
 #include <random>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;

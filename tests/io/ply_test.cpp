@@ -10,7 +10,7 @@
 #include <string>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "support/test_support.h"
 
 using namespace rgbd_people;

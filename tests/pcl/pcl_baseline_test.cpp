@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people/config/config.h"
+#include "rgbd_people/core/statistics.h"
 #include "rgbd_people/baseline/pcl_people.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/core/ground_plane.h"
@@ -62,10 +64,6 @@ Frame readFrame(const std::string& path) {
   return f;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 // Plane through the dominant flat surface: RANSAC on every 4th valid point (fixed seed), then the
 // inlier fraction. Returns (a, b, c, d) with unit normal.
@@ -298,7 +296,7 @@ TEST(PclBaseline, SimulatedFrames) {
   EXPECT_GT(truth_visible, 0u);
   std::printf("[ PCL      ] ktp-group-still QVGA, %d frames: %zu of %zu fully visible people found, %zu detections in "
               "4 empty-room frames, %zu candidates, compute median %.1f ms, voxels median %.0f (%.0f off the ground)\n",
-              frames, found, truth_visible, empty_room_detections, candidates, median(ms), median(voxels), median(non_ground));
+              frames, found, truth_visible, empty_room_detections, candidates, upperMedian(ms), upperMedian(voxels), upperMedian(non_ground));
 }
 
 TEST(PclBaseline, AllNanFrameGivesNothing) {
@@ -421,8 +419,8 @@ TEST(PclBaseline, TimePerFrame) {
   }
   std::printf("[ PCL      ] five_people 640x480, %d runs: compute() median %.1f ms (min %.1f), conversion median %.2f ms, "
               "%zu points, %zu voxels (%zu off the ground)\n",
-              runs, median(compute), *std::min_element(compute.begin(), compute.end()), median(convert),
+              runs, upperMedian(compute), *std::min_element(compute.begin(), compute.end()), upperMedian(convert),
               pcl.lastStats().input_points, pcl.lastStats().voxels, pcl.lastStats().non_ground_voxels);
-  RecordProperty("pcl_compute_ms_median", std::to_string(median(compute)));
-  RecordProperty("pcl_conversion_ms_median", std::to_string(median(convert)));
+  RecordProperty("pcl_compute_ms_median", std::to_string(upperMedian(compute)));
+  RecordProperty("pcl_conversion_ms_median", std::to_string(upperMedian(convert)));
 }

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/reid/longterm.h"
 #include "rgbd_people/sim/body.h"
 #include "rgbd_people/sim/motion.h"

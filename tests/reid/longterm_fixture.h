@@ -6,7 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/options.h"
+#include "rgbd_people/sim/options.h"
 #include "rgbd_people/reid/longterm.h"
 #include "rgbd_people/sim/body.h"
 #include "rgbd_people/sim/motion.h"

@@ -12,8 +12,9 @@
 
 #include "longterm_fixture.h"
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/pcd.h"
+#include "rgbd_people/pipeline/body_model_files.h"
 #include "rgbd_people/io/ply.h"
 #include "support/test_support.h"
 

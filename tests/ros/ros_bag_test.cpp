@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/bag.h"
 #include "rgbd_people/sim/scenario.h"

@@ -17,7 +17,7 @@
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/suites/tracking_suite.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 #include "rgbd_people/track/tracker.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/io/recording.h"
 #include "ros_harness.h"
 

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <string>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/body.h"
 #include "rgbd_people/sim/render.h"

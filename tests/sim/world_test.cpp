@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/motion.h"

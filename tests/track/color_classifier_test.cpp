@@ -1,5 +1,6 @@
 // The online colour appearance classifier (thesis 3.5): histograms, summed-volume boxes,
 // Bhattacharyya distance, and the online Adaboost classifier on synthetic dressed people.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/track/color_classifier.h"
 
 #include <gtest/gtest.h>

@@ -12,7 +12,7 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
-#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/pose/person_mask.h"
 #include "rgbd_people/io/frame_source.h"
 #include "rgbd_people/sim/body.h"
 #include "support/test_support.h"
@@ -21,7 +21,7 @@
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
 #include "rgbd_people/suites/skeleton_data.h"
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 #include "rgbd_people/viz/draw.h"
 
 namespace rgbd_people {
@@ -310,7 +310,7 @@ TEST(PipelineSkeletons, ShippedModelOnRealFramesGivesPlausibleBones) {
     const detect::DetectionResult r = detector.detect(f);
     if (!r.ground.plane) continue;
     for (const Detection& d : r.frame.detections) {
-      const cv::Mat mask = detect::personMask(f, d, *r.ground.plane);
+      const cv::Mat mask = pose::personMask(f, d, *r.ground.plane);
       const std::optional<Skeleton> s = estimator.estimate(f, mask, -1, std::nullopt, d.height);
       if (!s) continue;
       ++skeletons;

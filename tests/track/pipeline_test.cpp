@@ -1,7 +1,7 @@
 // Detection + tracking on generated scenes (track::TrackingPipeline on sim::World): identities
 // through a crossing, the world frame of a moving robot, bad input through the pipeline, and the
 // MOT evaluation of the tracker's output against the ground truth. QVGA (resolution_scale 0.5).
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 
 #include <gtest/gtest.h>
 

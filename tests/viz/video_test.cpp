@@ -7,7 +7,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;

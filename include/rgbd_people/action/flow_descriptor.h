@@ -8,7 +8,7 @@
 #include <string>
 
 #include "rgbd_people/action/motion_flow.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/action/options.h"
 
 namespace rgbd_people::action {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "rgbd_people/action/cloud.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/action/options.h"
 
 namespace rgbd_people::action {
 

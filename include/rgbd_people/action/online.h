@@ -13,10 +13,8 @@
 #include <opencv2/core/mat.hpp>
 
 #include "rgbd_people/action/sequence.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/action/options.h"
 #include "rgbd_people/core/skeleton.h"
-#include "rgbd_people/io/recording.h"
-#include "rgbd_people/io/skeleton_io.h"
 
 namespace rgbd_people::action {
 
@@ -160,23 +158,12 @@ std::shared_ptr<const ClipClassifier> trainSkeletonWindowClassifier(const std::v
                                                                     int classes, const std::string& method,
                                                                     const ActionOptions& options);
 
-/// UTKinect-Action3D sequences (readUtkinectDataset with the label file) as streams: the first
-/// skeleton of every frame, truth = the label file's segments (class = index in utkinectActions()),
-/// subject = the sequence's subject. Throws Error(sequence.source, ...) for an unknown label or a
-/// describer that returns the wrong number of rows.
-std::vector<ActionStream> utkinectStreams(const std::vector<SkeletonSequence>& sequences,
-                                          const SkeletonDescriber& describe);
-
-/// The action labels of a recording (its actions.jsonl), sorted, without repeats.
-std::vector<std::string> recordingActionLabels(const RecordingSource& recording);
-/// One stream per person of a recording with skeletons in its ground truth: the frames where the
-/// person has a tracker skeleton (`tracker`) or a true skeleton, stamps and frame numbers of the
-/// ground truth, truth = the person's actions (class = index in `classes`), subject = person id.
-/// `with_truth` = false leaves truth empty (recognition: the classes need not be the recording's).
-/// Throws Error(recording folder, ...) when no person has skeletons or a label is not in `classes`.
-std::vector<ActionStream> recordingStreams(const RecordingSource& recording, const std::vector<std::string>& classes,
-                                           const SkeletonDescriber& describe, bool tracker = true,
-                                           bool with_truth = true);
+/// Describes `skeletons` into `stream.frames` with `describe` (one row per skeleton) and checks the
+/// stream (sizes, increasing stamps): what the dataset adapters (pipeline/action_datasets.h) build
+/// streams with. Throws Error(source, ...) for a describer that returns the wrong number of rows, or
+/// Error(stream.name, ...) for an inconsistent stream.
+void describeStream(ActionStream& stream, const SkeletonDescriber& describe, const std::vector<Skeleton>& skeletons,
+                    const std::string& source);
 
 /// Detections of one stream.
 struct StreamDetections {
@@ -198,5 +185,25 @@ std::vector<StreamDetections> detectLeaveOnePersonOut(
     const std::vector<ActionStream>& streams, int classes, int no_action_class, const ActionOptions& options,
     double train_step_s, const std::function<void(std::size_t, std::size_t)>& progress = {},
     const ClassifierTrainer& trainer = {});
+
+/// A method of online detection: how a stream's frames are described and how window classifiers
+/// are trained.
+struct OnlineMethod {
+  SkeletonDescriber describe;
+  ClassifierTrainer train;  ///< empty: trainClipClassifier
+};
+/// "joints" (relativeJointDescriptors at options.standard_height), a clip-level skeleton method
+/// (rawJointRows rows, trainSkeletonWindowClassifier) or a frame-level skeleton method (the rows of
+/// skeletonClipFeatures). Throws Error("action", ...) naming the methods for an unknown one.
+OnlineMethod onlineMethod(const std::string& method, const ActionOptions& options);
+
+/// The window classifier of online detection trained on labelled streams: the windowTrainingClips
+/// (step `step_s`) of every stream, then method.train (trainClipClassifier when empty) on `classes`
+/// classes. `windows` receives the number of training windows. Throws Error(source, "no training
+/// windows") when the streams give none.
+std::shared_ptr<const ClipClassifier> trainOnlineClassifier(const std::vector<ActionStream>& streams, int classes,
+                                                            int no_action_class, const OnlineMethod& method,
+                                                            const ActionOptions& options, double step_s,
+                                                            const std::string& source, std::size_t* windows = nullptr);
 
 }  // namespace rgbd_people::action

@@ -10,7 +10,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/action/options.h"
 
 namespace rgbd_people::action {
 

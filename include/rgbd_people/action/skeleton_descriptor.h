@@ -9,7 +9,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "rgbd_people/action/sequence.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/action/options.h"
 #include "rgbd_people/core/skeleton.h"
 
 namespace rgbd_people::action {

@@ -12,7 +12,7 @@
 
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/detect/options.h"
 
 namespace rgbd_people::baseline {
 

@@ -6,8 +6,6 @@
 
 namespace rgbd_people {
 
-struct IoOptions;
-
 /// Pinhole intrinsics of an image, in pixels.
 ///
 /// Pixel convention: integer pixel (u, v) has its centre at (u, v); u grows to the right, v down.
@@ -22,12 +20,12 @@ struct Intrinsics {
   int width = 0;    ///< image width, pixels
   int height = 0;   ///< image height, pixels
 
-  /// Kinect v1 factory defaults at VGA (640x480): fx = fy = 525, cx = 319.5, cy = 239.5.
-  /// The values come from the parameter table (`io.kinect_*`, docs/parameters.md).
+  /// Kinect v1 factory intrinsics at VGA (640x480): fx = fy = 525, cx = 319.5, cy = 239.5 (thesis
+  /// 2.4.1; PCL's people test uses the same values). They are the defaults of the io.kinect_*
+  /// parameters (io/options.h); kinectIntrinsics(const IoOptions&) gives the configured ones.
+  static constexpr double kKinectFx = 525.0, kKinectFy = 525.0, kKinectCx = 319.5, kKinectCy = 239.5;
+  static constexpr int kKinectWidth = 640, kKinectHeight = 480;
   static Intrinsics kinectV1();
-  /// The same from configured values (`io.kinect_*`); throws Error("io.kinect_* parameters", ...)
-  /// when they are invalid.
-  static Intrinsics kinectV1(const IoOptions& io);
 
   /// True when fx, fy > 0, width, height > 0 and every value is finite.
   bool valid() const;

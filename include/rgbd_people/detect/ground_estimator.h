@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "rgbd_people/core/ground_plane.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/detect/options.h"
 
 namespace rgbd_people::detect {
 

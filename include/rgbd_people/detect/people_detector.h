@@ -11,7 +11,7 @@
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/ground_plane.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/detect/options.h"
 #include "rgbd_people/detect/ground_estimator.h"
 
 namespace rgbd_people::detect {

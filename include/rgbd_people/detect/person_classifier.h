@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/detect/options.h"
 
 namespace rgbd_people::detect {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "rgbd_people/core/detection.h"
-#include "rgbd_people/io/recording.h"
+#include "rgbd_people/core/truth.h"
 
 namespace rgbd_people::eval {
 
@@ -141,9 +141,5 @@ struct PlotOptions {
 cv::Mat plotDet(const std::vector<PlotCurve>& curves, const PlotOptions& options = {});
 /// Writes plotDet as a PNG atomically. Throws Error(path, ...).
 void writeDetPlot(const std::string& path, const std::vector<PlotCurve>& curves, const PlotOptions& options = {});
-
-/// Reads the ground truth of a recording folder in frame order (the frames that have it). Throws
-/// Error(folder, ...) when the recording has no ground truth at all.
-std::vector<FrameTruth> readRecordingTruth(const std::string& folder);
 
 }  // namespace rgbd_people::eval

@@ -16,8 +16,8 @@
 
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/track.h"
-#include "rgbd_people/io/mot.h"
-#include "rgbd_people/io/recording.h"
+#include "rgbd_people/core/mot_row.h"
+#include "rgbd_people/core/truth.h"
 
 namespace rgbd_people::eval {
 

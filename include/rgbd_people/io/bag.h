@@ -7,7 +7,7 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/frame_source.h"
 #include "rgbd_people/io/recording.h"
 

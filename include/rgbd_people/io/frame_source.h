@@ -6,7 +6,7 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/io/options.h"
 
 namespace rgbd_people {
 

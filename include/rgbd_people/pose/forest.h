@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/person_crop.h"
 

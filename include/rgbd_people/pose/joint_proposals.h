@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/pose/person_crop.h"
 

@@ -7,7 +7,7 @@
 
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/intrinsics.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 
 namespace rgbd_people::pose {
 

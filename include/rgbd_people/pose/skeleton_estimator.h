@@ -12,7 +12,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/pose/joint_proposals.h"

@@ -20,7 +20,7 @@
 
 #include "rgbd_people/core/ground_plane.h"
 #include "rgbd_people/core/intrinsics.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/reid/signature.h"
 
@@ -216,19 +216,6 @@ Cloud smoothMls(const Cloud& points, double radius);
 
 /// The colour of a body link in saved and rendered models (BGR; left parts warm, right parts cool).
 cv::Vec3b bodyLinkColor(JointSet set, int link);
-
-/// Saves a model as PCD (path ending .pcd: FIELDS x y z rgba label, binary; io/pcd.h) or PLY (.ply:
-/// float x y z, uchar red green blue, uint label, binary little-endian; io/ply.h): the label is the
-/// link, the colour the link's (bodyLinkColor), and a header comment "rgbd_people body_model
-/// joints <kinect20|nite15> links <n>" records the joint set. Any PCD / PLY viewer shows the parts.
-/// Throws Error(path, ...) for another extension, an empty model, mismatched sizes or labels out of
-/// range.
-void saveBodyModel(const std::string& path, const BodyModel& model);
-
-/// Loads a model saved by saveBodyModel (.pcd or .ply). Throws Error(path, "...") with one line for a
-/// missing, truncated or invalid file, a file without the body-model comment or a label field,
-/// labels outside the joint set's links, or no finite point. Non-finite points are dropped.
-BodyModel loadBodyModel(const std::string& path);
 
 /// A picture of a model: three orthographic views side by side (front, the person's left side,
 /// back), each `size` x `size` pixels, points splatted with a depth buffer in their link's colour,

@@ -12,7 +12,7 @@
 #include <opencv2/core/matx.hpp>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/skeleton.h"
 
 namespace rgbd_people::reid {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/reid/signature.h"
 

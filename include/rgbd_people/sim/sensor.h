@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/io/options.h"
+#include "rgbd_people/sim/options.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 

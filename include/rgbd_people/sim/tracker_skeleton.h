@@ -12,7 +12,7 @@
 
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/intrinsics.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/sim/options.h"
 #include "rgbd_people/core/skeleton.h"
 
 namespace rgbd_people::sim {

@@ -9,10 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include <type_traits>
+
 #include "rgbd_people/io/frame_source.h"
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/body.h"
+#include "rgbd_people/sim/options.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/sensor.h"
 
@@ -56,6 +59,21 @@ struct WorldFrame {
   Pose robot_pose = Pose::Identity();  ///< true T_world_base
 };
 
+/// What the world uses of a configuration: the readers' Kinect defaults (intrinsics, disparity model),
+/// the sensor, mount and odometry, and the simulated skeletal tracker. Any configuration with those
+/// three sections converts to it (a Config does: `World(scenario, config, seed)`).
+struct WorldOptions {
+  IoOptions io;
+  SensorOptions sensor;
+  SimSkeletonOptions sim_skeleton;
+
+  WorldOptions() = default;
+  template <class C, class = std::enable_if_t<!std::is_same_v<std::decay_t<C>, WorldOptions>,
+                                              decltype(void(std::declval<const C&>().sim_skeleton))>>
+  WorldOptions(const C& config)  // NOLINT(google-explicit-constructor): a Config is a WorldOptions
+      : io(config.io), sensor(config.sensor), sim_skeleton(config.sim_skeleton) {}
+};
+
 /// A person is listed as occluded when less than this fraction of its in-image pixels is visible
 /// (documented in docs/simulator.md).
 constexpr double kOccludedBelow = 0.95;
@@ -67,14 +85,14 @@ class World {
  public:
   /// `frames` = 0: the scenario's duration at the sensor frame rate. Scenario sensor overrides are
   /// applied over `config`. Throws Error for an invalid scenario, room or configuration.
-  World(Scenario scenario, const Config& config = {}, std::uint64_t seed = 1, std::size_t frames = 0);
+  World(Scenario scenario, const WorldOptions& config = {}, std::uint64_t seed = 1, std::size_t frames = 0);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
   const Scenario& scenario() const { return scenario_; }
   const Scene& scene() const { return scene_; }
-  const Config& config() const { return config_; }
+  const WorldOptions& config() const { return config_; }
   const std::vector<WorldPerson>& people() const { return people_; }
   const Intrinsics& intrinsics() const;
   std::size_t frameCount() const { return frames_; }
@@ -98,7 +116,7 @@ class World {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Scenario scenario_;
-  Config config_;
+  WorldOptions config_;
   std::uint64_t seed_;
   Scene scene_;
   std::vector<WorldPerson> people_;
@@ -109,7 +127,7 @@ class World {
 /// of the last frame at hand.
 class WorldSource : public FrameSource {
  public:
-  WorldSource(Scenario scenario, const Config& config = {}, std::uint64_t seed = 1, std::size_t frames = 0);
+  WorldSource(Scenario scenario, const WorldOptions& config = {}, std::uint64_t seed = 1, std::size_t frames = 0);
   std::string name() const override { return "simulated:" + world_.scenario().name; }
   std::optional<std::size_t> frameCount() const override { return world_.frameCount(); }
   bool next(Frame& frame) override;

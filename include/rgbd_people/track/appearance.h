@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "rgbd_people/core/detection.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/track/options.h"
 
 namespace rgbd_people::track {
 

@@ -14,7 +14,7 @@
 
 #include <opencv2/core/matx.hpp>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/track/options.h"
 
 namespace rgbd_people::track {
 

@@ -15,7 +15,7 @@
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/intrinsics.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/track/options.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/track/appearance.h"
 

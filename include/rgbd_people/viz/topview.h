@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/viz/options.h"
 #include "rgbd_people/core/track.h"
 
 namespace rgbd_people {

@@ -9,7 +9,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/viz/options.h"
 
 namespace cv {
 class VideoWriter;

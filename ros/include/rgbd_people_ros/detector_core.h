@@ -19,7 +19,7 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people_ros/frame_conversions.h"

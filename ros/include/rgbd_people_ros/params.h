@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 
 namespace rgbd_people::ros_adapter {
 

@@ -16,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
+#include "rgbd_people/pipeline/people_tracker.h"
 #include "rgbd_people/track/tracker.h"
 #include "rgbd_people_ros/msg_conversions.h"
 
@@ -62,7 +63,7 @@ class TrackerCore {
   ros::Publisher tracks_pub_, markers_pub_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  std::unique_ptr<track::Tracker> tracker_;
+  std::unique_ptr<track::PeopleTracker> tracker_;  ///< the tracker + re-identification of lost tracks (reid_track)
   std::unique_ptr<track::FrameFuser> fuser_;
   TrackMarkers markers_;
   ros::WallTimer idle_timer_;

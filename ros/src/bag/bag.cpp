@@ -213,7 +213,7 @@ class BagSource : public FrameSource {
       if (points_) {
         const auto cloud = load<sensor_msgs::PointCloud2>(messages_[frames_[i].value], path_);
         frame = ra::frameFromCloud(*cloud, ros.bag_points_topic,
-                                   options_.intrinsics ? *options_.intrinsics : Intrinsics::kinectV1(options_.io));
+                                   options_.intrinsics ? *options_.intrinsics : kinectIntrinsics(options_.io));
       } else {
         const auto depth = load<sensor_msgs::Image>(messages_[frames_[i].value], path_);
         boost::shared_ptr<sensor_msgs::Image> color;

@@ -1,4 +1,4 @@
-// Private to the suites room: the clip loop of the generated skeleton views (skeleton_data.cpp).
+// Private to the pipeline room: the clip loop of the generated skeleton views (skeleton_data.cpp).
 #pragma once
 
 #include <array>
@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "rgbd_people/sim/sensor.h"
-#include "rgbd_people/suites/skeleton_data.h"
+#include "rgbd_people/pipeline/skeleton_data.h"
 
-namespace rgbd_people::suites {
+namespace rgbd_people::pose {
 
 /// Number of clips a data options asks for (the suite's default when options.clips is 0).
 std::size_t skeletonClipCount(const SkeletonDataOptions& options);
@@ -40,4 +40,4 @@ void renderSkeletonClip(const SkeletonDataOptions& options, const Config& config
 void forEachSkeletonClip(const SkeletonDataOptions& options, const Config& config,
                          const std::function<void(std::size_t, std::vector<SkeletonView>&)>& sink);
 
-}  // namespace rgbd_people::suites
+}  // namespace rgbd_people::pose

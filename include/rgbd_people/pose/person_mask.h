@@ -7,9 +7,9 @@
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/ground_plane.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/pose/options.h"
 
-namespace rgbd_people::detect {
+namespace rgbd_people::pose {
 
 /// CV_8UC1 mask (0/255) of the depth image's size: the depth pixels whose 3D point lies within
 /// options.mask_radius_m (horizontally, on the ground plane) of the detection's position, higher than
@@ -20,4 +20,4 @@ namespace rgbd_people::detect {
 cv::Mat personMask(const Frame& frame, const Detection& detection, const GroundPlane& ground,
                    const SkeletonOptions& options = {});
 
-}  // namespace rgbd_people::detect
+}  // namespace rgbd_people::pose

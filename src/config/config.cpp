@@ -1,4 +1,4 @@
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,56 +16,10 @@ namespace rgbd_people {
 
 namespace {
 
-template <class T>
-const char* typeName() {
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  else if constexpr (std::is_same_v<T, int>) return "int";
-  else if constexpr (std::is_same_v<T, double>) return "double";
-  else return "string";
-}
-
-template <class T>
-std::string toText(const T& value) {
-  if constexpr (std::is_same_v<T, bool>) {
-    return value ? "true" : "false";
-  } else if constexpr (std::is_same_v<T, double>) {
-    std::ostringstream s;
-    s << std::setprecision(15) << value;
-    return s.str();
-  } else if constexpr (std::is_same_v<T, int>) {
-    return std::to_string(value);
-  } else {
-    return value;
-  }
-}
-
-// Parses `text` into `value` with the rules of the YAML scalar of its type.
-template <class T>
-bool fromText(const std::string& text, T& value) {
-  std::istringstream s(text);
-  if constexpr (std::is_same_v<T, bool>) {
-    if (text == "true" || text == "True" || text == "1" || text == "yes") value = true;
-    else if (text == "false" || text == "False" || text == "0" || text == "no") value = false;
-    else return false;
-    return true;
-  } else if constexpr (std::is_same_v<T, std::string>) {
-    value = text;
-    return true;
-  } else {
-    T v{};
-    s >> v;
-    if (s.fail() || !(s >> std::ws).eof()) return false;
-    if constexpr (std::is_same_v<T, double>)
-      if (!std::isfinite(v)) return false;
-    value = v;
-    return true;
-  }
-}
-
 // A visitor that walks every parameter, giving its dotted key and a setter/getter pair.
 struct Entry {
   ParameterInfo info;
-  std::function<bool(const std::string&)> set;
+  std::function<bool(const std::string&, std::string*)> set;
 };
 
 class Collector {
@@ -79,9 +33,9 @@ class Collector {
   template <class T>
   void operator()(const char* key, T& value, const char* unit, const char* description, const char* source) {
     Entry e;
-    e.info = {prefix_ + "." + key, typeName<T>(), toText(value), unit, description, source};
+    e.info = {prefix_ + "." + key, optionTypeName<T>(), formatOption(value), unit, description, source};
     T* ptr = &value;
-    e.set = [ptr](const std::string& text) { return fromText(text, *ptr); };
+    e.set = [ptr](const std::string& text, std::string* problem) { return parseOption(text, *ptr, problem); };
     out_.push_back(std::move(e));
   }
 
@@ -95,6 +49,15 @@ std::vector<Entry> entries(Config& config) {
   Collector c(out);
   config.visit(c);
   return out;
+}
+
+// "'x' is not a valid double (finite number)" for the scalar types; enumerations and number lists
+// say what they take ("'x': must be one of auto, locked", "'1,2': expected 4 numbers, got 2").
+std::string invalidValue(const std::string& text, const ParameterInfo& info, const std::string& problem) {
+  const std::string shown = "'" + printableExcerpt(text) + "'";
+  if (info.type == "bool" || info.type == "int" || info.type == "double" || info.type == "string")
+    return shown + " is not a valid " + info.type + (info.type == "double" ? " (finite number)" : "");
+  return shown + ": " + problem;
 }
 
 std::string sourceOf(const std::string& source, const std::string& key) { return source + " (" + key + ")"; }
@@ -132,9 +95,8 @@ void loadConfigText(const std::string& yaml, const std::string& source, Config& 
         throw Error(sourceOf(source, key), "unknown parameter (rgbd-people config dump lists them all)");
       if (!kv.second.IsScalar()) throw Error(sourceOf(source, key), "value must be a single " + it->second->info.type);
       const std::string text = kv.second.Scalar();
-      if (!it->second->set(text))
-        throw Error(sourceOf(source, key), "'" + text + "' is not a valid " + it->second->info.type +
-                                               (it->second->info.type == "double" ? " (finite number)" : ""));
+      std::string problem;
+      if (!it->second->set(text, &problem)) throw Error(sourceOf(source, key), invalidValue(text, it->second->info, problem));
     }
   }
   } catch (const YAML::Exception& e) {
@@ -158,7 +120,8 @@ void setParameter(Config& config, const std::string& assignment) {
   Config work = config;
   for (Entry& e : entries(work)) {
     if (e.info.key != key) continue;
-    if (!e.set(value)) throw Error("--set " + assignment, "'" + value + "' is not a valid " + e.info.type);
+    std::string problem;
+    if (!e.set(value, &problem)) throw Error("--set " + assignment, invalidValue(value, e.info, problem));
     config = work;
     return;
   }
@@ -200,6 +163,40 @@ std::string parametersMarkdown() {
     s << "| `" << p.key << "` | " << p.type << " | " << cell(p.default_value) << " | " << cell(p.unit) << " | "
       << cell(p.description) << " | " << cell(p.source) << " |\n";
   return s.str();
+}
+
+std::vector<std::string> configProblems(const Config& config) {
+  std::vector<std::string> out;
+  // Each section's own validate() (the one its component runs) throws Error("<section>", "<key>: ...");
+  // the sections are checked one by one so that every section's first problem is reported.
+  auto check = [&](const char* section, auto&& validate_section) {
+    try {
+      validate_section();
+    } catch (const Error& e) {
+      out.push_back(std::string(section) + "." + e.problem());  // problem: "<key>: <what is allowed>"
+    }
+  };
+  check("ros", [&] { config.ros.validate(); });
+  check("sensor", [&] { config.sensor.validate(); });
+  check("sim_skeleton", [&] { config.sim_skeleton.validate(); });
+  check("ground", [&] { config.ground.validate(); });
+  check("detector", [&] { config.detector.validate(); });
+  check("color_classifier", [&] { config.color_classifier.validate(); });
+  check("tracker", [&] { config.tracker.validate(); });
+  check("reid", [&] { config.reid.validate(); });
+  check("reid_track", [&] { config.reid_track.validate(); });
+  check("reid_longterm", [&] { config.reid_longterm.validate(); });
+  check("reid_frames", [&] { config.reid_frames.validate(); });
+  check("reid_face", [&] { config.reid_face.validate(); });
+  check("skeleton", [&] { config.skeleton.validate(); });
+  check("skeleton_train", [&] { config.skeleton_train.validate(); });
+  check("action", [&] { config.action.validate(); });
+  return out;
+}
+
+void validate(const Config& config) {
+  const std::vector<std::string> problems = configProblems(config);
+  if (!problems.empty()) throw Error("config", problems.front());
 }
 
 }  // namespace rgbd_people

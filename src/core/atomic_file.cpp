@@ -1,4 +1,4 @@
-#include "rgbd_people/io/atomic_file.h"
+#include "rgbd_people/core/atomic_file.h"
 
 #include <unistd.h>
 

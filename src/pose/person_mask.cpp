@@ -1,6 +1,6 @@
-// The depth pixels of one detected person (include/rgbd_people/detect/person_mask.h,
+// The depth pixels of one detected person (include/rgbd_people/pose/person_mask.h,
 // docs/skeleton.md "Person masks").
-#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/pose/person_mask.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "rgbd_people/core/error.h"
 
-namespace rgbd_people::detect {
+namespace rgbd_people::pose {
 namespace {
 
 // The person's head may be up to this much above the detector's height estimate (hair, a raised
@@ -136,4 +136,4 @@ cv::Mat personMask(const Frame& frame, const Detection& detection, const GroundP
   return mask;
 }
 
-}  // namespace rgbd_people::detect
+}  // namespace rgbd_people::pose

@@ -1,11 +1,11 @@
 // Detection + world frame + tracking of one stream.
-#include "rgbd_people/track/pipeline.h"
+#include "rgbd_people/pipeline/tracking_pipeline.h"
 
 #include <chrono>
 #include <cmath>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/pose/person_mask.h"
 
 namespace rgbd_people::track {
 
@@ -56,14 +56,14 @@ std::optional<Pose> worldFromCamera(const Frame& frame, const std::optional<Grou
 struct TrackingPipeline::Impl {
   Config config;
   detect::PeopleDetector detector;
-  Tracker tracker;
+  PeopleTracker tracker;
   std::optional<Pose> anchor;  // T_world_odom for the odometry frame
   bool anchored = false;
   TrackerOptions resolved;     // world_frame "auto" resolved at the first frame, then kept
   std::function<void(const std::string&)> log;
   std::unique_ptr<pose::SkeletonEstimator> skeletons;  // null: skeletons off
   Impl(const Config& c)
-      : config(c), detector(c.detector, c.ground), tracker(c.tracker, c.color_classifier), resolved(c.tracker) {}
+      : config(c), detector(c.detector, c.ground), tracker(c), resolved(c.tracker) {}
 };
 
 TrackingPipeline::TrackingPipeline(const Config& config) : impl_(std::make_unique<Impl>(config)) {}
@@ -77,7 +77,8 @@ void TrackingPipeline::enableSkeletons(pose::BodyPartForest forest) {
 }
 bool TrackingPipeline::skeletonsEnabled() const { return impl_->skeletons != nullptr; }
 pose::SkeletonEstimator* TrackingPipeline::skeletonEstimator() { return impl_->skeletons.get(); }
-Tracker& TrackingPipeline::tracker() { return impl_->tracker; }
+Tracker& TrackingPipeline::tracker() { return impl_->tracker.tracker(); }
+const reid::TrackLinker* TrackingPipeline::linker() const { return impl_->tracker.linker(); }
 detect::PeopleDetector& TrackingPipeline::detector() { return impl_->detector; }
 void TrackingPipeline::setLogger(std::function<void(const std::string&)> logger) {
   impl_->log = logger;
@@ -86,12 +87,31 @@ void TrackingPipeline::setLogger(std::function<void(const std::string&)> logger)
 
 PipelineResult TrackingPipeline::process(const Frame& frame) {
   Impl& im = *impl_;
-  using Clock = std::chrono::steady_clock;
   PipelineResult r;
-  auto t0 = Clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   r.detection = im.detector.detect(frame);
-  r.detect_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  t0 = Clock::now();
+  r.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const DetectorOptions& d = im.detector.options();
+  trackFrame(frame, r, d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv, d.min_confidence_depth,
+             true);
+  return r;
+}
+
+PipelineResult TrackingPipeline::processDetections(const Frame& frame, DetectionFrame detections,
+                                                   const std::optional<GroundPlane>& ground, double min_confidence,
+                                                   double min_confidence_depth) {
+  PipelineResult r;
+  r.detection.frame = std::move(detections);
+  r.detection.ground.plane = ground;
+  trackFrame(frame, r, min_confidence, min_confidence_depth, false);
+  return r;
+}
+
+void TrackingPipeline::trackFrame(const Frame& frame, PipelineResult& r, double min_confidence,
+                                  double min_confidence_depth, bool skeletons) {
+  Impl& im = *impl_;
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
   if (frame.validDepthCount() == 0 && im.log) im.log(frame.source + ": no valid depth in this frame (empty frame)");
   // "auto" picks the world frame once, from the first frame, so that a stream whose odometry comes
   // and goes does not switch frames mid-run.
@@ -114,7 +134,7 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
     empty.detections.sensor_id = frame.frame_id;
     r.tracks = im.tracker.update(empty);
     r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    return r;
+    return;
   }
   r.world_known = true;
   r.world_from_camera = *pose;
@@ -123,19 +143,20 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   in.detections.frame = frame.index;
   in.detections.stamp = frame.stamp;
   in.world_from_camera = *pose;
-  const DetectorOptions& d = im.detector.options();
-  in.min_confidence = d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv;
-  in.min_confidence_depth = d.min_confidence_depth;
+  in.min_confidence = min_confidence;
+  in.min_confidence_depth = min_confidence_depth;
   in.view = frame.hasColor() ? frame.color_intrinsics : frame.depth_intrinsics;
-  r.tracks = im.tracker.update(in);
-  r.input = std::move(in);
+  // The tracker first, then the skeletons (the estimator's state is kept per tracker id), then the
+  // re-identification, which may replace a new track's id by a lost one's.
+  r.tracks = im.tracker.tracker().update(in);
   r.track_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  if (im.skeletons) {
+  r.input = std::move(in);
+  if (skeletons && im.skeletons) {
     t0 = Clock::now();
     estimateSkeletons(frame, r);
     r.skeleton_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   }
-  return r;
+  r.tracks = im.tracker.link(r.tracks, *r.input);
 }
 
 void TrackingPipeline::estimateSkeletons(const Frame& frame, PipelineResult& r) {
@@ -149,7 +170,7 @@ void TrackingPipeline::estimateSkeletons(const Frame& frame, PipelineResult& r) 
     }
     if (!t.visible || t.detection < 0 || std::size_t(t.detection) >= dets.size() || !r.detection.ground.plane) continue;
     const Detection& d = dets[std::size_t(t.detection)];
-    const cv::Mat mask = detect::personMask(frame, d, *r.detection.ground.plane, im.config.skeleton);
+    const cv::Mat mask = pose::personMask(frame, d, *r.detection.ground.plane, im.config.skeleton);
     const Eigen::Vector3d velocity = camera_from_world * Eigen::Vector3d(t.velocity.x(), t.velocity.y(), 0.0);
     std::optional<Eigen::Vector3d> v;
     if (velocity.allFinite()) v = velocity;

@@ -1,11 +1,18 @@
-// RosOptions::validate: the ROS adapters' and the bag reader's options (docs/ros.md).
+// The I/O options: the configured Kinect intrinsics and RosOptions::validate (the ROS adapters' and
+// the bag reader's options, docs/ros.md).
 #include <cmath>
 #include <string>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/io/options.h"
 
 namespace rgbd_people {
+
+Intrinsics kinectIntrinsics(const IoOptions& io) {
+  const Intrinsics k{io.kinect_fx, io.kinect_fy, io.kinect_cx, io.kinect_cy, io.kinect_width, io.kinect_height};
+  k.validate("io.kinect_* parameters");
+  return k;
+}
 
 namespace {
 void need(bool ok, const std::string& key, const std::string& problem) {

@@ -1,6 +1,7 @@
 // Detection and tracking of one RGB-D stream in one call per frame: the detector (thesis 3.3-3.4),
-// the world frame from odometry or sensor poses (thesis 3.9.2) and the tracker (3.5-3.7). What
-// `rgbd-people track` and the tracking benchmark run. docs/tracking.md.
+// the world frame from odometry or sensor poses (thesis 3.9.2), the tracker (3.5-3.7) with the
+// re-identification of new tracks against lost ones (reid_track.enabled) and optional skeletons. What
+// `rgbd-people track`, `bench track` and the tracking benchmark run. docs/tracking.md.
 #pragma once
 
 #include <memory>
@@ -8,9 +9,10 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/core/parameters.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/detect/people_detector.h"
+#include "rgbd_people/pipeline/people_tracker.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/track/tracker.h"
 
@@ -51,8 +53,9 @@ struct PipelineResult {
 
 class TrackingPipeline {
  public:
-  /// Uses config.detector, config.ground, config.tracker and config.color_classifier. Throws Error
-  /// for invalid options.
+  /// Uses config.detector, config.ground, config.tracker, config.color_classifier and, when
+  /// config.reid_track.enabled, config.reid_track and config.reid (PeopleTracker). Throws Error for
+  /// invalid options.
   explicit TrackingPipeline(const Config& config);
   ~TrackingPipeline();
 
@@ -63,6 +66,14 @@ class TrackingPipeline {
   /// predicted, age and time out). tracker.world_frame "auto" is resolved at the first frame and kept.
   /// A frame without any valid depth is logged.
   PipelineResult process(const Frame& frame);
+
+  /// The tracking half of process() for the detections of another detector (PCL's people detector in
+  /// `bench track`): `detections` placed in the world with the frame's pose (the world frame as in
+  /// process(), from `ground` where it needs the floor), kept above `min_confidence` (image scores) /
+  /// `min_confidence_depth` (depth-only shape scores), tracked and linked. No skeletons (they need this
+  /// pipeline's own detections). result.detection holds `detections` and `ground`.
+  PipelineResult processDetections(const Frame& frame, DetectionFrame detections, const std::optional<GroundPlane>& ground,
+                                   double min_confidence, double min_confidence_depth);
 
   /// Skeletons per track (off by default; docs/skeleton.md, "In tracking"): each track associated
   /// with a detection in a frame gets Track::skeleton, estimated by pose::SkeletonEstimator
@@ -78,11 +89,15 @@ class TrackingPipeline {
   pose::SkeletonEstimator* skeletonEstimator();
 
   Tracker& tracker();
+  /// The re-identification of lost tracks (nullptr when reid_track.enabled is off).
+  const reid::TrackLinker* linker() const;
   detect::PeopleDetector& detector();
   void setLogger(std::function<void(const std::string&)> logger);
 
  private:
   void estimateSkeletons(const Frame& frame, PipelineResult& result);
+  void trackFrame(const Frame& frame, PipelineResult& result, double min_confidence, double min_confidence_depth,
+                  bool skeletons);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,7 +1,8 @@
-// Person masks (detect::personMask) on generated frames: against the world's true person-id image,
+// Person masks (pose::personMask) on generated frames: against the world's true person-id image,
 // from the detector's detections and from ground-truth boxes, with depth at half the colour
 // resolution, and bad frames / detections.
-#include "rgbd_people/detect/person_mask.h"
+#include "rgbd_people/config/config.h"
+#include "rgbd_people/pose/person_mask.h"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 
 namespace rgbd_people::detect {
 namespace {
+using pose::personMask;
 
 // The world's floor (z = 0) in the camera frame of a generated frame.
 GroundPlane trueGround(const Frame& f) {

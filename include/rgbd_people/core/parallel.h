@@ -1,4 +1,4 @@
-// Private to the suites room: a parallel loop over independent items and the median of timings.
+// A parallel loop over independent items (suites, training, batch evaluation).
 #pragma once
 
 #include <algorithm>
@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-namespace rgbd_people::suites {
+namespace rgbd_people {
 
 /// Runs f(i) for i in [0, n) on `jobs` threads (the calling one among them); items are taken in
 /// increasing order, the first exception stops the loop and is rethrown.
@@ -39,12 +39,4 @@ inline void parallelFor(std::size_t n, int jobs, const std::function<void(std::s
   if (error) std::rethrow_exception(error);
 }
 
-/// Median (mean of the two middle values for an even count); 0 for none.
-inline double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace rgbd_people::suites
+}  // namespace rgbd_people
