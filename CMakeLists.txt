@@ -42,12 +42,14 @@ function(rgbdp_room name)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
   if(NOT srcs)  # a room with headers only so far
     add_library(rgbd_people_${name} INTERFACE)
-    target_include_directories(rgbd_people_${name} INTERFACE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(rgbd_people_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(rgbd_people_${name} INTERFACE ${R_DEPS})
     return()
   endif()
   add_library(rgbd_people_${name} STATIC ${srcs})
-  target_include_directories(rgbd_people_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+  target_include_directories(rgbd_people_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                                  PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(rgbd_people_${name} PUBLIC ${R_DEPS})
   rgbdp_warnings(rgbd_people_${name})
@@ -129,6 +131,8 @@ target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd
   rgbd_people_detect rgbd_people_eval rgbd_people_track rgbd_people_reid rgbd_people_pose rgbd_people_action
   rgbd_people_config rgbd_people_pipeline)
 
+add_library(rgbd_people::rgbd_people ALIAS rgbd_people)
+
 # Evaluation suites on the synthetic world (benchmark harnesses: replay, reports, plots), linked by
 # the CLI, the benchmarks and the tests; not part of the rgbd_people target.
 rgbdp_room(suites DEPS rgbd_people opencv_imgproc opencv_imgcodecs Threads::Threads)
@@ -151,6 +155,9 @@ endif()
 if(TARGET rgbd_people_bag)  # `rgbd-people track x.bag`, `simulate --format bag`
   target_link_libraries(rgbd-people PRIVATE rgbd_people_bag)
 endif()
+
+# ---- installation: headers, libraries, the CLI, the shipped models, CMake package and pkg-config ----
+include(cmake/Install.cmake)
 
 if(RGBDP_BUILD_TESTS)
   enable_testing()

@@ -8,22 +8,29 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/statistics.h"
 #include "rgbd_people/io/frame_source.h"
-#include "rgbd_people/track/tracker.h"
 
 #include <opencv2/core/mat.hpp>
+
+namespace rgbd_people {
+struct RosOptions;  // io/options.h
+}  // namespace rgbd_people
 
 namespace rgbd_people::cli {
 
 /// Options every subcommand shares.
 struct Global {
+  /// `config` is the configuration the commands read (main() owns it): defaults, then the config
+  /// file, then --set (resolveConfig). A reference, so that this header needs no room's options: a
+  /// command that reads a section includes rgbd_people/config/config.h.
+  explicit Global(Config& c) : config(c) {}
   bool quiet = false;
   bool verbose = false;
   std::string config_file;
   std::vector<std::string> overrides;  ///< --set section.key=value
-  Config config;                       ///< defaults, then the config file, then --set
+  Config& config;
 };
 
 /// Loads --config and applies --set onto global.config (throws Error on bad values).
@@ -68,25 +75,6 @@ class Progress {
   bool enabled_;
   std::size_t last_percent_ = 101;
 };
-
-/// What `rgbd-people track` (and the demo) run: detection + tracking of one input with its outputs
-/// (apps/cmd_track.cpp). Empty paths are not written.
-struct TrackRunArgs {
-  std::string input, output, mot, video, topview, detections, annotated;
-  SourceOptions source_options;
-  std::size_t max_frames = static_cast<std::size_t>(-1);
-  bool print = false;  ///< no --output: print the JSON Lines on standard output
-  bool skeletons = false;  ///< estimate a skeleton per track (--skeletons; docs/skeleton.md "In tracking")
-};
-struct TrackRunSummary {
-  std::size_t frames = 0, detections = 0, tracks = 0, busiest = 0;
-  double median_detect_ms = 0, median_track_ms = 0;
-  double median_skeleton_ms = 0;  ///< per frame, all tracks (skeletons on)
-  std::size_t skeletons = 0;      ///< skeletons estimated over the run
-  track::TrackerStats stats;
-  cv::Mat annotated;  ///< the annotated frame with the most tracks (when args.annotated and video are set)
-};
-TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);
 
 /// Depth (and points) at a lower resolution, colour unchanged (what `bench detect --depth` and
 /// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 
 #include <opencv2/imgproc.hpp>
 

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/action/datasets.h"
 #include "rgbd_people/action/flow_methods.h"
 #include "rgbd_people/pipeline/action_datasets.h"
@@ -78,7 +79,7 @@ void addActionEval(CLI::App& action, Global& global) {
     ActionOptions o = flow ? global.config.action : action::skeletonMethodOptions(global.config.action, a->method);
     o.method = a->method;
     if (flow) o.zscore = false;
-    if (!a->classifier.empty()) o.classifier = a->classifier;
+    if (!a->classifier.empty()) setOption(o, "--classifier", "classifier", a->classifier);
     if (a->frames > 0 && !action::isClipLevelMethod(a->method)) o.frames = a->frames;
     o.validate();
     std::error_code ec;
@@ -130,7 +131,7 @@ void addActionEval(CLI::App& action, Global& global) {
       j["classes"] = data.classes;
       j["protocol"] = protocol;
       j["method"] = a->method;
-      j["classifier"] = o.classifier;
+      j["classifier"] = enumName(o.classifier);
       j["frames"] = o.frames;
       j["pca_variance"] = o.pca_variance;
       j["clips"] = clips.size();
@@ -143,7 +144,7 @@ void addActionEval(CLI::App& action, Global& global) {
     } else {
       std::printf("accuracy %.2f %% (%zu clips tested of %zu; protocol %s, method %s, classifier %s, frames %d)\n",
                   100.0 * s.accuracy, s.tested, clips.size(), protocol.c_str(), a->method.c_str(),
-                  o.classifier.c_str(), o.frames);
+                  enumName(o.classifier), o.frames);
       std::printf("mean over splits %.2f %%; features %.2f ms per clip, classification %.3f ms per clip\n",
                   100.0 * s.mean_split_accuracy, feature_ms, classify_ms);
       for (int c = 0; c < classes; ++c)

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/action/sequence.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"

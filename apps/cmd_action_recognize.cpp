@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/action/online.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"
@@ -203,7 +204,7 @@ void addDetectEval(CLI::App& action, Global& global) {
       j["options"] = {{"window_s", o.window_s},       {"window_step_s", o.window_step_s},
                       {"min_score", o.min_score},     {"min_segment_s", o.min_segment_s},
                       {"frames", o.frames},           {"pca_variance", o.pca_variance},
-                      {"classifier", o.classifier},   {"zscore", o.zscore},
+                      {"classifier", enumName(o.classifier)}, {"zscore", o.zscore},
                       {"train_step_s", a->train_step}};
       std::cout << j.dump(2) << "\n";
       return;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/io/jsonl.h"
@@ -75,7 +76,7 @@ void addBench(CLI::App& app, Global& global) {
     if (a->baseline == "pcl") {
       if (c.detector.svm_file.empty())
         throw Error("bench detect", "PCL's detector needs its SVM file: --svm FILE (../shared/data/pcl-people-svm)");
-      c.detector.classifier = "pcl";  // the same classifier on both sides
+      c.detector.classifier = ImageClassifier::Pcl;  // the same classifier on both sides
     }
 #ifndef RGBDP_HAVE_PCL_BASELINE
     if (a->baseline == "pcl") throw Error("bench detect", "this build has no PCL baseline (PCL was not found at configure time)");
@@ -123,15 +124,15 @@ void addBench(CLI::App& app, Global& global) {
       // The same ground plane for both: given, or ours on the first frame.
       GroundOptions g = c.ground;
       if (!a->ground.empty()) {
-        g.mode = "fixed";
-        g.coefficients = a->ground;
+        g.mode = GroundMode::Fixed;
+        setOption(g, "--ground", "coefficients", a->ground);
       } else {
         detect::PeopleDetector probe(c.detector, c.ground);
         const auto r = probe.detect(in.frames.front());
         if (!r.ground.plane) throw Error(in.name, "no ground plane found in the first frame: give --ground a,b,c,d");
         const Eigen::Vector4d k = r.ground.plane->coefficients();
-        g.mode = "fixed";
-        g.coefficients = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", k[0], k[1], k[2], k[3]);
+        g.mode = GroundMode::Fixed;
+        g.coefficients = std::array<double, 4>{k[0], k[1], k[2], k[3]};
       }
       const GroundPlane plane = detect::GroundEstimator(g).update({}).plane.value_or(GroundPlane());
       detect::PeopleDetector ours(c.detector, g);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/sim/scenario.h"
@@ -101,7 +102,7 @@ void addBenchTrack(CLI::App& bench, Global& global) {
     if (baseline == "pcl") {
       if (c.detector.svm_file.empty())
         throw Error("bench track", "PCL's detector needs its SVM file: --svm FILE (../shared/data/pcl-people-svm)");
-      c.detector.classifier = "pcl";  // the same classifier on both sides
+      c.detector.classifier = ImageClassifier::Pcl;  // the same classifier on both sides
     }
     // Deduplicate the resolutions, keeping their order.
     std::vector<std::string> depths;
@@ -138,8 +139,8 @@ void addBenchTrack(CLI::App& bench, Global& global) {
       const auto r = probe.detect(frames.front());
       if (!r.ground.plane) throw Error("scenario " + a->scenario, "no ground plane found in the first frame");
       const Eigen::Vector4d k = r.ground.plane->coefficients();
-      g.mode = "fixed";
-      g.coefficients = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", k[0], k[1], k[2], k[3]);
+      g.mode = GroundMode::Fixed;
+      g.coefficients = std::array<double, 4>{k[0], k[1], k[2], k[3]};
     }
     const GroundPlane plane = detect::GroundEstimator(g).update({}).plane.value_or(GroundPlane());
     c.ground = g;

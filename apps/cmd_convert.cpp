@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/recording.h"
 

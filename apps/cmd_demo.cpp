@@ -13,6 +13,8 @@
 #include <iostream>
 
 #include "cli.h"
+#include "track_run.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/detection_eval.h"
 #include "rgbd_people/eval/mot_eval.h"

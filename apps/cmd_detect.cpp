@@ -12,6 +12,7 @@
 #include <map>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/io/jsonl.h"
@@ -45,16 +46,16 @@ void addDetect(CLI::App& app, Global& global) {
     resolveConfig(global);
     Config& c = global.config;
     if (!a->ground.empty()) {
-      c.ground.mode = "fixed";
-      c.ground.coefficients = a->ground;
+      c.ground.mode = GroundMode::Fixed;
+      setOption(c.ground, "--ground", "coefficients", a->ground);
     }
     if (!a->svm.empty()) {
-      c.detector.classifier = "pcl";
+      c.detector.classifier = ImageClassifier::Pcl;
       c.detector.svm_file = a->svm;
     }
     if (!std::isnan(a->min_confidence)) {
-      if (c.detector.classifier == "pcl") c.detector.min_confidence_pcl = a->min_confidence;
-      else if (c.detector.classifier == "opencv") c.detector.min_confidence_opencv = a->min_confidence;
+      if (c.detector.classifier == ImageClassifier::Pcl) c.detector.min_confidence_pcl = a->min_confidence;
+      else if (c.detector.classifier == ImageClassifier::OpenCV) c.detector.min_confidence_opencv = a->min_confidence;
       else c.detector.min_confidence_depth = a->min_confidence;
     }
     detect::PeopleDetector detector(c.detector, c.ground);

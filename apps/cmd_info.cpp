@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/disparity_pgm.h"
 #include "rgbd_people/io/image_pairs.h"

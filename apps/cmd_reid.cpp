@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "reid_longterm_cli.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/eval/reid_eval.h"

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/pose/skeleton_estimator.h"

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/pose/person_mask.h"
@@ -80,8 +81,8 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
     resolveConfig(global);
     Config c = global.config;
     if (!a->ground.empty()) {
-      c.ground.mode = "fixed";
-      c.ground.coefficients = a->ground;
+      c.ground.mode = GroundMode::Fixed;
+      setOption(c.ground, "--ground", "coefficients", a->ground);
     }
     auto source = openFrameSource(a->input, a->flags.options(global));
     detect::PeopleDetector detector(c.detector, c.ground);

@@ -13,6 +13,8 @@
 #include <set>
 
 #include "cli.h"
+#include "track_run.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/io/mot.h"
@@ -124,7 +126,7 @@ void addTrack(CLI::App& app, Global& global) {
   cmd->callback([&global, a] {
     resolveConfig(global);
     Config c = global.config;
-    if (!a->appearance.empty()) c.tracker.appearance = a->appearance;
+    if (!a->appearance.empty()) setOption(c.tracker, "--appearance", "appearance", a->appearance);
     if (a->reid) c.reid_track.enabled = true;
     a->run.source_options = a->flags.options(global);
     a->run.print = true;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #ifdef RGBDP_HAVE_ROSBAG
 #include "rgbd_people/io/bag.h"
@@ -16,7 +17,8 @@ int main(int argc, char** argv) {
 #ifdef RGBDP_HAVE_ROSBAG
   registerBagSupport();  // openFrameSource() reads .bag files (docs/ros-bags.md)
 #endif
-  cli::Global global;
+  Config config;  // defaults (docs/parameters.md), then --config, then --set
+  cli::Global global(config);
   CLI::App app{"rgbd-people: people detection, tracking, re-identification and action recognition on RGB-D data"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("rgbd-people ") + RGBDP_VERSION);

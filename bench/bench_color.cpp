@@ -45,7 +45,7 @@ std::vector<std::vector<ColorHistogram>> tenPeople(const ColorClassifierOptions&
   for (auto& p : people) {
     const Outfit outfit = randomOutfit(rng);
     for (int f = 0; f < frames; ++f)
-      p.push_back(ColorHistogram::fromBgr(personSamples(outfit, rng), colorSpaceFromString(o.color_space), o.bins,
+      p.push_back(ColorHistogram::fromBgr(personSamples(outfit, rng), o.color_space, o.bins,
                                           o.max_samples));
   }
   return people;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/pcd.h"
 
 namespace {

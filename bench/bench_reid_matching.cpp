@@ -91,7 +91,7 @@ void BM_GalleryRank(benchmark::State& state) {
   const bool binary = state.range(0) == 1;
   ReidOptions o;
   o.method = binary ? "brief" : "sift";
-  o.search = state.range(1) == 1 ? "index" : "brute";
+  o.search = state.range(1) == 1 ? GallerySearch::Index : GallerySearch::Brute;
   Gallery g(o);
   std::mt19937 rng(11);
   const int frames = int(state.range(2));
@@ -106,7 +106,7 @@ void BM_GalleryRank(benchmark::State& state) {
     benchmark::DoNotOptimize(r.data());
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(std::string(binary ? "BRIEF" : "SIFT") + " " + o.search + ", rank-1 " +
+  state.SetLabel(std::string(binary ? "BRIEF" : "SIFT") + " " + enumName(o.search) + ", rank-1 " +
                  std::to_string(100.0 * double(right) / double(std::max<std::size_t>(k, 1))) + " %");
 }
 // Arguments: binary, pruned search, gallery frames.

@@ -2,7 +2,6 @@
 // Target (issue 3): one frame in at most 20 ms on one core. Run: bench_render --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"
@@ -57,10 +56,10 @@ BENCHMARK(BM_CaptureVgaFivePeopleLab)->Arg(640)->Arg(160)->Unit(benchmark::kMill
 /// moving robot, render, sensor model, odometry and the ground truth of every person. The frames are
 /// taken while all five people of the KTP group situation stand in view.
 void BM_WorldFrameKtpGroup(benchmark::State& state) {
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = state.range(0) / 640.0;
   World world(builtinScenario("ktp-group-translation", 1), config, 1);
-  WorldFrame f;
+  sim::WorldFrame f;
   // Skip to the gathering (frame 200 of the situation): every person visible.
   while (world.nextIndex() < 200) world.next(f);
   std::size_t people = 0, frames = 0;

@@ -25,7 +25,7 @@ namespace {
 using namespace rgbd_people;
 using namespace rgbd_people::track;
 
-const char* kModes[] = {"online", "none", "bhattacharyya"};
+const AppearanceMode kModes[] = {AppearanceMode::Online, AppearanceMode::None, AppearanceMode::Bhattacharyya};
 
 /// People walking in a box, bouncing off its walls and turning a little every frame.
 class WalkingCrowd {
@@ -153,7 +153,7 @@ void BM_TrackerUpdate(benchmark::State& state) {
   state.counters["cost_us"] = 1e3 * upperMedian(cost);
   state.counters["assign_us"] = 1e3 * upperMedian(assign);
   state.counters["update_us"] = 1e3 * upperMedian(update);
-  state.SetLabel(std::to_string(people) + " people, " + kModes[state.range(1)]);
+  state.SetLabel(std::to_string(people) + " people, " + enumName(kModes[state.range(1)]));
 }
 
 Eigen::MatrixXd randomCost(int n, std::uint64_t seed) {

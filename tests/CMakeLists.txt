@@ -25,6 +25,7 @@ function(rgbdp_room_tests room)
 endfunction()
 
 rgbdp_room_tests(core)
+rgbdp_room_tests(architecture)
 rgbdp_room_tests(io nlohmann_json::nlohmann_json yaml-cpp)
 rgbdp_room_tests(viz)
 rgbdp_room_tests(sim)
@@ -90,3 +91,11 @@ if(PCL_FOUND)
 else()
   message(WARNING "PCL not found: the PCL cross-check tests are not built")
 endif()
+
+# The installed package (cmake/Install.cmake): install into a scratch prefix, build examples/ out of
+# tree against it (find_package and pkg-config) and run it. README, "Using the library".
+add_test(NAME install.ExampleBuildsAndRunsAgainstTheInstalledPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/install -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install.ExampleBuildsAndRunsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)

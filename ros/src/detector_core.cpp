@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/pose/person_mask.h"
 #include "rgbd_people/viz/draw.h"
@@ -16,30 +17,31 @@
 namespace rgbd_people::ros_adapter {
 
 DetectorCore::DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : config_(configFromParameters(private_nh)), nh_(nh), pnh_(private_nh) {
+    : config_(std::make_unique<Config>(configFromParameters(private_nh))), nh_(nh), pnh_(private_nh) {
   sensor_id_ = stringParameter(pnh_, "sensor_id", "");
-  detector_ = std::make_unique<detect::PeopleDetector>(config_.detector, config_.ground);
+  detector_ = std::make_unique<detect::PeopleDetector>(config_->detector, config_->ground);
   bool skeletons = false;
   pnh_.param("skeletons", skeletons, false);
-  if (skeletons) skeletons_ = std::make_unique<pose::SkeletonEstimator>(config_.skeleton);
-  const int q = config_.ros.queue_size;
+  if (skeletons) skeletons_ = std::make_unique<pose::SkeletonEstimator>(config_->skeleton);
+  const int q = config_->ros.queue_size;
   detections_pub_ = nh_.advertise<rgbd_people_msgs::DetectionArray>("detections", std::uint32_t(q));
-  if (config_.ros.debug_image) debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
+  if (config_->ros.debug_image) debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  if (config_.ros.input == "cloud") {
+  if (config_->ros.input == RosInput::Cloud) {
     cloud_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>("points", std::uint32_t(q), &DetectorCore::onCloud, this, hints);
   } else {
-    const std::uint32_t sq = std::uint32_t(config_.ros.sync_queue);
+    const std::uint32_t sq = std::uint32_t(config_->ros.sync_queue);
     depth_sub_.subscribe(nh_, "depth/image", sq, hints);
     depth_info_sub_.subscribe(nh_, "depth/camera_info", sq, hints);
     color_sub_.subscribe(nh_, "rgb/image", sq, hints);
     color_info_sub_.subscribe(nh_, "rgb/camera_info", sq, hints);
     topics_ = {depth_sub_.getTopic(), depth_info_sub_.getTopic(), color_sub_.getTopic(), color_info_sub_.getTopic()};
     sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(Policy(sq), depth_sub_, depth_info_sub_, color_sub_, color_info_sub_);
-    sync_->setMaxIntervalDuration(ros::Duration(config_.ros.sync_max_interval));
+    sync_->setMaxIntervalDuration(ros::Duration(config_->ros.sync_max_interval));
     sync_->registerCallback(boost::bind(&DetectorCore::onImages, this, boost::placeholders::_1, boost::placeholders::_2, boost::placeholders::_3, boost::placeholders::_4));
   }
-  ROS_INFO_STREAM("rgbd_people detector: input " << config_.ros.input << ", classifier " << config_.detector.classifier);
+  ROS_INFO_STREAM("rgbd_people detector: input " << enumName(config_->ros.input) << ", classifier "
+                                                 << enumName(config_->detector.classifier));
 }
 
 DetectorCore::~DetectorCore() {
@@ -92,14 +94,14 @@ void DetectorCore::process(Frame& frame) {
   stats_.detect_ms_total += r.profile.total_ms;
   const std::string sensor = sensor_id_.empty() ? frame.frame_id : sensor_id_;
   for (Detection& d : r.frame.detections) d.sensor_id = sensor;
-  auto msg = boost::make_shared<rgbd_people_msgs::DetectionArray>(toMessage(r, frame, config_, sensor));
+  auto msg = boost::make_shared<rgbd_people_msgs::DetectionArray>(toMessage(r, frame, *config_, sensor));
   if (skeletons_ && r.ground.plane) {
     // One skeleton per detection, without temporal smoothing (no track ids here: the tracker's
     // ids come later, on another computer perhaps).
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < r.frame.detections.size(); ++k) {
       const Detection& d = r.frame.detections[k];
-      const cv::Mat mask = pose::personMask(frame, d, *r.ground.plane, config_.skeleton);
+      const cv::Mat mask = pose::personMask(frame, d, *r.ground.plane, config_->skeleton);
       const std::optional<Skeleton> s = skeletons_->estimate(frame, mask, -1, std::nullopt, d.height);
       if (s) {
         msg->detections[k].skeleton.push_back(toMessage(*s));

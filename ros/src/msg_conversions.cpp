@@ -1,4 +1,5 @@
 // Library types <-> rgbd_people_msgs.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people_ros/msg_conversions.h"
 
 #include <cmath>
@@ -45,7 +46,7 @@ std_msgs::ColorRGBA idColor(int id) {
 }  // namespace
 
 double minConfidence(const DetectorOptions& d) {
-  return d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv;
+  return d.imageThreshold();
 }
 
 rgbd_people_msgs::DetectionArray toMessage(const detect::DetectionResult& result, const Frame& frame,

@@ -1,4 +1,5 @@
 // configFromParameters: ROS private parameters -> Config through the parameter table.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people_ros/params.h"
 
 #include <xmlrpcpp/XmlRpcValue.h>
@@ -57,7 +58,7 @@ Config configFromParameters(const ros::NodeHandle& private_nh, std::string* appl
     XmlRpc::XmlRpcValue v;
     if (!private_nh.getParam(rest, v)) continue;
     const std::string text = valueText(v, full);
-    setParameter(config, key + "=" + text);
+    setParameter(config, key, text);
     if (applied) *applied += key + "=" + text + "\n";
   }
   config.ros.validate();

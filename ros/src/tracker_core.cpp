@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/params.h"
@@ -11,17 +12,17 @@
 namespace rgbd_people::ros_adapter {
 
 TrackerCore::TrackerCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : config_(configFromParameters(private_nh)), nh_(nh), pnh_(private_nh), markers_(config_.ros.trajectory_length) {
-  tracker_ = std::make_unique<track::PeopleTracker>(config_);
+    : config_(std::make_unique<Config>(configFromParameters(private_nh))), nh_(nh), pnh_(private_nh), markers_(config_->ros.trajectory_length) {
+  tracker_ = std::make_unique<track::PeopleTracker>(*config_);
   tracker_->setLogger([](const std::string& m) { ROS_WARN_STREAM("tracker: " << m); });
-  fuser_ = std::make_unique<track::FrameFuser>(config_.tracker.max_delay);
+  fuser_ = std::make_unique<track::FrameFuser>(config_->tracker.max_delay);
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
-  const int q = config_.ros.queue_size;
+  const int q = config_->ros.queue_size;
   // One track array per fused detection array: bursts of several when held arrays are released, so
   // the outgoing queue holds as many as the incoming one.
   tracks_pub_ = nh_.advertise<rgbd_people_msgs::TrackArray>("tracks", std::uint32_t(10 * q));
-  if (config_.ros.markers) markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("markers", q);
+  if (config_->ros.markers) markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("markers", q);
   std::vector<std::string> inputs{"detections"};
   std::vector<std::string> extra;
   if (pnh_.getParam("inputs", extra) && !extra.empty()) inputs = extra;
@@ -32,9 +33,9 @@ TrackerCore::TrackerCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
   // Held arrays are released when newer ones arrive; when every detector is silent for longer than
   // ros.idle_flush (end of a bag, all cameras stopped) the rest is released by this timer.
   last_arrival_ = ros::WallTime::now();
-  idle_timer_ = nh_.createWallTimer(ros::WallDuration(config_.ros.idle_flush / 2), &TrackerCore::onIdle, this);
-  ROS_INFO_STREAM("rgbd_people tracker: world frame " << config_.ros.world_frame << ", inputs " << inputs.size()
-                                                      << ", fusion delay " << config_.tracker.max_delay << " s");
+  idle_timer_ = nh_.createWallTimer(ros::WallDuration(config_->ros.idle_flush / 2), &TrackerCore::onIdle, this);
+  ROS_INFO_STREAM("rgbd_people tracker: world frame " << config_->ros.world_frame << ", inputs " << inputs.size()
+                                                      << ", fusion delay " << config_->tracker.max_delay << " s");
 }
 
 TrackerCore::~TrackerCore() {
@@ -51,13 +52,13 @@ TrackerNodeStats TrackerCore::stats() const {
 
 void TrackerCore::onDetections(const rgbd_people_msgs::DetectionArray::ConstPtr& msg) {
   last_received_ = msg.get();
-  const std::string& world = config_.ros.world_frame;
+  const std::string& world = config_->ros.world_frame;
   Pose world_from_camera = Pose::Identity();
   bool placed = false;
   std::string why;
   try {
     const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(
-        world, msg->header.frame_id, msg->header.stamp, ros::Duration(config_.ros.tf_timeout));
+        world, msg->header.frame_id, msg->header.stamp, ros::Duration(config_->ros.tf_timeout));
     world_from_camera = poseFromTransform(t.transform, "tf " + world + " <- " + msg->header.frame_id);
     placed = true;
   } catch (const tf2::TransformException& e) {
@@ -65,7 +66,7 @@ void TrackerCore::onDetections(const rgbd_people_msgs::DetectionArray::ConstPtr&
   } catch (const Error& e) {
     why = e.what();
   }
-  if (!placed && config_.ros.fallback_to_ground && msg->ground_valid) {
+  if (!placed && config_->ros.fallback_to_ground && msg->ground_valid) {
     world_from_camera = groundFromCamera(*msg);
     placed = true;
   }
@@ -106,7 +107,7 @@ void TrackerCore::flush() {
 void TrackerCore::onIdle(const ros::WallTimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (fuser_->pending() == 0) return;
-  if ((ros::WallTime::now() - last_arrival_).toSec() < config_.ros.idle_flush) return;
+  if ((ros::WallTime::now() - last_arrival_).toSec() < config_->ros.idle_flush) return;
   release(fuser_->flush());
 }
 
@@ -117,7 +118,7 @@ void TrackerCore::release(std::vector<track::TrackerInput> ready) {
     const TrackFrame tf = tracker_->update(in);
     stats_.track_ms_total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ++stats_.fused;
-    auto out = boost::make_shared<rgbd_people_msgs::TrackArray>(toMessage(tf, config_.ros.world_frame, in.detections.sensor_id));
+    auto out = boost::make_shared<rgbd_people_msgs::TrackArray>(toMessage(tf, config_->ros.world_frame, in.detections.sensor_id));
     const auto it = held_.find({in.detections.sensor_id, in.detections.frame});
     if (it != held_.end()) {
       const rgbd_people_msgs::DetectionArray& dets = *it->second;
@@ -127,9 +128,9 @@ void TrackerCore::release(std::vector<track::TrackerInput> ready) {
       }
       held_.erase(it);
     }
-    if (config_.ros.markers && markers_pub_.getNumSubscribers() > 0)
+    if (config_->ros.markers && markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(boost::make_shared<visualization_msgs::MarkerArray>(markers_.update(*out)));
-    else if (config_.ros.markers)
+    else if (config_->ros.markers)
       markers_.update(*out);  // keep the trajectories for a later subscriber
     tracks_pub_.publish(rgbd_people_msgs::TrackArray::ConstPtr(out));
   }

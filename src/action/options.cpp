@@ -28,14 +28,13 @@ void ActionOptions::validate() const {
   need(positive(grid_reference_height), "grid_reference_height", "must be > 0");
   need(frames >= 1, "frames", "must be >= 1");
   need(std::isfinite(pca_variance) && pca_variance >= 0 && pca_variance <= 1, "pca_variance", "must be in [0, 1]");
-  need(classifier == "nn" || classifier == "svm", "classifier", "must be nn or svm (got '" + classifier + "')");
+  need(enumName(classifier)[0] != '?', "classifier", "must be nn or svm");
   need(!method.empty(), "method", "must not be empty");
   need(positive(standard_height), "standard_height", "must be > 0");
-  need(svm_kernel == "linear" || svm_kernel == "rbf", "svm_kernel", "must be linear or rbf (got '" + svm_kernel + "')");
+  need(enumName(svm_kernel)[0] != '?', "svm_kernel", "must be linear or rbf");
   need(positive(svm_c), "svm_c", "must be > 0");
   need(body_levels >= 1 && body_levels <= 6, "body_levels", "must be in 1..6");
-  need(body_classifier == "nn" || body_classifier == "svm", "body_classifier",
-       "must be nn or svm (got '" + body_classifier + "')");
+  need(enumName(body_classifier)[0] != '?', "body_classifier", "must be nn or svm");
   need(std::isfinite(body_pca_variance) && body_pca_variance >= 0 && body_pca_variance <= 1, "body_pca_variance",
        "must be in [0, 1]");
   need(!online_method.empty(), "online_method", "must not be empty");

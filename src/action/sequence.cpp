@@ -194,7 +194,7 @@ class OneVsRestSvm : public ClipClassifier {
       cv::Ptr<cv::ml::SVM> svm = cv::ml::SVM::create();
       svm->setType(cv::ml::SVM::C_SVC);
       svm->setC(options.svm_c);
-      if (options.svm_kernel == "rbf") {
+      if (options.svm_kernel == SvmKernel::Rbf) {
         svm->setKernel(cv::ml::SVM::RBF);
         svm->setGamma(1.0 / std::max(1, data.cols));  // libsvm's default 1 / features on standardized data
       } else {
@@ -335,9 +335,10 @@ std::unique_ptr<ClipClassifier> trainClipClassifier(const std::vector<ClipFeatur
     }
     train = &expanded;
   }
-  if (options.classifier == "nn") return std::make_unique<NearestNeighbour>(*train, classes, options);
-  if (options.classifier == "svm") return std::make_unique<OneVsRestSvm>(*train, classes, options);
-  throw Error("action", "unknown classifier '" + options.classifier + "' (names: nn, svm)");
+  if (options.classifier == ActionClassifier::NearestNeighbour)
+    return std::make_unique<NearestNeighbour>(*train, classes, options);
+  if (options.classifier == ActionClassifier::Svm) return std::make_unique<OneVsRestSvm>(*train, classes, options);
+  throw Error("action", "unknown classifier (names: nn, svm)");
 }
 
 std::vector<Split> protocolSplits(const std::vector<ClipFeatures>& clips, const std::string& protocol) {

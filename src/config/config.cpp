@@ -93,8 +93,10 @@ void loadConfigText(const std::string& yaml, const std::string& source, Config& 
       auto it = byKey.find(key);
       if (it == byKey.end())
         throw Error(sourceOf(source, key), "unknown parameter (rgbd-people config dump lists them all)");
-      if (!kv.second.IsScalar()) throw Error(sourceOf(source, key), "value must be a single " + it->second->info.type);
-      const std::string text = kv.second.Scalar();
+      // An empty value ("key:") is the empty text: no plane, no file, ... (and an error for a number).
+      if (!kv.second.IsScalar() && !kv.second.IsNull())
+        throw Error(sourceOf(source, key), "value must be a single " + it->second->info.type);
+      const std::string text = kv.second.IsNull() ? std::string() : kv.second.Scalar();
       std::string problem;
       if (!it->second->set(text, &problem)) throw Error(sourceOf(source, key), invalidValue(text, it->second->info, problem));
     }
@@ -128,6 +130,24 @@ void setParameter(Config& config, const std::string& assignment) {
   throw Error("--set " + assignment, "unknown parameter '" + key + "' (rgbd-people config dump lists them all)");
 }
 
+void setParameter(Config& config, const std::string& key, const std::string& text) {
+  const std::string section = key.substr(0, key.find('.'));
+  const std::string name = key.find('.') == std::string::npos ? key : key.substr(key.find('.') + 1);
+  Config work = config;
+  for (Entry& e : entries(work)) {
+    if (e.info.key != key) continue;
+    std::string problem;
+    if (!e.set(text, &problem)) {
+      const bool scalar = e.info.type == "bool" || e.info.type == "int" || e.info.type == "double" || e.info.type == "string";
+      throw Error(section, name + ": " + (scalar ? invalidValue(text, e.info, problem)
+                                                 : problem + " (got '" + printableExcerpt(text) + "')"));
+    }
+    config = work;
+    return;
+  }
+  throw Error(key, "unknown parameter (rgbd-people config dump lists them all)");
+}
+
 std::string dumpConfigYaml(const Config& config) {
   std::ostringstream s;
   s << "# rgbd_people configuration: every parameter with its value.\n"
@@ -141,7 +161,7 @@ std::string dumpConfigYaml(const Config& config) {
     }
     const std::string key = p.key.substr(p.key.find('.') + 1);
     std::string value = p.default_value;
-    if (p.type == "string") value = "\"" + value + "\"";
+    if (p.type == "string" || p.type.find("numbers") != std::string::npos) value = "\"" + value + "\"";
     s << "  " << key << ": " << value << "  # " << p.description << " [" << p.unit << "]; " << p.source << "\n";
   }
   return s.str();
@@ -176,7 +196,8 @@ std::vector<std::string> configProblems(const Config& config) {
       out.push_back(std::string(section) + "." + e.problem());  // problem: "<key>: <what is allowed>"
     }
   };
-  check("ros", [&] { config.ros.validate(); });
+  check("io", [&] { config.io.validate(); });
+  check("output", [&] { config.output.validate(); });
   check("sensor", [&] { config.sensor.validate(); });
   check("sim_skeleton", [&] { config.sim_skeleton.validate(); });
   check("ground", [&] { config.ground.validate(); });
@@ -191,6 +212,7 @@ std::vector<std::string> configProblems(const Config& config) {
   check("skeleton", [&] { config.skeleton.validate(); });
   check("skeleton_train", [&] { config.skeleton_train.validate(); });
   check("action", [&] { config.action.validate(); });
+  check("ros", [&] { config.ros.validate(); });
   return out;
 }
 

@@ -53,6 +53,11 @@ std::string formatNumbers(const double* values, std::size_t count) {
   return out;
 }
 
+void throwOptionError(const std::string& section, std::string_view key, std::string_view text,
+                      const std::string& problem) {
+  throw Error(section, std::string(key) + ": '" + printableExcerpt(std::string(text)) + "': " + problem);
+}
+
 std::string formatOption(bool value) { return value ? "true" : "false"; }
 std::string formatOption(int value) { return std::to_string(value); }
 std::string formatOption(double value) {

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -18,10 +19,7 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-GroundPlane parseCoefficients(const std::string& text) {
-  std::vector<double> v(4);
-  const std::string problem = parseNumbers(text, 4, v.data());
-  if (!problem.empty()) throw Error("ground", "coefficients: " + problem);
+GroundPlane planeOf(const std::array<double, 4>& v) {
   try {
     return GroundPlane(v[0], v[1], v[2], v[3], "ground");
   } catch (const Error& e) {
@@ -29,10 +27,7 @@ GroundPlane parseCoefficients(const std::string& text) {
   }
 }
 
-GroundPlane parsePoints(const std::string& text) {
-  std::vector<double> v(9);
-  const std::string problem = parseNumbers(text, 9, v.data());
-  if (!problem.empty()) throw Error("ground", "points: " + problem);
+GroundPlane planeOf(const std::array<double, 9>& v) {
   try {
     return GroundPlane::fromPoints({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, "ground");
   } catch (const Error& e) {
@@ -48,12 +43,11 @@ void need(bool ok, const char* key, const std::string& problem) {
 
 void GroundOptions::validate() const {
   auto finite = [](double v) { return std::isfinite(v); };
-  need(mode == "auto" || mode == "locked" || mode == "fixed" || mode == "points", "mode",
-       "\"" + printableExcerpt(mode) + "\" is not one of auto, locked, fixed, points");
-  need(mode != "fixed" || !coefficients.empty(), "coefficients", "mode fixed needs a,b,c,d");
-  need(mode != "points" || !points.empty(), "points", "mode points needs x1,y1,z1,x2,y2,z2,x3,y3,z3");
-  if (!coefficients.empty()) parseCoefficients(coefficients);
-  if (!points.empty()) parsePoints(points);
+  need(enumName(mode)[0] != '?', "mode", "must be one of " + enumChoices<GroundMode>());
+  need(mode != GroundMode::Fixed || coefficients.has_value(), "coefficients", "mode fixed needs a,b,c,d");
+  need(mode != GroundMode::Points || points.has_value(), "points", "mode points needs x1,y1,z1,x2,y2,z2,x3,y3,z3");
+  if (coefficients) planeOf(*coefficients);
+  if (points) planeOf(*points);
   need(ransac_iterations >= 1 && ransac_iterations <= 1000000, "ransac_iterations", "must lie in [1, 1000000]");
   need(finite(inlier_distance) && inlier_distance > 0 && inlier_distance <= 1, "inlier_distance", "must lie in (0, 1]");
   need(finite(up_x) && finite(up_y) && finite(up_z), "up_x", "up_x, up_y, up_z must be finite");
@@ -214,8 +208,8 @@ GroundPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vect
 
 GroundEstimator::GroundEstimator(const GroundOptions& options) : options_(options) {
   options_.validate();
-  if (options_.mode == "fixed") given_ = parseCoefficients(options_.coefficients);
-  if (options_.mode == "points") given_ = parsePoints(options_.points);
+  if (options_.mode == GroundMode::Fixed) given_ = planeOf(*options_.coefficients);
+  if (options_.mode == GroundMode::Points) given_ = planeOf(*options_.points);
 }
 
 void GroundEstimator::reset() {
@@ -448,7 +442,7 @@ GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points)
     r.rms = f.rms;
     return r;
   }
-  if (options_.mode == "locked" && plane_) {
+  if (options_.mode == GroundMode::Locked && plane_) {
     const Fit f = supportOf(*plane_);
     r.status = GroundStatus::Kept;
     r.plane = *plane_;

@@ -30,19 +30,17 @@ void DetectorOptions::validate() const {
   need(min_points >= 1, "min_points", "must be at least 1");
   need(max_points > min_points, "max_points", "must be larger than min_points");
   need(finite(heads_min_distance) && heads_min_distance > 0, "heads_min_distance", "must be positive");
-  need(height_map == "x" || height_map == "xz", "height_map", "must be x or xz, got '" + height_map + "'");
+  need(enumName(height_map)[0] != '?', "height_map", "must be x or xz");
   need(finite(height_map_bin) && height_map_bin > 0.005, "height_map_bin", "must be larger than 0.005 m");
   need(finite(structure_band) && structure_band >= 0 && structure_band < max_height, "structure_band",
        "must lie in [0, max_height)");
-  need(classifier == "opencv" || classifier == "pcl" || classifier == "none", "classifier",
-       "must be opencv, pcl or none, got '" + classifier + "'");
-  need(classifier != "pcl" || !svm_file.empty(), "svm_file", "classifier pcl needs an SVM file in PCL's format");
+  need(enumName(classifier)[0] != '?', "classifier", "must be one of " + enumChoices<ImageClassifier>());
+  need(classifier != ImageClassifier::Pcl || !svm_file.empty(), "svm_file", "classifier pcl needs an SVM file in PCL's format");
   need(finite(min_confidence_opencv), "min_confidence_opencv", "must be finite");
   need(finite(min_confidence_pcl), "min_confidence_pcl", "must be finite");
   need(finite(min_confidence_depth), "min_confidence_depth", "must be finite");
   need(finite(head_offset) && head_offset >= 0 && head_offset < 0.5, "head_offset", "must lie in [0, 0.5) m");
-  need(use_image == "auto" || use_image == "never" || use_image == "always", "use_image",
-       "must be auto, never or always, got '" + use_image + "'");
+  need(enumName(use_image)[0] != '?', "use_image", "must be auto, never or always");
   need(finite(min_luminance) && min_luminance >= 0 && min_luminance <= 255, "min_luminance", "must lie in [0, 255]");
 }
 
@@ -199,7 +197,7 @@ struct PeopleDetector::Impl {
 
   Impl(const DetectorOptions& d, const GroundOptions& g) : opt(d), ground(g) {
     opt.validate();
-    if (opt.classifier != "none") classifier = makeClassifier(opt);
+    if (opt.classifier != ImageClassifier::None) classifier = makeClassifier(opt);
   }
 
   void voxelize(const Frame& f, DetectorProfile& prof);
@@ -334,7 +332,7 @@ std::vector<Cluster> PeopleDetector::Impl::subcluster(const Cluster& c) const {
   // Height map (thesis 3.3.2): the maximum height per bin along the image x axis (ground -y), or per
   // ground-plane cell ("xz": the thesis's proposed 2D extension).
   const double bin = opt.height_map_bin;
-  const bool two_d = opt.height_map == "xz";
+  const bool two_d = opt.height_map == HeightMap::XZ;
   const int nx = two_d ? std::max(1, int(std::ceil((c.max_x - c.min_x) / bin)) + 1) : 1;
   const int ny = std::max(1, int(std::ceil((c.max_y - c.min_y) / bin)) + 1);
   std::vector<double> height(std::size_t(nx * ny), -1.0);
@@ -541,8 +539,8 @@ DetectionResult PeopleDetector::detect(const Frame& frame) {
 
   // Image classification of each candidate's theoretical box.
   t0 = Clock::now();
-  bool use_image = im.classifier && frame.hasColor() && opt.use_image != "never";
-  if (use_image && opt.use_image == "auto") {
+  bool use_image = im.classifier && frame.hasColor() && opt.use_image != UseImage::Never;
+  if (use_image && opt.use_image == UseImage::Auto) {
     cv::cvtColor(frame.color, im.gray, cv::COLOR_BGR2GRAY);
     use_image = cv::mean(im.gray)[0] >= opt.min_luminance;
   }

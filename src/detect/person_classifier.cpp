@@ -258,14 +258,14 @@ std::unique_ptr<PersonClassifier> makePclClassifier(const LinearSvm& svm, const 
 }
 
 std::unique_ptr<PersonClassifier> makeClassifier(const DetectorOptions& options) {
-  if (options.classifier == "opencv") return makeOpenCvClassifier(options);
-  if (options.classifier == "none") return nullptr;
-  if (options.classifier == "pcl") {
+  if (options.classifier == ImageClassifier::OpenCV) return makeOpenCvClassifier(options);
+  if (options.classifier == ImageClassifier::None) return nullptr;
+  if (options.classifier == ImageClassifier::Pcl) {
     if (options.svm_file.empty())
       throw Error("detector: svm_file", "classifier 'pcl' needs svm_file (PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml)");
     return makePclClassifier(loadLinearSvm(options.svm_file), options);
   }
-  throw Error("detector: classifier", "'" + printableExcerpt(options.classifier) + "' is not opencv, pcl or none");
+  throw Error("detector: classifier", "must be one of " + enumChoices<ImageClassifier>());
 }
 
 }  // namespace rgbd_people::detect

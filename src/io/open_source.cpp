@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/disparity_pgm.h"
 #include "rgbd_people/io/frame_source.h"
 #include "rgbd_people/io/image_pairs.h"
@@ -50,6 +51,8 @@ BagOpener& bagOpener() {
 }  // namespace
 
 void setBagOpener(BagOpener opener) { bagOpener() = opener; }
+
+std::unique_ptr<FrameSource> openFrameSource(const std::string& path) { return openFrameSource(path, SourceOptions()); }
 
 std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options) {
   std::error_code ec;

@@ -8,6 +8,24 @@
 
 namespace rgbd_people {
 
+void IoOptions::validate() const {
+  auto need = [](bool ok, const std::string& key, const std::string& problem) {
+    if (!ok) throw Error("io", key + ": " + problem);
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  need(positive(kinect_fx), "kinect_fx", "must be a positive number of pixels");
+  need(positive(kinect_fy), "kinect_fy", "must be a positive number of pixels");
+  need(std::isfinite(kinect_cx), "kinect_cx", "must be finite");
+  need(std::isfinite(kinect_cy), "kinect_cy", "must be finite");
+  need(kinect_width > 0, "kinect_width", "must be at least 1 pixel");
+  need(kinect_height > 0, "kinect_height", "must be at least 1 pixel");
+  need(positive(depth_scale), "depth_scale", "must be a positive number of metres per unit");
+  need(positive(default_frame_period), "default_frame_period", "must be a positive number of seconds");
+  need(std::isfinite(disparity_a) && disparity_a != 0, "disparity_a", "must be finite and not 0");
+  need(std::isfinite(disparity_b), "disparity_b", "must be finite");
+  need(disparity_invalid >= 0, "disparity_invalid", "must be >= 0");
+}
+
 Intrinsics kinectIntrinsics(const IoOptions& io) {
   const Intrinsics k{io.kinect_fx, io.kinect_fy, io.kinect_cx, io.kinect_cy, io.kinect_width, io.kinect_height};
   k.validate("io.kinect_* parameters");
@@ -26,7 +44,7 @@ void RosOptions::validate() const {
   need(!base_frame.empty() && base_frame != odom_frame, "base_frame", "must be set and differ from odom_frame");
   need(std::isfinite(tf_timeout) && tf_timeout >= 0, "tf_timeout", "must be >= 0");
   need(std::isfinite(idle_flush) && idle_flush > 0, "idle_flush", "must be positive");
-  need(input == "images" || input == "cloud", "input", "must be images or cloud, not '" + input + "'");
+  need(enumName(input)[0] != '?', "input", "must be images or cloud");
   need(sync_queue >= 1, "sync_queue", "must be at least 1");
   need(std::isfinite(sync_max_interval) && sync_max_interval > 0, "sync_max_interval", "must be positive");
   need(queue_size >= 1, "queue_size", "must be at least 1");

@@ -1,5 +1,6 @@
 // PCD v0.7 reader and writer (docs/formats-pcd.md). No PCL: the format is parsed here.
 #include "rgbd_people/io/pcd.h"
+#include "rgbd_people/io/options.h"
 
 #include <algorithm>
 #include <array>
@@ -563,6 +564,8 @@ std::optional<double> pcdStampFromName(const std::string& path) {
   return std::nullopt;
 }
 
+Frame pcdToFrame(const PcdCloud& cloud) { return pcdToFrame(cloud, SourceOptions()); }
+
 Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index) {
   Frame frame;
   pcdToFrameInto(cloud, options, index, frame);
@@ -780,7 +783,11 @@ void writePcd(const std::string& path, const Frame& frame, PcdEncoding encoding)
 
 // ---- PcdSource ---------------------------------------------------------------------------------
 
-PcdSource::PcdSource(const std::string& path, SourceOptions options) : path_(path), options_(std::move(options)) {
+PcdSource::PcdSource(const std::string& path) : PcdSource(path, SourceOptions()) {}
+PcdSource::~PcdSource() = default;
+
+PcdSource::PcdSource(const std::string& path, const SourceOptions& options)
+    : path_(path), options_(std::make_unique<SourceOptions>(options)) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw Error(path, "no such file or folder");
@@ -806,7 +813,7 @@ bool PcdSource::next(Frame& frame) {
   // The file, decompression and cloud buffers are kept between frames.
   readFileInto(files_[i], file_buffer_);
   parsePcdInto(file_buffer_, files_[i], cloud_, data_buffer_);
-  pcdToFrameInto(cloud_, options_, static_cast<std::int64_t>(i), frame);
+  pcdToFrameInto(cloud_, *options_, static_cast<std::int64_t>(i), frame);
   return true;
 }
 

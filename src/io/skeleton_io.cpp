@@ -2,6 +2,7 @@
 // (joints_sNN_eMM.txt) and the UTKinect action label files. Formats and the evidence for the
 // coordinate conversions: docs/formats-skeletons.md.
 #include "rgbd_people/io/skeleton_io.h"
+#include "rgbd_people/io/options.h"
 
 #include <algorithm>
 #include <charconv>
@@ -445,4 +446,19 @@ std::vector<SkeletonSequence> readUtkinectDataset(const std::string& folder, con
   return out;
 }
 
+// Without options: the defaults of IoOptions.
+SkeletonSequence parseMsrAction3dSkeleton(const std::string& text, const std::string& source) {
+  return parseMsrAction3dSkeleton(text, source, IoOptions());
+}
+SkeletonSequence readMsrAction3dSkeleton(const std::string& path) { return readMsrAction3dSkeleton(path, IoOptions()); }
+std::vector<SkeletonSequence> readMsrAction3dDataset(const std::string& folder) {
+  return readMsrAction3dDataset(folder, IoOptions());
+}
+SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string& source) {
+  return parseUtkinectJoints(text, source, IoOptions());
+}
+SkeletonSequence readUtkinectJoints(const std::string& path) { return readUtkinectJoints(path, IoOptions()); }
+std::vector<SkeletonSequence> readUtkinectDataset(const std::string& folder, const std::string& label_file) {
+  return readUtkinectDataset(folder, label_file, IoOptions());
+}
 }  // namespace rgbd_people

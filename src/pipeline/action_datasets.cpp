@@ -1,5 +1,6 @@
 // Dataset adapters of action recognition: skeleton datasets and recordings as clips and streams.
 // docs/actions.md, section "Datasets".
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/action_datasets.h"
 
 #include <opencv2/core.hpp>

@@ -1,4 +1,5 @@
 // The tracker + re-identification of lost tracks (pipeline/people_tracker.h).
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/people_tracker.h"
 
 #include <optional>

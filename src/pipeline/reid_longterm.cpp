@@ -1,6 +1,7 @@
 // Long-term re-identification (thesis 4.2.7; docs/reid-longterm.md): views reduced to clouds +
 // skeletons, frames selected per sequence, body models of the gallery in the standard pose, every probe frame matched against all
 // of them and classified by its skeleton lengths.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/reid_longterm.h"
 
 #include <opencv2/core.hpp>

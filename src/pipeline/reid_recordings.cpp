@@ -1,5 +1,6 @@
 // Re-identification on recordings: person views from the ground truth's masks and skeletons
 // (recorded or estimated), their signatures and long-term samples. docs/reid.md, docs/reid-longterm.md.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/reid_recordings.h"
 
 #include <opencv2/core.hpp>

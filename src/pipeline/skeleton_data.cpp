@@ -1,6 +1,7 @@
 // Generated people for the skeletal tracker (issue 10; docs/skeleton.md, "Data" and "Labels"):
 // every clip is its own little world (one person, a floor, a wall, maybe an occluder) seen by the
 // Kinect sensor model, deterministic from (seed, suite, body id), rendered in parallel.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/skeleton_data.h"
 
 #include <opencv2/core.hpp>

@@ -1,4 +1,5 @@
 // Detection + world frame + tracking of one stream.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/tracking_pipeline.h"
 
 #include <chrono>
@@ -20,31 +21,31 @@ const char* toString(WorldSource source) {
 
 namespace {
 // What tracker.world_frame "auto" means for a frame.
-std::string resolvedWorldFrame(const std::string& world_frame, const Frame& frame) {
-  if (world_frame != "auto") return world_frame;
-  return frame.odometry ? "odometry" : frame.sensor_pose ? "sensor_pose" : "ground";
+WorldFrameMode resolvedWorldFrame(WorldFrameMode world_frame, const Frame& frame) {
+  if (world_frame != WorldFrameMode::Auto) return world_frame;
+  return frame.odometry ? WorldFrameMode::Odometry : frame.sensor_pose ? WorldFrameMode::SensorPose : WorldFrameMode::Ground;
 }
 }  // namespace
 
 std::optional<Pose> worldFromCamera(const Frame& frame, const std::optional<GroundPlane>& ground,
                                     const TrackerOptions& options, WorldSource* used, std::string* problem) {
-  const std::string mode = resolvedWorldFrame(options.world_frame, frame);
+  const WorldFrameMode mode = resolvedWorldFrame(options.world_frame, frame);
   auto fail = [&](const std::string& why) -> std::optional<Pose> {
     if (problem) *problem = why;
     return std::nullopt;
   };
-  if (mode == "sensor_pose") {
+  if (mode == WorldFrameMode::SensorPose) {
     if (used) *used = WorldSource::SensorPose;
     if (!frame.sensor_pose) return fail("the frame has no sensor pose (tracker.world_frame is sensor_pose)");
     return *frame.sensor_pose;
   }
   if (!ground || !ground->valid()) return fail("no ground plane in this frame");
   const Pose ground_from_camera = ground->groundFromCamera();
-  if (mode == "ground") {
+  if (mode == WorldFrameMode::Ground) {
     if (used) *used = WorldSource::Ground;
     return ground_from_camera;
   }
-  if (mode != "odometry") return fail("unknown tracker.world_frame '" + options.world_frame + "'");
+  if (mode != WorldFrameMode::Odometry) return fail("unknown tracker.world_frame");
   if (used) *used = WorldSource::Odometry;
   if (!frame.odometry) return fail("the frame has no odometry (tracker.world_frame is odometry)");
   Pose base_from_ground = Pose::Identity();
@@ -92,8 +93,7 @@ PipelineResult TrackingPipeline::process(const Frame& frame) {
   r.detection = im.detector.detect(frame);
   r.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const DetectorOptions& d = im.detector.options();
-  trackFrame(frame, r, d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv, d.min_confidence_depth,
-             true);
+  trackFrame(frame, r, d.imageThreshold(), d.min_confidence_depth, true);
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/reid/signature.h"
 
 namespace rgbd_people::reid::detail {

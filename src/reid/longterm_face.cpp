@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/reid/options.h"
+#include "rgbd_people/reid/longterm_options.h"
 #include "rgbd_people/reid/longterm.h"
 
 namespace rgbd_people {

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "rgbd_people/core/error.h"
-#include "rgbd_people/reid/options.h"
+#include "rgbd_people/reid/longterm_options.h"
 
 namespace rgbd_people {
 namespace {
@@ -23,8 +23,7 @@ void LongTermReidOptions::validate() const {
         "must be in [0, 45]");
   check(std::isfinite(foot_pitch_deg) && foot_pitch_deg >= -45 && foot_pitch_deg <= 60, "foot_pitch_deg",
         "must be in [-45, 60]");
-  check(orientations == "tracker" || orientations == "bones", "orientations",
-        "must be tracker or bones (got '" + orientations + "')");
+  check(enumName(orientations)[0] != '?', "orientations", "must be tracker or bones");
   check(std::isfinite(max_orientation_error_deg) && max_orientation_error_deg > 0 && max_orientation_error_deg <= 180,
         "max_orientation_error_deg", "must be in (0, 180]");
   check(std::isfinite(test_voxel_m) && test_voxel_m >= 0, "test_voxel_m", "must be >= 0 (0 = no voxel grid)");

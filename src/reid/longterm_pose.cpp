@@ -190,7 +190,7 @@ std::vector<int> segmentBody(const Cloud& points, const Skeleton& skeleton, cons
 Skeleton withLinkOrientations(const Skeleton& skeleton, const LongTermReidOptions& options) {
   requireFinite(skeleton, "reid::withLinkOrientations");
   const JointSet set = skeleton.jointSet();
-  const bool keep = options.orientations != "bones";
+  const bool keep = options.orientations != LinkOrientations::Bones;
   const auto pos = [&](int j) -> const Vector3d& { return skeleton[static_cast<std::size_t>(j)].position; };
   const int root = rootJoint(set);
   // The root's frame: y up (root -> neck), x left (right hip -> left hip), z = x cross y forward.

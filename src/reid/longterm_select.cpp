@@ -70,8 +70,7 @@ void FrameSelectionOptions::validate() const {
   auto check = [](bool ok, const std::string& key, const std::string& problem) {
     if (!ok) throw Error("reid_frames", key + ": " + problem);
   };
-  check(kinect_view_check == "face" || kinect_view_check == "pose", "kinect_view_check",
-        "must be face or pose (got '" + kinect_view_check + "')");
+  check(enumName(kinect_view_check)[0] != '?', "kinect_view_check", "must be face or pose");
   check(std::isfinite(max_view_angle_deg) && max_view_angle_deg > 0 && max_view_angle_deg <= 180,
         "max_view_angle_deg", "must be in (0, 180]");
   check(std::isfinite(min_feet_towards_camera_m), "min_feet_towards_camera_m", "must be finite");
@@ -139,7 +138,7 @@ FrameVerdict frameVerdict(const Skeleton& skeleton, const FrameSelectionOptions&
     if (off.dot(front) > sin_max * shank.norm()) return {false, "knee bent backwards"};
   }
 
-  if (skeleton.jointSet() == JointSet::Kinect20 && options.kinect_view_check == "face" && face != FaceCheck::NotSearched) {
+  if (skeleton.jointSet() == JointSet::Kinect20 && options.kinect_view_check == KinectViewCheck::Face && face != FaceCheck::NotSearched) {
     // The Kinect tracker mirrors people seen from the back (thesis A.1); the thesis keeps the frames
     // with a face near the head joint.
     if (face == FaceCheck::Missing) return {false, "no face near the head joint (a back or side view)"};

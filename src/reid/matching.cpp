@@ -160,7 +160,7 @@ struct PreparedProbe {
 };
 
 void prepareProbe(const Signature& probe, const ReidOptions& options, PreparedProbe& out) {
-  const bool aj = options.matching == "aj";
+  const bool aj = options.matching == JointMatching::AllJoints;
   if (aj) {
     out.substituted = allJointsSubstitution(probe);
     out.sig = &out.substituted;
@@ -363,8 +363,8 @@ std::vector<SubjectMatch> Gallery::rank(const Signature& probe) const {
     // "index": the exact pruned search (a frame stops adding joints once it is worse than its
     // subject's best so far); same result as brute force. A FLANN kd-tree / LSH does not pay here
     // (docs/reid-gallery-format.md, "Searching a gallery").
-    const bool pruned = options_.search == "index" ||
-                        (options_.search == "auto" && n > std::size_t(options_.knn_min_gallery));
+    const bool pruned = options_.search == GallerySearch::Index ||
+                        (options_.search == GallerySearch::Auto && n > std::size_t(options_.knn_min_gallery));
     // best[k]: the smallest joint sum of subject k so far (the pruning bound).
     std::vector<double> best(out.size(), kInf);
     if (p.count > 0) {
@@ -471,6 +471,8 @@ struct OptionWriter {
     os.precision(17);
     if constexpr (std::is_same_v<T, bool>)
       os << (value ? "true" : "false");
+    else if constexpr (std::is_enum_v<T>)
+      os << enumName(value);  // by name, as the string options were written before they were enums
     else
       os << value;
     text += std::string(key) + "=" + os.str() + "\n";
@@ -487,6 +489,8 @@ struct OptionReader {
     found = true;
     if constexpr (std::is_same_v<T, std::string>) {
       target = value;
+    } else if constexpr (std::is_enum_v<T>) {
+      if (!enumFromName(value, target)) problem = "must be one of " + enumChoices<T>();
     } else if constexpr (std::is_same_v<T, bool>) {
       if (value == "true") target = true;
       else if (value == "false") target = false;

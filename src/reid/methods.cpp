@@ -6,6 +6,7 @@
 
 #include "factories.h"
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/reid/options.h"
 
 namespace rgbd_people::reid {
 
@@ -50,7 +51,7 @@ std::unique_ptr<Extractor> makeExtractor(const ReidOptions& options) {
 #if RGBDP_HAVE_PCL_REID
   if (!e) e = detail::make3dExtractor(options);
 #endif
-  if (e && options.sides == "viewer") return std::make_unique<ViewerSidesExtractor>(std::move(e));
+  if (e && options.sides == JointSides::Viewer) return std::make_unique<ViewerSidesExtractor>(std::move(e));
   if (e) return e;
   std::string list;
   for (const auto& n : methodNames()) list += (list.empty() ? "" : " ") + n;

@@ -34,16 +34,13 @@ void ReidOptions::validate() const {
   }
   require(finite(radius_m) && radius_m > 0, "reid", "radius_m", "must be > 0");
   require(finite(radius_3d_m) && radius_3d_m > 0, "reid", "radius_3d_m", "must be > 0");
-  require(radius_depth == "root" || radius_depth == "joint", "reid", "radius_depth",
-          "must be root or joint (got '" + radius_depth + "')");
-  require(matching == "tj" || matching == "aj", "reid", "matching", "must be tj or aj (got '" + matching + "')");
-  require(sides == "viewer" || sides == "skeleton", "reid", "sides",
-          "must be viewer or skeleton (got '" + sides + "')");
+  require(enumName(radius_depth)[0] != '?', "reid", "radius_depth", "must be root or joint");
+  require(enumName(matching)[0] != '?', "reid", "matching", "must be tj or aj");
+  require(enumName(sides)[0] != '?', "reid", "sides", "must be viewer or skeleton");
   require(min_tracked_joints >= 0 && min_tracked_joints <= 20, "reid", "min_tracked_joints", "must be in [0, 20]");
   require(finite(max_range) && max_range > 0, "reid", "max_range", "must be > 0");
   require(border_margin >= 0, "reid", "border_margin", "must be >= 0");
-  require(search == "auto" || search == "brute" || search == "index", "reid", "search",
-          "must be auto, brute or index (got '" + search + "')");
+  require(enumName(search)[0] != '?', "reid", "search", "must be auto, brute or index");
   require(knn_min_gallery >= 1, "reid", "knn_min_gallery", "must be >= 1");
   require(hist_bins >= 2 && hist_bins <= 64, "reid", "hist_bins", "must be in [2, 64]");
   require(finite(keypoint_ratio) && keypoint_ratio > 0 && keypoint_ratio <= 1, "reid", "keypoint_ratio",

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/reid/options.h"
 
 namespace rgbd_people::reid {
 
@@ -43,7 +44,7 @@ std::vector<JointKeypoint> jointKeypoints(const PersonView& view, const ReidOpti
   for (std::size_t i = 0; i < sk.size(); ++i) {
     const Eigen::Vector3d& p = sk[i].position;
     if (!p.allFinite() || !(p.z() > 0)) continue;
-    const double z = options.radius_depth == "joint" ? p.z() : root_z;
+    const double z = options.radius_depth == RadiusDepth::Joint ? p.z() : root_z;
     if (!(z > 0) || !std::isfinite(z)) continue;
     const Eigen::Vector2d uv = K.project(p);
     if (!uv.allFinite() || uv.x() < 0 || uv.y() < 0 || uv.x() > K.width - 1 || uv.y() > K.height - 1) continue;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/io/options.h"
 
 namespace rgbd_people::sim {
 namespace {
@@ -84,6 +85,8 @@ Pose planarPose(double x, double y, double yaw) {
   return T;
 }
 
+double depthErrorStd(double z, const SensorOptions& o) { return depthErrorStd(z, o, IoOptions()); }
+
 double depthErrorStd(double z, const SensorOptions& o, const IoOptions& io) {
   return std::abs(io.disparity_a) * z * z * std::sqrt(o.disparity_noise * o.disparity_noise + 1.0 / 12.0);
 }
@@ -105,12 +108,17 @@ inline double measure(double z, double noise, double min_range, double max_range
 
 }  // namespace
 
+double measureDepth(double z, double noise, const SensorOptions& o) { return measureDepth(z, noise, o, IoOptions()); }
+
 double measureDepth(double z, double noise, const SensorOptions& o, const IoOptions& io) {
   return measure(z, noise, o.min_range, o.max_range, io.disparity_a, io.disparity_b, io.disparity_invalid);
 }
 
+KinectSensor::KinectSensor(const SensorOptions& options) : KinectSensor(options, IoOptions()) {}
+
 KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
-    : options_(options), io_(io), rng_(static_cast<std::uint64_t>(options.seed)) {
+    : options_(options), disparity_a_(io.disparity_a), disparity_b_(io.disparity_b),
+      disparity_invalid_(io.disparity_invalid), rng_(static_cast<std::uint64_t>(options.seed)) {
   options_.validate();
   need(std::isfinite(io.disparity_a) && io.disparity_a != 0 && std::isfinite(io.disparity_b), "io.disparity_a/b",
        "must be finite and a non-zero");
@@ -188,8 +196,8 @@ void KinectSensor::corrupt(const RenderOutput& truth, cv::Mat& depth, cv::Mat& c
         out[u] = kNaN;
         continue;
       }
-      out[u] = static_cast<float>(measure(z, o.disparity_noise * nz[u], o.min_range, o.max_range, io_.disparity_a,
-                                          io_.disparity_b, io_.disparity_invalid));
+      out[u] = static_cast<float>(measure(z, o.disparity_noise * nz[u], o.min_range, o.max_range, disparity_a_,
+                                          disparity_b_, disparity_invalid_));
     }
   }
 

@@ -1,6 +1,7 @@
 // The synthetic IAS-Lab-Action-like suite (thesis 5.5; docs/actions.md, "Synthetic suite"): each clip
 // is its own small world with one actor facing a still camera ~3 m away, standing, performing the
 // action, standing; the flow descriptors are computed as the frames are made.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/action_suite.h"
 
 #include <opencv2/core.hpp>

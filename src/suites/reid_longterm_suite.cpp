@@ -2,6 +2,7 @@
 // views of the re-identification suites reduced to clouds + skeletons, frames selected per
 // sequence, body models of the gallery in the standard pose, every probe frame matched against all
 // of them and classified by its skeleton lengths.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/reid_longterm_suite.h"
 
 #include <opencv2/core.hpp>

@@ -2,6 +2,7 @@
 // "Benchmarks"): every (subject, sequence) is its own small world with one person, rendered in
 // parallel; the views' signatures of every method are computed as the frames are made, so that no
 // frame is kept.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/reid_suite.h"
 
 #include <opencv2/core.hpp>

@@ -1,4 +1,5 @@
 // The skeletal tracker's evaluation on the generated views (issue 10; docs/skeleton.md, "Data").
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/skeleton_data.h"
 
 #include <algorithm>

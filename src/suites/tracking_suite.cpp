@@ -1,4 +1,5 @@
 // The tracking benchmark on the synthetic world (docs/tracking-benchmark.md).
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/tracking_suite.h"
 
 #include <algorithm>
@@ -153,9 +154,7 @@ DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64
   return out;
 }
 
-double thresholdOf(const DetectorOptions& d) {
-  return d.classifier == "pcl" ? d.min_confidence_pcl : d.min_confidence_opencv;
-}
+double thresholdOf(const DetectorOptions& d) { return d.imageThreshold(); }
 
 // Replays a detected video through a fresh tracker with `config`'s tracker options, keeping the
 // candidates above `config`'s detection thresholds; with `linker_stats`, the tracker's output goes
@@ -292,13 +291,13 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations, 
       v.push_back({group, n.str(), key, x, [f, x](Config& c) { f(c, x); }, det, std::abs(x - current) < 1e-12});
     }
   };
-  add("appearance", "no appearance term", [](Config& c) { c.tracker.appearance = "none"; });
-  add("appearance", "fixed classifier", [](Config& c) { c.tracker.appearance = "fixed"; });
-  add("appearance", "Bhattacharyya histogram distance", [](Config& c) { c.tracker.appearance = "bhattacharyya"; });
+  add("appearance", "no appearance term", [](Config& c) { c.tracker.appearance = AppearanceMode::None; });
+  add("appearance", "fixed classifier", [](Config& c) { c.tracker.appearance = AppearanceMode::Fixed; });
+  add("appearance", "Bhattacharyya histogram distance", [](Config& c) { c.tracker.appearance = AppearanceMode::Bhattacharyya; });
   add("motion", "no velocity in the measurement", [](Config& c) { c.tracker.use_velocity = false; });
-  for (const char* cs : {"rgb", "hsv", "lab", "luv"})
+  for (track::ColorSpace cs : {track::ColorSpace::RGB, track::ColorSpace::HSV, track::ColorSpace::Lab, track::ColorSpace::Luv})
     if (full.color_classifier.color_space != cs)
-      add("color space", cs, [cs](Config& c) { c.color_classifier.color_space = cs; });
+      add("color space", enumName(cs), [cs](Config& c) { c.color_classifier.color_space = cs; });
   sweep("sweep", "tracker.appearance_weight", {0, 3, 10, 30, 100, 300},
         [](Config& c, double x) { c.tracker.appearance_weight = x; }, full.tracker.appearance_weight);
   sweep("sweep", "tracker.motion_weight", {0.1, 0.25, 0.5, 1, 2, 5}, [](Config& c, double x) { c.tracker.motion_weight = x; },
@@ -308,7 +307,7 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations, 
   const double thr = thresholdOf(full.detector);
   sweep("sweep", "detection threshold", {thr - 0.5, thr - 0.25, thr, thr + 0.25, thr + 0.5, thr + 1.0},
         [](Config& c, double x) {
-          if (c.detector.classifier == "pcl") c.detector.min_confidence_pcl = x;
+          if (c.detector.classifier == ImageClassifier::Pcl) c.detector.min_confidence_pcl = x;
           else c.detector.min_confidence_opencv = x;
         },
         thr);
@@ -382,7 +381,7 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
   // frames is processed.
   const std::size_t cameras = 3;
   Config cfg = base;
-  cfg.tracker.world_frame = "sensor_pose";
+  cfg.tracker.world_frame = WorldFrameMode::SensorPose;
   // Render the three streams (in parallel) and detect on the processed frames only.
   struct Processed {
     double stamp;

@@ -15,7 +15,7 @@ class ColorAppearance final : public AppearanceTerm {
   enum class Mode { Online, Fixed, Bhattacharyya };
 
   ColorAppearance(Mode mode, const ColorClassifierOptions& options, std::uint64_t seed)
-      : mode_(mode), options_(options), seed_(seed), space_(colorSpaceFromString(options.color_space)) {
+      : mode_(mode), options_(options), seed_(seed), space_(options.color_space) {
     options.validate();
   }
 
@@ -94,13 +94,14 @@ class ColorAppearance final : public AppearanceTerm {
 
 }  // namespace
 
-std::unique_ptr<AppearanceTerm> makeColorAppearance(const std::string& mode, const ColorClassifierOptions& options,
+std::unique_ptr<AppearanceTerm> makeColorAppearance(AppearanceMode mode, const ColorClassifierOptions& options,
                                                     std::uint64_t seed) {
-  if (mode == "online") return std::make_unique<ColorAppearance>(ColorAppearance::Mode::Online, options, seed);
-  if (mode == "fixed") return std::make_unique<ColorAppearance>(ColorAppearance::Mode::Fixed, options, seed);
-  if (mode == "bhattacharyya")
+  if (mode == AppearanceMode::Online) return std::make_unique<ColorAppearance>(ColorAppearance::Mode::Online, options, seed);
+  if (mode == AppearanceMode::Fixed) return std::make_unique<ColorAppearance>(ColorAppearance::Mode::Fixed, options, seed);
+  if (mode == AppearanceMode::Bhattacharyya)
     return std::make_unique<ColorAppearance>(ColorAppearance::Mode::Bhattacharyya, options, seed);
-  throw Error("tracker", "appearance: must be online, fixed or bhattacharyya for a colour term (got '" + mode + "')");
+  throw Error("tracker", std::string("appearance: must be online, fixed or bhattacharyya for a colour term (got '") +
+                             enumName(mode) + "')");
 }
 
 }  // namespace rgbd_people::track

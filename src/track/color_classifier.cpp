@@ -28,8 +28,7 @@ void ColorClassifierOptions::validate() const {
   auto need = [](bool ok, const char* key, const std::string& what) {
     if (!ok) throw Error("color_classifier", std::string(key) + ": " + what);
   };
-  need(color_space == "hsv" || color_space == "rgb" || color_space == "lab" || color_space == "luv", "color_space",
-       "must be hsv, rgb, lab or luv, got '" + printableExcerpt(color_space) + "'");
+  need(enumName(color_space)[0] != '?', "color_space", "must be hsv, rgb, lab or luv");
   need(bins >= 2 && bins <= 64, "bins", "must lie in [2, 64], got " + std::to_string(bins));
   need(weak_classifiers >= 1 && weak_classifiers <= 100000, "weak_classifiers",
        "must lie in [1, 100000], got " + std::to_string(weak_classifiers));
@@ -42,21 +41,11 @@ void ColorClassifierOptions::validate() const {
 
 namespace track {
 
-const char* toString(ColorSpace space) {
-  switch (space) {
-    case ColorSpace::RGB: return "rgb";
-    case ColorSpace::HSV: return "hsv";
-    case ColorSpace::Lab: return "lab";
-    case ColorSpace::Luv: return "luv";
-  }
-  return "?";
-}
+const char* toString(ColorSpace space) { return enumName(space); }
 
 ColorSpace colorSpaceFromString(const std::string& name) {
-  if (name == "rgb") return ColorSpace::RGB;
-  if (name == "hsv") return ColorSpace::HSV;
-  if (name == "lab") return ColorSpace::Lab;
-  if (name == "luv") return ColorSpace::Luv;
+  ColorSpace space = ColorSpace::HSV;
+  if (enumFromName(name, space)) return space;
   throw Error("color_classifier", "unknown colour space '" + printableExcerpt(name) + "' (expected rgb, hsv, lab or luv)");
 }
 

@@ -24,8 +24,7 @@ void TrackerOptions::validate() const {
   requireTracker(finite(motion_weight) && motion_weight >= 0, "motion_weight", "must be a number >= 0");
   requireTracker(finite(appearance_weight) && appearance_weight >= 0, "appearance_weight", "must be a number >= 0");
   requireTracker(finite(detector_weight) && detector_weight >= 0, "detector_weight", "must be a number >= 0");
-  requireTracker(appearance == "online" || appearance == "fixed" || appearance == "bhattacharyya" || appearance == "none",
-                 "appearance", "must be online, fixed, bhattacharyya or none (got '" + appearance + "')");
+  requireTracker(enumName(appearance)[0] != '?', "appearance", "must be online, fixed, bhattacharyya or none");
   requireTracker(gate_probability > 0 && gate_probability < 1, "gate_probability", "must be in (0, 1)");
   requireTracker(finite(acceleration_variance) && acceleration_variance > 0, "acceleration_variance", "must be > 0");
   requireTracker(finite(position_std) && position_std > 0, "position_std", "must be > 0");
@@ -43,8 +42,7 @@ void TrackerOptions::validate() const {
   requireTracker(finite(occluded_timeout) && occluded_timeout > 0, "occluded_timeout", "must be > 0");
   requireTracker(finite(occluded_box_time) && occluded_box_time >= 0, "occluded_box_time", "must be >= 0");
   requireTracker(finite(min_new_track_distance) && min_new_track_distance >= 0, "min_new_track_distance", "must be >= 0");
-  requireTracker(world_frame == "auto" || world_frame == "odometry" || world_frame == "sensor_pose" || world_frame == "ground",
-                 "world_frame", "must be auto, odometry, sensor_pose or ground (got '" + world_frame + "')");
+  requireTracker(enumName(world_frame)[0] != '?', "world_frame", "must be auto, odometry, sensor_pose or ground");
   requireTracker(finite(mount_forward), "mount_forward", "must be a number");
   requireTracker(finite(mount_yaw_deg), "mount_yaw_deg", "must be a number");
   requireTracker(finite(max_delay) && max_delay >= 0, "max_delay", "must be >= 0");
@@ -183,7 +181,7 @@ Tracker::Tracker(const TrackerOptions& options, const ColorClassifierOptions& co
   impl_->color = color;
   impl_->gate2 = chiSquareQuantile(2, options.gate_probability);
   impl_->gate4 = chiSquareQuantile(4, options.gate_probability);
-  if (options.appearance != "none")
+  if (options.appearance != AppearanceMode::None)
     impl_->terms.push_back({makeColorAppearance(options.appearance, color, std::uint64_t(options.seed)),
                             options.appearance_weight});
 }

@@ -11,6 +11,17 @@
 #include "rgbd_people/core/atomic_file.h"
 
 namespace rgbd_people {
+
+void OutputOptions::validate() const {
+  auto need = [](bool ok, const std::string& key, const std::string& problem) {
+    if (!ok) throw Error("output", key + ": " + problem);
+  };
+  need(std::isfinite(video_fps) && video_fps >= 0.1 && video_fps <= 1000, "video_fps", "must lie in [0.1, 1000] Hz");
+  need(std::isfinite(topview_pixels_per_metre) && topview_pixels_per_metre > 0, "topview_pixels_per_metre",
+       "must be positive");
+  need(std::isfinite(topview_margin) && topview_margin >= 0, "topview_margin", "must be >= 0");
+}
+
 namespace {
 
 constexpr std::size_t kProbeFrames = 30;  // frames held back to estimate the frame rate

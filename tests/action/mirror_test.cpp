@@ -150,7 +150,7 @@ TEST(Mirror, MirroredTrainingRecognizesTheOtherHand) {
     return c;
   };
   ActionOptions o;
-  o.classifier = "nn";
+  o.classifier = ActionClassifier::NearestNeighbour;
   o.frames = 1;
   o.pca_variance = 0;
   std::vector<ClipFeatures> train;

@@ -97,25 +97,25 @@ TEST(OnlineSmoothing, OptionsAreChecked) {
   o.train_step_s = 0;
   EXPECT_THROW(o.validate(), Error);
   o.train_step_s = 0.5;
-  o.body_classifier = "knn";
+  o.body_classifier = static_cast<ActionClassifier>(99);
   EXPECT_THROW(o.validate(), Error);
 }
 
 TEST(SkeletonMethodOptions, ClipLevelMethodsUseTheBodySettings) {
   ActionOptions base;
-  base.classifier = "nn";
+  base.classifier = ActionClassifier::NearestNeighbour;
   base.pca_variance = 0.99;
   base.frames = 30;
-  base.body_classifier = "svm";
+  base.body_classifier = ActionClassifier::Svm;
   base.body_pca_variance = 0.0;
   const ActionOptions body = skeletonMethodOptions(base, "body");
-  EXPECT_EQ(body.classifier, "svm");
+  EXPECT_EQ(body.classifier, ActionClassifier::Svm);
   EXPECT_EQ(body.pca_variance, 0.0);
   EXPECT_EQ(body.frames, 1);
   EXPECT_TRUE(body.zscore);
   EXPECT_EQ(body.method, "body");
   const ActionOptions dp = skeletonMethodOptions(base, "dP");
-  EXPECT_EQ(dp.classifier, "nn");
+  EXPECT_EQ(dp.classifier, ActionClassifier::NearestNeighbour);
   EXPECT_EQ(dp.pca_variance, 0.99);
   EXPECT_EQ(dp.frames, 30);
   EXPECT_TRUE(dp.zscore);

@@ -55,7 +55,7 @@ ActionOptions testOptions() {
   ActionOptions o;
   o.frames = 10;
   o.pca_variance = 0;
-  o.classifier = "nn";
+  o.classifier = ActionClassifier::NearestNeighbour;
   o.min_score = 0;
   o.window_s = 1.0;
   o.window_step_s = 0.25;

@@ -50,7 +50,7 @@ const std::string& recording() {
     }
     s.duration = 12.0;
     s.validate();
-    Config config;
+    sim::WorldOptions config;
     config.sensor.resolution_scale = 0.25;
     config.sensor.frame_rate = 10.0;
     sim::World world(s, config, 7);

@@ -83,8 +83,8 @@ TEST(ClipClassifier, NearestNeighbourAndSvmSeparateSyntheticClips) {
   for (const char* name : {"nn", "svm"}) {
     for (const char* kernel : {"linear", "rbf"}) {
       ActionOptions o;
-      o.classifier = name;
-      o.svm_kernel = kernel;
+      setOption(o, "action", "classifier", name);
+      setOption(o, "action", "svm_kernel", kernel);
       o.frames = 5;
       const auto cls = trainClipClassifier(train, 4, o);
       EXPECT_EQ(cls->classes(), 4);
@@ -111,7 +111,7 @@ TEST(ClipClassifier, RejectsBadTrainingSets) {
   clips[0].label = 7;
   EXPECT_THROW(trainClipClassifier(clips, 2, o), Error);
   clips = separatedClips(2, 2, 3, 3);
-  o.classifier = "forest";
+  o.classifier = static_cast<ActionClassifier>(99);
   EXPECT_THROW(trainClipClassifier(clips, 2, o), Error);
 }
 

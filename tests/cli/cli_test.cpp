@@ -50,6 +50,20 @@ TEST(Cli, ConfigDumpLoadsBack) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("bad.yaml (io."), std::string::npos) << bad.err;
+  // Values out of range: every one named with its key and the range it must lie in.
+  write(dir + "/range.yaml", "detector:\n  voxel_size: 0\n  use_image: always\nground:\n  mode: fixed\ntracker:\n  gate_probability: 2\n");
+  const CliRun range = run("config check " + dir + "/range.yaml");
+  EXPECT_EQ(range.status, 1);
+  EXPECT_EQ(lines(range.err), 3) << range.err;
+  EXPECT_NE(range.err.find("range.yaml (detector.voxel_size): must lie in [0.005, 0.5] m"), std::string::npos) << range.err;
+  EXPECT_NE(range.err.find("range.yaml (ground.coefficients): mode fixed needs a,b,c,d"), std::string::npos) << range.err;
+  EXPECT_NE(range.err.find("range.yaml (tracker.gate_probability): "), std::string::npos) << range.err;
+  // An enumeration takes its names only, and says which.
+  write(dir + "/enum.yaml", "detector:\n  use_image: sometimes\n");
+  const CliRun e = run("config check " + dir + "/enum.yaml");
+  EXPECT_EQ(e.status, 1);
+  EXPECT_NE(e.err.find("enum.yaml (detector.use_image): 'sometimes': must be auto, never or always"), std::string::npos)
+      << e.err;
 }
 
 TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {

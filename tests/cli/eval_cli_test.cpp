@@ -9,7 +9,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/eval/detection_eval.h"
 #include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/jsonl.h"
@@ -40,7 +39,7 @@ Fixture makeFixture() {
   Fixture f;
   f.dir = test::tempDir();
   f.rec = f.dir + "/rec";
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.25;
   sim::World world(sim::builtinScenario("ktp-side-by-side-still", 3), config, 3, 40);
   sim::writeWorldRecording(world, f.rec);

@@ -11,7 +11,6 @@
 #include <sstream>
 #include <string>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/scenario.h"
 #include "rgbd_people/sim/world.h"
@@ -77,7 +76,7 @@ TEST(ReidCli, BadArgumentsGiveOneLineErrors) {
 
 TEST(ReidCli, RecordingWithoutTrackerSkeletonsIsRejected) {
   const std::string dir = test::tempDir();
-  Config c;
+  sim::WorldOptions c;
   c.sensor.resolution_scale = 0.5;
   c.sensor.frame_rate = 2;
   sim::World world(sim::builtinScenario("reid-a", 4, 1), c, 4, 12);

@@ -11,7 +11,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/io/jsonl.h"
 #include "rgbd_people/io/mot.h"
 #include "rgbd_people/sim/scenario.h"
@@ -42,7 +41,7 @@ void write(const std::string& path, const std::string& text) { std::ofstream(pat
 // frame 15), written to <dir>/rec.
 std::string makeRecording(const std::string& dir) {
   const std::string rec = dir + "/rec";
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.5;
   sim::World world(sim::builtinScenario("ktp-side-by-side-still", 3), config, 3, 40);
   sim::writeWorldRecording(world, rec);

@@ -82,3 +82,41 @@ TEST(Parameters, SetOverrides) {
   EXPECT_THROW(setParameter(c, "output.nothing=1"), Error);
   EXPECT_THROW(setParameter(c, "io.kinect_fx=x"), Error);
 }
+
+TEST(Parameters, EnumerationsAndNumberListsByName) {
+  Config c;
+  setParameter(c, "ground.mode=fixed");
+  setParameter(c, "ground.coefficients=0, -1, 0, 1.2");
+  setParameter(c, "tracker.world_frame=sensor_pose");
+  EXPECT_EQ(c.ground.mode, GroundMode::Fixed);
+  ASSERT_TRUE(c.ground.coefficients.has_value());
+  EXPECT_EQ((*c.ground.coefficients)[3], 1.2);
+  EXPECT_EQ(c.tracker.world_frame, WorldFrameMode::SensorPose);
+  // The dump writes them back by name and loads again into the same values.
+  Config d;
+  loadConfigText(dumpConfigYaml(c), "dump", d);
+  EXPECT_EQ(d.ground.mode, GroundMode::Fixed);
+  EXPECT_EQ(d.ground.coefficients, c.ground.coefficients);
+  EXPECT_EQ(d.tracker.world_frame, WorldFrameMode::SensorPose);
+  EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.mode=magic"); }),
+            "--set ground.mode=magic: 'magic': must be auto, locked, fixed or points");
+  EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.coefficients=1,2,3"); }),
+            "--set ground.coefficients=1,2,3: '1,2,3': expected 4 numbers, got 3");
+  EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.coefficients", "1,x,3,4"); }),
+            "ground: coefficients: \"x\" is not a finite number (got '1,x,3,4')");
+  setParameter(c, "ground.coefficients=");  // empty: no plane
+  EXPECT_FALSE(c.ground.coefficients.has_value());
+}
+
+TEST(Parameters, ValidationNamesEveryValueOutOfRangeWithItsKey) {
+  Config c;
+  EXPECT_TRUE(configProblems(c).empty());
+  EXPECT_NO_THROW(validate(c));
+  c.detector.voxel_size = 0;
+  c.reid_track.vote_fraction = 2;
+  const std::vector<std::string> p = configProblems(c);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0], "detector.voxel_size: must lie in [0.005, 0.5] m");
+  EXPECT_EQ(p[1].rfind("reid_track.vote_fraction: ", 0), 0u) << p[1];
+  EXPECT_EQ(test::errorOf([&] { validate(c); }), "config: detector.voxel_size: must lie in [0.005, 0.5] m");
+}

@@ -1,6 +1,5 @@
 // Ground plane estimation and tracking: synthetic point sets with known planes, synthetic world
 // frames, and the real Kinect frames of ../shared/data.
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/detect/ground_estimator.h"
 
 #include <gtest/gtest.h>
@@ -167,20 +166,20 @@ TEST(GroundOptions, BadValuesGiveOneLineErrors) {
     std::string prefix;
   };
   const std::vector<Case> cases{
-      {[](GroundOptions& o) { o.mode = "magic"; }, "ground: mode: "},
-      {[](GroundOptions& o) { o.mode = "fixed"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "points"; }, "ground: points: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,1,x,1.2"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,1,0"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,1,0,1,"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,,1,0,1"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,0,0,1"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,1,0,0"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "nan,1,0,1"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "fixed", o.coefficients = "0,1e999,0,1"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.coefficients = "garbage"; }, "ground: coefficients: "},
-      {[](GroundOptions& o) { o.mode = "points", o.points = "0,1,1, 1,1,1, 2,1,1"; }, "ground: points: "},
-      {[](GroundOptions& o) { o.mode = "points", o.points = "0,1,1,1,1,2"; }, "ground: points: "},
+      {[](GroundOptions& o) { o.mode = static_cast<GroundMode>(99); }, "ground: mode: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed; }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Points; }, "ground: points: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,1,x,1.2"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,1,0"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,1,0,1,"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,,1,0,1"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,0,0,1"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,1,0,0"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "nan,1,0,1"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Fixed, setOption(o, "ground", "coefficients", "0,1e999,0,1"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { setOption(o, "ground", "coefficients", "garbage"); }, "ground: coefficients: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Points, setOption(o, "ground", "points", "0,1,1, 1,1,1, 2,1,1"); }, "ground: points: "},
+      {[](GroundOptions& o) { o.mode = GroundMode::Points, setOption(o, "ground", "points", "0,1,1,1,1,2"); }, "ground: points: "},
       {[](GroundOptions& o) { o.ransac_iterations = 0; }, "ground: ransac_iterations: "},
       {[](GroundOptions& o) { o.inlier_distance = 0; }, "ground: inlier_distance: "},
       {[](GroundOptions& o) { o.inlier_distance = std::nan(""); }, "ground: inlier_distance: "},
@@ -197,8 +196,8 @@ TEST(GroundOptions, BadValuesGiveOneLineErrors) {
   };
   for (const auto& c : cases) {
     GroundOptions o;
-    c.set(o);
     try {
+      c.set(o);  // a value given as text is parsed here (the numbers), the rest checked by the estimator
       GroundEstimator g(o);
       ADD_FAILURE() << "no error, expected " << c.prefix;
     } catch (const Error& e) {
@@ -212,8 +211,8 @@ TEST(GroundOptions, BadValuesGiveOneLineErrors) {
 
 TEST(GroundOptions, NumberListsAcceptSpacesAndPclSigns) {
   GroundOptions o;
-  o.mode = "fixed";
-  o.coefficients = " -0.0103586, 0.997011 ,0.0765573,-1.26614 ";
+  o.mode = GroundMode::Fixed;
+  setOption(o, "ground", "coefficients", " -0.0103586, 0.997011 ,0.0765573,-1.26614 ");
   GroundEstimator g(o);
   const GroundResult r = g.update({});
   EXPECT_EQ(r.status, GroundStatus::Given);
@@ -221,7 +220,7 @@ TEST(GroundOptions, NumberListsAcceptSpacesAndPclSigns) {
   EXPECT_LT(r.plane->normal().y(), -0.99);                      // normal up (-y) after normalisation
   EXPECT_NEAR(r.plane->offset(), 1.26614 / std::sqrt(0.0103586 * 0.0103586 + 0.997011 * 0.997011 +
                                                      0.0765573 * 0.0765573), 1e-9);
-  o.coefficients = "0 1 0 -1.5";  // white space separated too
+  setOption(o, "ground", "coefficients", "0 1 0 -1.5");  // white space separated too
   EXPECT_NEAR(GroundEstimator(o).update({}).plane->offset(), 1.5, 1e-12);
 }
 
@@ -440,10 +439,10 @@ TEST(GroundEstimator, FixedPointsAndLockedModes) {
   const GroundPlane truth = planeInCamera(T1);
 
   GroundOptions fixed;
-  fixed.mode = "fixed";
+  fixed.mode = GroundMode::Fixed;
   const Eigen::Vector4d k = -2.0 * truth.coefficients();  // PCL-like: normal down, scaled
-  fixed.coefficients = std::to_string(k[0]) + "," + std::to_string(k[1]) + "," + std::to_string(k[2]) + "," +
-                       std::to_string(k[3]);
+  setOption(fixed, "ground", "coefficients",
+            std::to_string(k[0]) + "," + std::to_string(k[1]) + "," + std::to_string(k[2]) + "," + std::to_string(k[3]));
   GroundEstimator gf(fixed);
   for (const Cloud* c : {&c1, &c2}) {
     const GroundResult r = gf.update(*c);
@@ -453,19 +452,19 @@ TEST(GroundEstimator, FixedPointsAndLockedModes) {
   EXPECT_GT(gf.update(c1).inliers, 1000);  // support is reported for the given plane
 
   GroundOptions pts;
-  pts.mode = "points";
+  pts.mode = GroundMode::Points;
   const Eigen::Vector3d a = truth.project({-1, 0, 2}), b = truth.project({1, 0, 2.5}), e = truth.project({0, 0, 4});
   std::ostringstream s;
   s.precision(10);
   s << a.x() << "," << a.y() << "," << a.z() << "," << b.x() << "," << b.y() << "," << b.z() << "," << e.x() << ","
     << e.y() << "," << e.z();
-  pts.points = s.str();
+  setOption(pts, "ground", "points", s.str());
   const GroundResult rp = GroundEstimator(pts).update(c2);
   EXPECT_EQ(rp.status, GroundStatus::Given);
   EXPECT_PLANE_NEAR(rp, truth, 1e-4, 1e-6);
 
   GroundOptions locked;
-  locked.mode = "locked";
+  locked.mode = GroundMode::Locked;
   GroundEstimator gl(locked);
   EXPECT_EQ(gl.update({}).status, GroundStatus::NotFound);  // not found yet: tries again next frame
   GroundResult r = gl.update(c1);
@@ -516,7 +515,7 @@ GroundPlane worldFloorInCamera(const sim::World& world, const Pose& T_wc) {
 }
 
 void runWorld(sim::Scenario scenario, std::size_t frames, double max_deg, double max_m) {
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.5;
   sim::World world(std::move(scenario), config, 3, frames);
   sim::WorldFrame wf;

@@ -58,7 +58,7 @@ sim::SimulatedFrame sceneFrame(const std::vector<Person>& people, const std::str
 
 DetectorOptions depthOnly() {
   DetectorOptions d;
-  d.classifier = "none";
+  d.classifier = ImageClassifier::None;
   return d;
 }
 
@@ -97,7 +97,7 @@ TEST(PeopleDetector, XzHeightMapSeparatesPeopleOneBehindTheOther) {
   const std::vector<Person> people{{Vector2d(2.6, 0.1), M_PI, 1.55}, {Vector2d(3.2, -0.15), M_PI, 1.90}};
   const auto f = sceneFrame(people);
   DetectorOptions xz = depthOnly();
-  xz.height_map = "xz";
+  xz.height_map = HeightMap::XZ;
   PeopleDetector det(xz);
   EXPECT_EQ(matched(det.detect(f.frame), people), 2);
 }
@@ -304,11 +304,11 @@ TEST(PeopleDetector, RealFivePeopleWithGivenAndAutomaticGround) {
   ASSERT_TRUE(src->next(f));
   // PCL's unit-test setting through the configuration.
   DetectorOptions pcl;
-  pcl.classifier = "pcl";
+  pcl.classifier = ImageClassifier::Pcl;
   pcl.svm_file = test::sharedData("pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
   GroundOptions given;
-  given.mode = "fixed";
-  given.coefficients = "-0.0103586,0.997011,0.0765573,-1.26614";
+  given.mode = GroundMode::Fixed;
+  setOption(given, "ground", "coefficients", "-0.0103586,0.997011,0.0765573,-1.26614");
   for (const auto& [d, g, what] : {std::make_tuple(pcl, given, "PCL setting, given ground"),
                                    std::make_tuple(pcl, GroundOptions(), "PCL SVM, automatic ground"),
                                    std::make_tuple(DetectorOptions(), given, "defaults, given ground"),

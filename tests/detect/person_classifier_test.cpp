@@ -167,7 +167,7 @@ TEST(LinearSvm, MissingFileAndMakeClassifier) {
     EXPECT_EQ(e.source(), missing);
   }
   DetectorOptions o;
-  o.classifier = "pcl";
+  o.classifier = ImageClassifier::Pcl;
   EXPECT_THROW(makeClassifier(o), Error);  // no svm_file
   o.svm_file = missing;
   try {
@@ -176,11 +176,11 @@ TEST(LinearSvm, MissingFileAndMakeClassifier) {
   } catch (const Error& e) {
     EXPECT_EQ(e.source(), missing);
   }
-  o.classifier = "none";
+  o.classifier = ImageClassifier::None;
   EXPECT_EQ(makeClassifier(o), nullptr);
-  o.classifier = "svm";
+  o.classifier = static_cast<ImageClassifier>(99);
   EXPECT_THROW(makeClassifier(o), Error);
-  o.classifier = "opencv";
+  o.classifier = ImageClassifier::OpenCV;
   o.min_confidence_opencv = 0.7;
   const auto cv = makeClassifier(o);
   ASSERT_NE(cv, nullptr);
@@ -189,7 +189,7 @@ TEST(LinearSvm, MissingFileAndMakeClassifier) {
   // A tiny SVM of another window size is refused by neither; its classifier scores that window.
   const std::string file = test::tempDir() + "/tiny.yaml";
   std::ofstream(file) << tinySvm();
-  o.classifier = "pcl";
+  o.classifier = ImageClassifier::Pcl;
   o.svm_file = file;
   o.min_confidence_pcl = -1.25;
   const auto p = makeClassifier(o);

@@ -1,4 +1,3 @@
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/eval/detection_eval.h"
 
 #include <gtest/gtest.h>
@@ -350,7 +349,7 @@ std::vector<DetectionFrame> perfectDetections(const std::vector<FrameTruth>& tru
 }  // namespace
 
 TEST(DetectionEval, EndToEndOnASimulatedRecording) {
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.25;  // QQVGA
   // 40 frames: the two people enter the view at frame 15 (0.5 s), so the first frames are empty.
   sim::World world(sim::builtinScenario("ktp-side-by-side-still", 3), config, 3, 40);

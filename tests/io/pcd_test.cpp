@@ -1,4 +1,5 @@
 // Tests of the PCD reader/writer (docs/formats-pcd.md).
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/pcd.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // MSR Action3D / UTKinect-Action3D readers: generated inputs (exact values, every error case) and
 // the real files in ../shared/data (counts, joint order, left/right, coordinate frame).
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/io/skeleton_io.h"
 
 #include <gtest/gtest.h>

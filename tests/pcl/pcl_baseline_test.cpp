@@ -22,7 +22,6 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/statistics.h"
 #include "rgbd_people/baseline/pcl_people.h"
 #include "rgbd_people/core/error.h"
@@ -248,7 +247,7 @@ TEST(PclBaseline, NoPersonOnNegatives) {
 // finds; PCL's recall on simulated people is not asserted (that is the realism test's business).
 TEST(PclBaseline, SimulatedFrames) {
   RGBDP_REQUIRE_SHARED(kSvm);
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.5;  // QVGA colour and depth
   // The group walks in during the first ~140 frames; frames 0-19 show the room only (its coat stand
   // and plants are PCL's only candidates there). 4 frames without people, 10 with 4-5.

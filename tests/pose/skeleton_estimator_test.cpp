@@ -1,5 +1,6 @@
 // Skeleton estimator stages: assembly, link orientations, mirroring, smoothing, front/back
 // (include/rgbd_people/pose/skeleton_estimator.h, src/pose/skeleton_assembly.h).
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 
 #include <gtest/gtest.h>

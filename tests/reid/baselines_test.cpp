@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/reid/signature.h"
 #include "synthetic_person.h"

@@ -76,7 +76,7 @@ Signature run(const std::string& method, const PersonView& v, bool nhf = false) 
   ReidOptions o;
   o.method = method;
   o.no_hands_feet = nhf;
-  o.sides = "skeleton";  // grid skeletons are no people: their sides as given (viewer sides: viewer_sides_test)
+  o.sides = JointSides::Skeleton;  // grid skeletons are no people: their sides as given (viewer sides: viewer_sides_test)
   return makeExtractor(o)->compute(v);
 }
 
@@ -366,8 +366,8 @@ TEST(Descriptors2d, ExtremeRadii) {
       ReidOptions o;
       o.method = m;
       o.radius_m = R;
-      o.radius_depth = "joint";
-      o.sides = "skeleton";  // a grid, no person
+      o.radius_depth = RadiusDepth::Joint;
+      o.sides = JointSides::Skeleton;  // a grid, no person
       const Signature s = makeExtractor(o)->compute(v);
       const auto n = std::count(s.valid.begin(), s.valid.end(), 1);
       if (R == 0.005) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/reid/signature.h"
 #include "synthetic_person.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "rgbd_people/reid/options.h"
+#include "rgbd_people/reid/longterm_options.h"
 #include "rgbd_people/sim/options.h"
 #include "rgbd_people/reid/longterm.h"
 #include "rgbd_people/sim/body.h"

@@ -134,7 +134,7 @@ TEST(LongTermStandardPose, OrientationsFromBonesMatchTheSimulatorsAtRest) {
   // The simulator's link frames follow the trackers' convention; at rest (and for the torso, in
   // any pose without trunk bending) the frames computed from the joints are the same.
   LongTermReidOptions o;
-  o.orientations = "bones";
+  o.orientations = LinkOrientations::Bones;
   const sim::BodyShape shape = sim::BodyShape::standard(1.75);
   sim::JointAngles straight;  // the rest pose (JointAngles' defaults turn the arms out and bend the elbows)
   straight.arm_left = {0, 0, 0, 0, 0};
@@ -244,7 +244,7 @@ TEST(LongTermStandardPose, WarpedBodyReproducesItsRestPoseCloud) {
 
 TEST(LongTermStandardPose, TrackerAndBoneOrientationsGiveTheSameWarpUpToTwist) {
   LongTermReidOptions tracker, bones;
-  bones.orientations = "bones";
+  bones.orientations = LinkOrientations::Bones;
   const sim::BodyShape shape = sim::BodyShape::standard(1.7);
   const BodyView v = test::renderBody(shape, test::placed(test::bentAngles(1.0), 2.5, 0.0, test::kPi));
   const auto labels = segmentBody(v.points, v.skeleton, tracker);
@@ -277,7 +277,7 @@ TEST(LongTermStandardPose, RejectsMismatchedInput) {
 TEST(LongTermOptions, DefaultsValidateAndBadValuesThrow) {
   LongTermReidOptions o;
   EXPECT_NO_THROW(o.validate());
-  o.orientations = "magic";
+  o.orientations = static_cast<LinkOrientations>(99);
   EXPECT_THROW(o.validate(), Error);
   o = LongTermReidOptions();
   o.grid_cell_m = std::nan("");

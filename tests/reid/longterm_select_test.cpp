@@ -156,7 +156,7 @@ TEST(LongTermFrameSelection, KinectFramesNeedAFaceWhenFacesWereSearched) {
   EXPECT_TRUE(frameVerdict(back, {}, FaceCheck::Found).ok);
   // "pose": the faces are ignored.
   FrameSelectionOptions pose;
-  pose.kinect_view_check = "pose";
+  pose.kinect_view_check = KinectViewCheck::Pose;
   EXPECT_TRUE(frameVerdict(front, pose, FaceCheck::Missing).ok);
   EXPECT_FALSE(frameVerdict(back, pose, FaceCheck::Found).ok);
   // NiTE-like skeletons do not need a face (no flipped back views).
@@ -180,7 +180,7 @@ TEST(LongTermFrameSelection, InvalidOptionsThrow) {
   o.max_length_deviation = -1;
   EXPECT_THROW(selectFrames({s}, o), Error);
   o = {};
-  o.kinect_view_check = "feet";
+  o.kinect_view_check = static_cast<KinectViewCheck>(99);
   try {
     frameVerdict(s, o);
     ADD_FAILURE() << "no error";

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/reid/signature.h"
 
 namespace rgbd_people::reid {

@@ -43,7 +43,7 @@ void setJoint(Signature& s, int j, std::vector<float> row, JointState state = Jo
 ReidOptions opts(const std::string& method, const std::string& matching = "tj", bool nhf = false) {
   ReidOptions o;
   o.method = method;
-  o.matching = matching;
+  setOption(o, "reid", "matching", matching);
   o.no_hands_feet = nhf;
   return o;
 }
@@ -210,7 +210,7 @@ TEST(Gallery, RanksEverySubjectOnceWithTiesAndInfinityLast) {
   Signature probe = frame(-1, 0.0f);
   for (const char* search : {"brute", "index"}) {
     ReidOptions o = opts("sift");
-    o.search = search;
+    setOption(o, "reid", "search", search);
     Gallery g2(o);
     for (const Signature& s : gallery.signatures()) g2.add(s);
     const auto r = g2.rank(probe);
@@ -276,8 +276,8 @@ TEST(Gallery, PrunedSearchEqualsBruteForce) {
     };
     for (const char* matching : {"tj", "aj"}) {
       ReidOptions brute = opts(method, matching), index = opts(method, matching);
-      brute.search = "brute";
-      index.search = "index";
+      brute.search = GallerySearch::Brute;
+      index.search = GallerySearch::Index;
       Gallery a(brute), b(index);
       for (int i = 0; i < 600; ++i) {
         const Signature s = randomSignature(i % 12);
@@ -304,7 +304,7 @@ TEST(Gallery, PrunedSearchEqualsBruteForce) {
 
 Gallery sampleGallery() {
   ReidOptions o = opts("sift", "aj", true);
-  o.search = "index";
+  o.search = GallerySearch::Index;
   o.keypoint_ratio = 0.7;
   Gallery g(o);
   for (int i = 0; i < 3; ++i) {

@@ -5,6 +5,7 @@
 #include <set>
 #include <vector>
 
+#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/reid/track_linker.h"
 

@@ -70,9 +70,9 @@ TEST(ViewerSides, SignatureEqualsItsMirroredSidesTwin) {
   for (const char* method : {"opponent-sift", "sift", "local-hist"}) {
     ReidOptions viewer;
     viewer.method = method;
-    ASSERT_EQ(viewer.sides, "viewer");  // the default
+    ASSERT_EQ(viewer.sides, JointSides::Viewer);  // the default
     ReidOptions as_given = viewer;
-    as_given.sides = "skeleton";
+    as_given.sides = JointSides::Skeleton;
     const auto ev = reid::makeExtractor(viewer), es = reid::makeExtractor(as_given);
     const double d_viewer = reid::signatureDistance(ev->compute(twin), ev->compute(front), viewer);
     const double d_given = reid::signatureDistance(es->compute(twin), es->compute(front), as_given);
@@ -85,7 +85,7 @@ TEST(ViewerSides, SignatureEqualsItsMirroredSidesTwin) {
 
 TEST(ViewerSides, UnknownValueIsRejected) {
   ReidOptions o;
-  o.sides = "person";
+  o.sides = static_cast<JointSides>(99);
   try {
     o.validate();
     FAIL() << "expected an error";

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include <array>
 #include <filesystem>
+#include <map>
+#include <random>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -407,4 +410,135 @@ TEST(RosNodes, AMisspeltParameterStopsTheNodeWithOneLine) {
     EXPECT_NE(out.find(expected), std::string::npos) << arg << " printed:\n" << out;
     EXPECT_NE(out.find("rgbd_people_tracker: "), std::string::npos) << out;
   }
+}
+
+namespace {
+
+// One frame of two people as a detector would publish it: a static camera 1.2 m above the floor
+// looking level (ground plane valid, no tf: the tracker places them on that ground), each person a
+// box, a height and the BGR colour samples of its clothes; `present` says who is in view.
+rgbd_people_msgs::DetectionArray twoPeopleArray(int k, double stamp, const std::array<bool, 2>& present,
+                                                const Config& cfg) {
+  Frame f;
+  f.index = k;
+  f.stamp = stamp;
+  f.frame_id = "cam_optical";
+  f.depth_intrinsics = Intrinsics::kinectV1();
+  detect::DetectionResult r;
+  r.ground.plane = GroundPlane(0, -1, 0, 1.2, "test ground");  // camera 1.2 m above the floor
+  const std::array<Eigen::Vector3d, 2> at{Eigen::Vector3d(-1.0, 0.33, 3.0), Eigen::Vector3d(1.0, 0.33, 3.5)};
+  const std::array<cv::Vec3b, 2> clothes{cv::Vec3b(30, 30, 200), cv::Vec3b(200, 60, 20)};  // red, blue (BGR)
+  std::mt19937 rng(std::uint32_t(17 + k));
+  std::uniform_int_distribution<int> noise(-12, 12);
+  for (int p = 0; p < 2; ++p) {
+    if (!present[std::size_t(p)]) continue;
+    Detection d;
+    d.camera_xyz = at[std::size_t(p)] + Eigen::Vector3d(0.01 * (k % 3), 0, 0);
+    const Intrinsics& K = f.depth_intrinsics;
+    const double z = d.camera_xyz.z(), head = 1.2 - 1.75, feet = 1.2;
+    const double u = K.fx * d.camera_xyz.x() / z + K.cx, w = K.fx * 0.5 / z;
+    d.box = cv::Rect2d(u - w / 2, K.fy * head / z + K.cy, w, K.fy * (feet - head) / z);
+    d.height = 1.75;
+    d.confidence = cfg.detector.min_confidence_opencv + 2.0;  // green: creates tracks
+    d.has_image_confidence = true;
+    for (int s = 0; s < 200; ++s) {
+      cv::Vec3b c = clothes[std::size_t(p)];
+      for (int ch = 0; ch < 3; ++ch) c[ch] = cv::saturate_cast<uchar>(c[ch] + noise(rng));
+      d.colors.push_back(c);
+    }
+    r.frame.detections.push_back(d);
+  }
+  return ros_adapter::toMessage(r, f, cfg, "cam");
+}
+
+}  // namespace
+
+// Re-identification of new tracks against lost ones runs inside the tracker node (the library's
+// track::PeopleTracker, reid_track.enabled): two people are tracked, both leave the view for 5 s
+// (their tracks are deleted), the second comes back and keeps its id; without re-identification it
+// gets a new one.
+TEST(RosNodes, AReenteringPersonKeepsItsIdWithReidentification) {
+  const std::string dir = scratchDir("reentry");
+  Config cfg = sceneConfig();
+  cfg.ros.tf_timeout = 0.001;  // no tf in this test: the ground plane places the detections
+  cfg.reid_track.enabled = true;
+  const std::string on_config = writeConfig(dir, cfg);
+  cfg.reid_track.enabled = false;
+  std::filesystem::create_directories(dir + "/off");
+  const std::string off_config = writeConfig(dir + "/off", cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  h::Process on({nodePath("rgbd_people_tracker"), "__name:=tracker", "__ns:=on", "_config_file:=" + on_config}, env,
+                dir + "/tracker_on.log");
+  h::Process off({nodePath("rgbd_people_tracker"), "__name:=tracker", "__ns:=off", "_config_file:=" + off_config}, env,
+                 dir + "/tracker_off.log");
+  initRos(env, "rgbdp_test_reentry");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  std::mutex m;
+  std::map<std::string, std::vector<rgbd_people_msgs::TrackArray>> got;
+  std::map<std::string, ros::Publisher> pubs;
+  std::vector<ros::Subscriber> subs;
+  for (const std::string ns : {"on", "off"}) {
+    pubs[ns] = nh.advertise<rgbd_people_msgs::DetectionArray>("/" + ns + "/detections", 100);
+    subs.push_back(nh.subscribe<rgbd_people_msgs::TrackArray>("/" + ns + "/tracks", 1000,
+                                                             [&m, &got, ns](const rgbd_people_msgs::TrackArray::ConstPtr& t) {
+                                                               std::lock_guard<std::mutex> lock(m);
+                                                               got[ns].push_back(*t);
+                                                             }));
+  }
+  auto count = [&](const std::string& ns) {
+    std::lock_guard<std::mutex> lock(m);
+    return got[ns].size();
+  };
+  ASSERT_TRUE(Collector::waitFor([&] {
+    return pubs["on"].getNumSubscribers() > 0 && pubs["off"].getNumSubscribers() > 0 && subs[0].getNumPublishers() > 0 &&
+           subs[1].getNumPublishers() > 0;
+  }, 20.0)) << "the tracker nodes did not connect (see " << dir << ")";
+  // 10 Hz: both people for 3 s, nobody for 5 s, the second person (blue) alone for 3 s.
+  const int frames = 110;
+  for (int k = 0; k < frames; ++k) {
+    const std::array<bool, 2> present = k < 30 ? std::array<bool, 2>{true, true}
+                                               : k < 80 ? std::array<bool, 2>{false, false} : std::array<bool, 2>{false, true};
+    const auto msg = boost::make_shared<rgbd_people_msgs::DetectionArray>(twoPeopleArray(k, 100.0 + 0.1 * k, present, cfg));
+    pubs["on"].publish(msg);
+    pubs["off"].publish(msg);
+    // The tracker holds the newest array for time-stamp ordering: wait for the one before it.
+    ASSERT_TRUE(Collector::waitFor([&] { return count("on") >= std::size_t(k) && count("off") >= std::size_t(k); }, 10.0))
+        << "frame " << k;
+  }
+  ASSERT_TRUE(Collector::waitFor([&] { return count("on") >= std::size_t(frames) && count("off") >= std::size_t(frames); }, 10.0));
+  // The ids of the blue person before it left (the track at x > 0) and after it came back.
+  auto ids = [&](const std::string& ns, int from, int to) {
+    std::set<int> out;
+    std::lock_guard<std::mutex> lock(m);
+    for (const auto& a : got[ns]) {
+      const std::int64_t k = std::llround((a.header.stamp.toSec() - 100.0) / 0.1);
+      if (k < from || k >= to) continue;
+      for (const auto& t : a.tracks)
+        if (t.state == rgbd_people_msgs::Track::VALIDATED && t.visible) out.insert(int(t.id));
+    }
+    return out;
+  };
+  for (const std::string ns : {"on", "off"}) {
+    const std::set<int> both = ids(ns, 20, 30), back = ids(ns, 100, 110);
+    ASSERT_EQ(both.size(), 2u) << ns << ": two people tracked before they left";
+    ASSERT_EQ(back.size(), 1u) << ns << ": one person tracked after the return";
+  }
+  // Which id was the blue person's: its box is in the right half of the image.
+  auto blueId = [&](const std::string& ns) {
+    std::lock_guard<std::mutex> lock(m);
+    for (const auto& a : got[ns])
+      if (std::llround((a.header.stamp.toSec() - 100.0) / 0.1) == 25)
+        for (const auto& t : a.tracks)
+          if (t.state == rgbd_people_msgs::Track::VALIDATED && t.visible && t.box_x + t.box_width / 2 > 320) return int(t.id);
+    return -1;
+  };
+  const int blue_on = blueId("on"), blue_off = blueId("off");
+  ASSERT_GE(blue_on, 0);
+  ASSERT_GE(blue_off, 0);
+  EXPECT_EQ(*ids("on", 100, 110).begin(), blue_on) << "with re-identification the returning person keeps its id";
+  EXPECT_NE(*ids("off", 100, 110).begin(), blue_off) << "without it the tracker gives a new id";
+  spinner.stop();
 }

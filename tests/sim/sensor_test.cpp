@@ -7,6 +7,7 @@
 #include <cstring>
 #include <set>
 
+#include "rgbd_people/io/options.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"

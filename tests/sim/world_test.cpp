@@ -8,7 +8,6 @@
 #include <map>
 #include <set>
 
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/sim/motion.h"
@@ -24,8 +23,8 @@ namespace {
 
 using test::errorOf;
 
-Config smallConfig() {
-  Config c;
+sim::WorldOptions smallConfig() {
+  sim::WorldOptions c;
   c.sensor.resolution_scale = 0.5;  // QVGA: fast tests
   return c;
 }
@@ -294,7 +293,7 @@ TEST(World, RobotMotionsFollowTheKtpSpeeds) {
     const Eigen::AngleAxisd r(a.linear().transpose() * b.linear());
     return std::make_pair(v, r.angle() / dt);
   };
-  const Config c = smallConfig();
+  const sim::WorldOptions c = smallConfig();
   World still(builtinScenario("ktp-running-still"), c, 1, 2), tr(builtinScenario("ktp-running-translation"), c, 1, 2),
       rot(builtinScenario("ktp-running-rotation"), c, 1, 2), arc(builtinScenario("ktp-running-arc"), c, 1, 2);
   EXPECT_NEAR(speed(still, 1.0).first, 0.0, 1e-9);
@@ -369,7 +368,7 @@ TEST(World, ActionsAreLabelledWithTheirFrames) {
 }
 
 TEST(World, ReidSessionsKeepBodiesAndChangeClothesOnlyWhenAsked) {
-  const Config c = smallConfig();
+  const sim::WorldOptions c = smallConfig();
   World a(builtinScenario("reid-a", 8, 3), c, 8, 1), b(builtinScenario("reid-b", 8, 3), c, 8, 1),
       cc(builtinScenario("reid-c", 8, 3), c, 8, 1);
   ASSERT_EQ(a.people().size(), 3u);

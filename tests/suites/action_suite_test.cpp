@@ -3,6 +3,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/sim/motion.h"
 #include "rgbd_people/suites/action_suite.h"

@@ -2,6 +2,7 @@
 // selection keeps Kinect frames with a face only, body models and matching do better than chance in
 // another room, the face methods score the frames with a face, the methods' scores are well formed,
 // and bad options throw.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/reid_longterm_suite.h"
 
 #include <gtest/gtest.h>
@@ -78,7 +79,7 @@ TEST(ReidLongTermSuite, KinectBackViewsAreNotSelected) {
   EXPECT_EQ(r.result.methods[1].gallery_frames, r.result.methods[0].gallery_frames);
   // Without the face search ("pose"): by the skeleton's front and feet.
   Config pose = tinyConfig();
-  pose.reid_frames.kinect_view_check = "pose";
+  pose.reid_frames.kinect_view_check = KinectViewCheck::Pose;
   const LongTermSuiteResult q = runLongTermSuite(o, pose);
   EXPECT_GT(q.result.rejected.count("feet point away from the camera") + q.result.rejected.count("not facing the camera"), 0u);
   EXPECT_EQ(q.result.rejected.count("no face near the head joint"), 0u);

@@ -1,5 +1,6 @@
 // The re-identification suites on tiny runs (3 people, a few QVGA frames): the views' determinism,
 // masks, sequences and roles, the brightness change of ias-like-b, and rank-1 on well-separated people.
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/reid_suite.h"
 
 #include <gtest/gtest.h>

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/sim/primitives.h"

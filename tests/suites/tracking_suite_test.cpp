@@ -1,4 +1,5 @@
 // The tracking benchmark's plumbing on very short videos (the real run is a command, not a test).
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/suites/tracking_suite.h"
 
 #include <gtest/gtest.h>

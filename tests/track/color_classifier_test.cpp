@@ -1,6 +1,5 @@
 // The online colour appearance classifier (thesis 3.5): histograms, summed-volume boxes,
 // Bhattacharyya distance, and the online Adaboost classifier on synthetic dressed people.
-#include "rgbd_people/config/config.h"
 #include "rgbd_people/track/color_classifier.h"
 
 #include <gtest/gtest.h>
@@ -185,7 +184,7 @@ TEST(ColorHistogram, Bhattacharyya) {
 
 ColorClassifierOptions defaults(ColorSpace space = ColorSpace::HSV) {
   ColorClassifierOptions o;
-  o.color_space = toString(space);
+  o.color_space = space;
   return o;
 }
 
@@ -194,7 +193,7 @@ OnlineColorClassifier trainA(const ColorClassifierOptions& o, std::uint64_t seed
                              const std::vector<Outfit>& negatives, bool background, std::uint32_t data_seed = 11) {
   OnlineColorClassifier c(o, seed);
   std::mt19937 rng(data_seed);
-  const ColorSpace sp = colorSpaceFromString(o.color_space);
+  const ColorSpace sp = o.color_space;
   for (int f = 0; f < frames; ++f) {
     const ColorHistogram pos = ColorHistogram::fromBgr(personSamples(kA, rng), sp, o.bins);
     std::vector<ColorHistogram> negs;
@@ -313,7 +312,7 @@ TEST(OnlineColorClassifier, OptionsValidationNamesTheKey) {
     void (*set)(ColorClassifierOptions&);
   };
   const Case cases[] = {
-      {"color_space", [](ColorClassifierOptions& o) { o.color_space = "yuv"; }},
+      {"color_space", [](ColorClassifierOptions& o) { o.color_space = static_cast<ColorSpace>(99); }},
       {"bins", [](ColorClassifierOptions& o) { o.bins = 1; }},
       {"bins", [](ColorClassifierOptions& o) { o.bins = 65; }},
       {"weak_classifiers", [](ColorClassifierOptions& o) { o.weak_classifiers = 0; }},
@@ -362,7 +361,7 @@ TEST(OnlineColorClassifier, SeparatesThePeopleOfASyntheticGroup) {
   // The synthetic world's KTP "group, still robot" scene at half resolution: each person's colour
   // samples are the colour pixels inside its true mask. One classifier per person, trained on the even
   // frames with the other people as negatives, must rank its own person first on the odd frames.
-  Config config;
+  sim::WorldOptions config;
   config.sensor.resolution_scale = 0.5;
   // Frames 200-259: all five people of the group are in view (they enter during the first seconds).
   sim::World world(sim::builtinScenario("ktp-group-still", 1), config, 1, 260);

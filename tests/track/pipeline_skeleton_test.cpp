@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/pose/person_mask.h"

@@ -1,6 +1,7 @@
 // Detection + tracking on generated scenes (track::TrackingPipeline on sim::World): identities
 // through a crossing, the world frame of a moving robot, bad input through the pipeline, and the
 // MOT evaluation of the tracker's output against the ground truth. QVGA (resolution_scale 0.5).
+#include "rgbd_people/config/config.h"
 #include "rgbd_people/pipeline/tracking_pipeline.h"
 
 #include <gtest/gtest.h>
@@ -168,7 +169,7 @@ people:
 
 TEST(TrackingPipeline, MovingRobotTracksInTheWorldFrame) {
   Config odo = smallConfig();
-  odo.tracker.world_frame = "odometry";
+  odo.tracker.world_frame = WorldFrameMode::Odometry;
   const SceneRun a = runScenario(kApproach, odo, 2);
   ASSERT_EQ(a.truth.size(), 90u);
   // The robot did move: 1.3 m or more over the run.
@@ -197,7 +198,7 @@ TEST(TrackingPipeline, MovingRobotTracksInTheWorldFrame) {
   // In the ground frame (the floor below the camera of each frame) the same person seems to come
   // towards the robot by about the distance driven.
   Config ground = smallConfig();
-  ground.tracker.world_frame = "ground";
+  ground.tracker.world_frame = WorldFrameMode::Ground;
   const SceneRun g = runScenario(kApproach, ground, 2);
   std::vector<Eigen::Vector2d> path;
   for (const TrackFrame& f : g.tracks)
@@ -284,7 +285,7 @@ int onlyValidatedId(const TrackFrame& f) {
 
 TEST(TrackingPipeline, EmptyFirstFrameHasNoGroundAndIsLogged) {
   Config c = smallConfig();
-  c.tracker.world_frame = "ground";
+  c.tracker.world_frame = WorldFrameMode::Ground;
   const std::vector<Frame> frames = standingFrames(c);
   ASSERT_GE(frames.size(), 20u);
   TrackingPipeline pipeline(c);
@@ -307,7 +308,7 @@ TEST(TrackingPipeline, EmptyFirstFrameHasNoGroundAndIsLogged) {
 
 TEST(TrackingPipeline, BadInputIsLoggedAndTracksSurvive) {
   Config c = smallConfig();
-  c.tracker.world_frame = "sensor_pose";
+  c.tracker.world_frame = WorldFrameMode::SensorPose;
   const std::vector<Frame> frames = standingFrames(c);
   ASSERT_GE(frames.size(), 25u);
   TrackingPipeline pipeline(c);

@@ -66,7 +66,7 @@ constexpr double kGreen = 0.5, kYellow = -0.6, kRed = -0.9;  // zones around thr
 TEST(Tracker, TwoPeopleCrossingKeepTheirIds) {
   for (const std::string appearance : {"online", "none"}) {
     TrackerOptions o;
-    o.appearance = appearance;
+    setOption(o, "tracker", "appearance", appearance);
     Tracker tracker(o);
     std::mt19937 rng(42);
     std::normal_distribution<double> jitter(0.0, 0.03);
@@ -232,10 +232,10 @@ TEST(Tracker, OptionsAreValidated) {
   o.gate_probability = 1.0;
   expectKey(o, "gate_probability");
   o = {};
-  o.appearance = "psychic";
+  o.appearance = static_cast<AppearanceMode>(99);
   expectKey(o, "appearance");
   o = {};
-  o.world_frame = "moon";
+  o.world_frame = static_cast<WorldFrameMode>(99);
   expectKey(o, "world_frame");
   o = {};
   o.green_offset = 0.0;
@@ -268,7 +268,7 @@ class LabelTerm final : public AppearanceTerm {
 
 TEST(Tracker, PluggableAppearanceTermDecidesAmbiguousAssociations) {
   TrackerOptions o;
-  o.appearance = "none";
+  o.appearance = AppearanceMode::None;
   Tracker tracker(o);
   auto term = std::make_unique<LabelTerm>();
   LabelTerm* lt = term.get();

@@ -13,6 +13,24 @@
 
 namespace rgbd_people {
 
+/// Classifier of sequence descriptors (ActionOptions::classifier, body_classifier; thesis 5.4).
+enum class ActionClassifier {
+  NearestNeighbour,  ///< "nn": Euclidean nearest neighbour (thesis 5.4)
+  Svm,               ///< "svm": one-vs-rest SVMs (ActionOptions::svm_kernel, svm_c)
+};
+template <>
+struct EnumNames<ActionClassifier> {
+  static constexpr std::pair<ActionClassifier, const char*> values[] = {{ActionClassifier::NearestNeighbour, "nn"},
+                                                                        {ActionClassifier::Svm, "svm"}};
+};
+
+/// Kernel of the action SVMs (ActionOptions::svm_kernel).
+enum class SvmKernel { Linear, Rbf };
+template <>
+struct EnumNames<SvmKernel> {
+  static constexpr std::pair<SvmKernel, const char*> values[] = {{SvmKernel::Linear, "linear"}, {SvmKernel::Rbf, "rbf"}};
+};
+
 /// Action recognition (thesis ch. 5): 3D motion flow on coloured person clouds (5.2.1), the gridded
 /// flow descriptors (5.2.2), skeleton descriptors (5.3.1), sequence classification (5.4) and online
 /// action detection (beyond the thesis: its stated future work). docs/actions.md.
@@ -32,16 +50,16 @@ struct ActionOptions {
   // Sequence descriptor and classification (5.4)
   int frames = 30;              ///< frames evenly spaced in a clip (thesis 5.4)
   double pca_variance = 0.99;   ///< PCA keeps this share of the variance (thesis 5.4); 0 = no PCA
-  std::string classifier = "nn";///< nn (Euclidean nearest neighbour, thesis 5.4) | svm
+  ActionClassifier classifier = ActionClassifier::NearestNeighbour;  ///< nn (thesis 5.4) | svm
   std::string method = "sumflow";  ///< descriptor used by default (see docs/actions.md)
   double standard_height = 1.75;   ///< skeleton descriptors are scaled to this height (thesis 5.3.1), m
   bool zscore = false;          ///< z-score each per-frame feature with training-clip statistics (thesis 5.3.1; action eval turns it on for skeleton methods)
-  std::string svm_kernel = "linear";  ///< linear | rbf (project choice)
+  SvmKernel svm_kernel = SvmKernel::Linear;  ///< linear | rbf (project choice)
   double svm_c = 1.0;           ///< SVM soft-margin C on standardized features (project choice)
   bool mirror_train = false;    ///< add every training clip mirrored left/right (the other hand) to the training set (project choice)
   bool mirror_test = false;     ///< average the class scores of a clip and of its mirror (project choice)
   int body_levels = 3;          ///< temporal pyramid levels of the body descriptor: 1, 2, 4, ... segments (project choice)
-  std::string body_classifier = "svm";  ///< classifier of clip-level skeleton methods (body) in skeletonMethodOptions (project choice)
+  ActionClassifier body_classifier = ActionClassifier::Svm;  ///< classifier of clip-level skeleton methods (body) in skeletonMethodOptions (project choice)
   double body_pca_variance = 0.0;       ///< PCA of clip-level skeleton methods in skeletonMethodOptions; 0 = none (project choice)
   // Online action detection (beyond the thesis)
   double window_s = 2.0;        ///< sliding window length, s

@@ -11,6 +11,7 @@
 #include "rgbd_people/detect/options.h"
 #include "rgbd_people/io/options.h"
 #include "rgbd_people/pose/options.h"
+#include "rgbd_people/reid/longterm_options.h"
 #include "rgbd_people/reid/options.h"
 #include "rgbd_people/sim/options.h"
 #include "rgbd_people/track/options.h"
@@ -80,6 +81,10 @@ void loadConfigFile(const std::string& path, Config& config);
 void loadConfigText(const std::string& yaml, const std::string& source, Config& config);
 /// Sets one parameter from "section.key=value" text (command-line overrides).
 void setParameter(Config& config, const std::string& assignment);
+/// Sets parameter `key` ("section.key") from its text form: what the ROS parameter server gives.
+/// Throws Error("<section>", "<key>: <problem> (got '<text>')") for a value its type does not take,
+/// Error(key, "unknown parameter ...") for an unknown key; `config` is unchanged then.
+void setParameter(Config& config, const std::string& key, const std::string& text);
 
 /// The configuration as YAML (every key, with its description as a comment).
 std::string dumpConfigYaml(const Config& config);

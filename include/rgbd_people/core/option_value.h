@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -52,13 +53,15 @@ bool enumFromName(std::string_view name, E& out) {
   return false;
 }
 
-/// Every name, separated by `separator`, e.g. "auto, locked, fixed".
+/// Every name, separated by `separator`, the last two by `last` when given: "auto, locked, fixed"
+/// or, with last " or ", "auto, locked or fixed".
 template <class E>
-std::string enumChoices(const char* separator = ", ") {
+std::string enumChoices(const char* separator = ", ", const char* last = nullptr) {
   std::string out;
-  for (const auto& entry : EnumNames<E>::values) {
-    if (!out.empty()) out += separator;
-    out += entry.second;
+  const std::size_t n = std::size(EnumNames<E>::values);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) out += (last && i + 1 == n) ? last : separator;
+    out += EnumNames<E>::values[i].second;
   }
   return out;
 }
@@ -100,7 +103,7 @@ bool parseOption(std::string_view text, std::string& value, std::string* problem
 template <class E, std::enable_if_t<HasEnumNames<E>::value, int> = 0>
 bool parseOption(std::string_view text, E& value, std::string* problem = nullptr) {
   if (enumFromName(text, value)) return true;
-  if (problem) *problem = "must be one of " + enumChoices<E>();
+  if (problem) *problem = "must be " + enumChoices<E>(", ", " or ");
   return false;
 }
 template <std::size_t N>
@@ -156,6 +159,18 @@ bool setOptionText(Options& options, std::string_view key, std::string_view text
   if (!setter.found) setter.problem = "unknown parameter";
   if (!setter.ok && problem) *problem = setter.problem;
   return setter.ok;
+}
+
+/// Throws Error(section, "<key>: '<text>': <problem>").
+[[noreturn]] void throwOptionError(const std::string& section, std::string_view key, std::string_view text,
+                                   const std::string& problem);
+
+/// setOptionText that throws Error(section, "<key>: <problem>") (one line) instead of returning false:
+/// for values given as text by a user (a command-line flag) or a test.
+template <class Options>
+void setOption(Options& options, const std::string& section, std::string_view key, std::string_view text) {
+  std::string problem;
+  if (!setOptionText(options, key, text, &problem)) throwOptionError(section, key, text, problem);
 }
 
 }  // namespace rgbd_people

@@ -13,16 +13,63 @@
 
 namespace rgbd_people {
 
+/// How the ground plane is obtained (GroundOptions::mode; thesis 3.3.1 / 3.8).
+enum class GroundMode {
+  Auto,    ///< "auto": estimate, then track frame to frame
+  Locked,  ///< "locked": estimate once, then keep it
+  Fixed,   ///< "fixed": the plane of GroundOptions::coefficients
+  Points,  ///< "points": the plane through GroundOptions::points (thesis 3.8: the user clicks them)
+};
+template <>
+struct EnumNames<GroundMode> {
+  static constexpr std::pair<GroundMode, const char*> values[] = {
+      {GroundMode::Auto, "auto"}, {GroundMode::Locked, "locked"}, {GroundMode::Fixed, "fixed"}, {GroundMode::Points, "points"}};
+};
+
+/// The height map of the sub-clustering (DetectorOptions::height_map; thesis 3.3.2).
+enum class HeightMap {
+  X,   ///< "x": along the image x axis (the thesis)
+  XZ,  ///< "xz": a 2D map on the ground plane (the thesis's proposed extension)
+};
+template <>
+struct EnumNames<HeightMap> {
+  static constexpr std::pair<HeightMap, const char*> values[] = {{HeightMap::X, "x"}, {HeightMap::XZ, "xz"}};
+};
+
+/// The people classifier on the image (DetectorOptions::classifier; thesis 3.4).
+enum class ImageClassifier {
+  OpenCV,  ///< "opencv": the Dalal-Triggs HOG + SVM built into OpenCV (needs no file)
+  Pcl,     ///< "pcl": a linear SVM file in PCL's format (DetectorOptions::svm_file)
+  None,    ///< "none": depth only
+};
+template <>
+struct EnumNames<ImageClassifier> {
+  static constexpr std::pair<ImageClassifier, const char*> values[] = {
+      {ImageClassifier::OpenCV, "opencv"}, {ImageClassifier::Pcl, "pcl"}, {ImageClassifier::None, "none"}};
+};
+
+/// When the colour image is used for classification (DetectorOptions::use_image).
+enum class UseImage {
+  Auto,    ///< "auto": when the frame has colour and it is bright enough
+  Never,   ///< "never"
+  Always,  ///< "always"
+};
+template <>
+struct EnumNames<UseImage> {
+  static constexpr std::pair<UseImage, const char*> values[] = {
+      {UseImage::Auto, "auto"}, {UseImage::Never, "never"}, {UseImage::Always, "always"}};
+};
+
 /// Ground plane estimation and tracking (thesis 3.3.1: RANSAC + least squares on the voxelized cloud,
 /// updated every frame from the previous estimate). Planes are in the camera optical frame.
 struct GroundOptions {
-  /// "auto": estimate, then track frame to frame; "locked": estimate once, then keep it; "fixed": use
-  /// `coefficients`; "points": the plane through the three `points` (thesis 3.8: the user clicks them).
-  std::string mode = "auto";
-  /// a,b,c,d of a fixed plane (any sign convention, PCL's included), for mode "fixed".
-  std::string coefficients;
-  /// x1,y1,z1,x2,y2,z2,x3,y3,z3: three floor points in the camera frame, for mode "points".
-  std::string points;
+  /// auto (estimate + track), locked (estimate once), fixed (`coefficients`), points (`points`).
+  GroundMode mode = GroundMode::Auto;
+  /// a,b,c,d of a fixed plane a x + b y + c z + d = 0 (camera frame; any sign convention and scale,
+  /// PCL's included), for mode fixed; text "a,b,c,d".
+  NumberList<4> coefficients;
+  /// x1,y1,z1,x2,y2,z2,x3,y3,z3: three floor points in the camera frame, for mode points.
+  NumberList<9> points;
   /// RANSAC hypotheses per initialisation (project choice: 99.9 % success at 20 % floor points needs ~860).
   int ransac_iterations = 1000;
   /// Distance of a point to the plane to count as floor, m (project choice: Kinect noise at 5 m ~ 4 cm).
@@ -64,7 +111,8 @@ struct GroundOptions {
     v("max_change_deg", max_change_deg, "deg", "largest plane rotation between frames while tracking", "project choice");
     v("max_change_height", max_change_height, "m", "largest camera-height change between frames while tracking", "project choice");
   }
-  /// Throws Error("ground: <key>: ...") for a value out of range or an unparsable override.
+  /// Throws Error("ground", "<key>: ...") for a value out of range, a missing plane or points of the
+  /// fixed / points modes, or ones that give no plane.
   void validate() const;
 };
 
@@ -90,7 +138,7 @@ struct DetectorOptions {
   bool subclustering = true;
   /// Height map of the sub-clustering: "x" (thesis: along the image x axis) or "xz" (the thesis's
   /// proposed extension: a 2D map on the ground plane, separating people one behind the other).
-  std::string height_map = "x";
+  HeightMap height_map = HeightMap::X;
   /// Height-map bin size, m (PCL HeightMap2D: 0.06).
   double height_map_bin = 0.06;
   /// Beyond the thesis: ground cells (voxel-sized columns) holding a point between max_height -
@@ -100,7 +148,7 @@ struct DetectorOptions {
   double structure_band = 0.1;  ///< m
   /// People classifier on the image: "opencv" (Dalal-Triggs built into OpenCV, needs no file), "pcl"
   /// (a linear SVM file in PCL's format, `svm_file`) or "none" (depth only).
-  std::string classifier = "opencv";
+  ImageClassifier classifier = ImageClassifier::OpenCV;
   std::string svm_file;
   /// Confidence thresholds per classifier (thesis Table 3.8: -1.25 on PCL's SVM scale; PCL test -1.5).
   double min_confidence_opencv = -1.0;
@@ -110,7 +158,7 @@ struct DetectorOptions {
   /// The person position is the head points' centroid pushed this far along the viewing ray, m (thesis 3.4).
   double head_offset = 0.1;
   /// Use the image: "auto" (when the frame has colour and it is bright enough), "never", "always".
-  std::string use_image = "auto";
+  UseImage use_image = UseImage::Auto;
   /// Mean luminance (0-255) below which "auto" falls back to depth only (OpenPTrack's luminance gate).
   double min_luminance = 20.0;
 
@@ -139,8 +187,11 @@ struct DetectorOptions {
     v("use_image", use_image, "-", "auto | never | always: use the colour image for classification", "OpenPTrack (luminance gate)");
     v("min_luminance", min_luminance, "0-255", "mean luminance under which auto mode goes depth-only", "project choice (OpenPTrack gate)");
   }
-  /// Throws Error("detector: <key>: ...") for a value out of range.
+  /// Throws Error("detector", "<key>: ...") for a value out of range.
   void validate() const;
+  /// The detection threshold of the image classifier in use (min_confidence_pcl for pcl, else
+  /// min_confidence_opencv).
+  double imageThreshold() const { return classifier == ImageClassifier::Pcl ? min_confidence_pcl : min_confidence_opencv; }
 };
 
 }  // namespace rgbd_people

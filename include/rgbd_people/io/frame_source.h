@@ -6,7 +6,6 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/io/options.h"
 
 namespace rgbd_people {
 
@@ -29,15 +28,8 @@ class FrameSource {
   virtual void seek(std::size_t index);
 };
 
-/// Options shared by the file readers.
-struct SourceOptions {
-  IoOptions io;                      ///< defaults (Kinect intrinsics, depth scale, disparity model)
-  std::optional<Intrinsics> intrinsics;  ///< overrides the file's / the default intrinsics
-  std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats-images.md)
-  std::string associations_file;     ///< TUM RGB-D associations file for image pairs
-  bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
-  RosOptions ros;                    ///< ROS bags: topics and frames (io/bag.h)
-};
+/// The readers' options (io/options.h).
+struct SourceOptions;
 
 /// Opener of .bag files, installed by registerBagSupport() (io/bag.h) where ROS is built.
 using BagOpener = std::unique_ptr<FrameSource> (*)(const std::string& path, const SourceOptions& options);
@@ -47,6 +39,8 @@ void setBagOpener(BagOpener opener);
 /// pairs, a disparity .pgm or a folder of them, a recording folder (recording.yaml), a ROS .bag
 /// (when the bag support is built and registered; else an Error says so). Throws Error
 /// naming the path when it is missing, empty or of no known kind.
-std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options = {});
+/// `options`: the readers' options (io/options.h); without them the defaults.
+std::unique_ptr<FrameSource> openFrameSource(const std::string& path);
+std::unique_ptr<FrameSource> openFrameSource(const std::string& path, const SourceOptions& options);
 
 }  // namespace rgbd_people

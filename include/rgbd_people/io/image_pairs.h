@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rgbd_people/io/frame_source.h"
+#include "rgbd_people/io/options.h"
 
 namespace rgbd_people {
 

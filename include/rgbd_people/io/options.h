@@ -8,6 +8,7 @@
 // throws Error("<section>", "<key>: <problem and allowed range>").
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "rgbd_people/core/intrinsics.h"
@@ -49,6 +50,19 @@ struct IoOptions {
     v("disparity_b", disparity_b, "1/m", "Kinect v1 disparity to depth: b", "Freiburg RGB-D People (thesis Table 3.9 data)");
     v("disparity_invalid", disparity_invalid, "raw", "raw disparity value meaning no measurement", "Kinect v1 (2047)");
   }
+  /// Throws Error("io", "<key>: ...") for a value out of range (the Kinect intrinsics, the depth
+  /// scale, the frame period, the disparity model). Defined in src/io/options.cpp.
+  void validate() const;
+};
+
+/// What the ROS detector node subscribes to (RosOptions::input).
+enum class RosInput {
+  Images,  ///< "images": registered depth + colour + camera info, approximate-time synchronised
+  Cloud,   ///< "cloud": an organized XYZRGB sensor_msgs/PointCloud2
+};
+template <>
+struct EnumNames<RosInput> {
+  static constexpr std::pair<RosInput, const char*> values[] = {{RosInput::Images, "images"}, {RosInput::Cloud, "cloud"}};
 };
 
 /// ROS 1 adapters (ros/, docs/ros.md): tf frames, topic synchronisation, markers and the bag reader's
@@ -69,7 +83,7 @@ struct RosOptions {
   double idle_flush = 0.5;
   /// Detector node: input "images" (registered depth + colour + camera info, approximate-time
   /// synchronised) or "cloud" (an organized XYZRGB PointCloud2).
-  std::string input = "images";
+  RosInput input = RosInput::Images;
   /// Approximate-time synchroniser queue (messages per topic) and largest stamp spread of a set, s.
   int sync_queue = 10;
   double sync_max_interval = 0.05;
@@ -118,6 +132,16 @@ struct RosOptions {
 
   /// Throws Error("ros", "<key>: ...") for an invalid value (defined in src/io/ros_options.cpp).
   void validate() const;
+};
+
+/// Options shared by the file readers.
+struct SourceOptions {
+  IoOptions io;                      ///< defaults (Kinect intrinsics, depth scale, disparity model)
+  std::optional<Intrinsics> intrinsics;  ///< overrides the file's / the default intrinsics
+  std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats-images.md)
+  std::string associations_file;     ///< TUM RGB-D associations file for image pairs
+  bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
+  RosOptions ros;                    ///< ROS bags: topics and frames (io/bag.h)
 };
 
 /// The Kinect v1 intrinsics of the configuration (io.kinect_*): what readers use for sources without

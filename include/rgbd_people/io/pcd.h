@@ -74,7 +74,8 @@ PcdCloud readPcdFile(const std::string& path);
 /// options.io scaled to the cloud), `sensor_pose` (the VIEWPOINT when it is not the identity) and
 /// `stamp` (from a PCL grabber file name, frame_YYYYMMDDTHHMMSS.ffffff.pcd, as UTC; else
 /// index * options.io.default_frame_period). Throws Error for an unorganized cloud.
-Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options = {}, std::int64_t index = 0);
+Frame pcdToFrame(const PcdCloud& cloud);
+Frame pcdToFrame(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index = 0);
 /// The same into `frame`, reusing its image buffers when `frame` is their only holder.
 void pcdToFrameInto(const PcdCloud& cloud, const SourceOptions& options, std::int64_t index, Frame& frame);
 
@@ -111,7 +112,9 @@ void lzfDecompressInto(std::string_view input, std::size_t expected_size, const 
 class PcdSource : public FrameSource {
  public:
   /// Throws Error(path, ...) when the path is missing, or a folder holding no .pcd file.
-  PcdSource(const std::string& path, SourceOptions options = {});
+  explicit PcdSource(const std::string& path);
+  PcdSource(const std::string& path, const SourceOptions& options);
+  ~PcdSource() override;
 
   std::string name() const override { return path_; }
   std::optional<std::size_t> frameCount() const override { return files_.size(); }
@@ -124,7 +127,7 @@ class PcdSource : public FrameSource {
 
  private:
   std::string path_;
-  SourceOptions options_;
+  std::unique_ptr<SourceOptions> options_;  // held apart so that this header needs no io/options.h
   std::vector<std::string> files_;
   std::size_t position_ = 0;
   std::string file_buffer_, data_buffer_;  // reused between frames

@@ -13,7 +13,6 @@
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/core/truth.h"
 #include "rgbd_people/io/frame_source.h"
-#include "rgbd_people/io/skeleton_io.h"
 
 namespace rgbd_people {
 

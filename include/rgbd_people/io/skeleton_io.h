@@ -7,11 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/io/options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/core/skeleton_sequence.h"
 
 namespace rgbd_people {
+
+struct IoOptions;  // io/options.h: io.default_frame_period stamps files without times
 
 // ---- coordinate conversion (docs/formats-skeletons.md) -------------------------------------
 
@@ -45,13 +46,15 @@ std::optional<MsrSequenceName> parseMsrAction3dName(const std::string& path);
 /// are filled. Throws Error("<source>: line N: ...") for a wrong column count, a non-numeric or
 /// non-finite value, an implausible coordinate (not metres), a truncated last frame, an empty text
 /// or an action number outside 1..20.
-SkeletonSequence parseMsrAction3dSkeleton(const std::string& text, const std::string& source,
-                                          const IoOptions& io = {});
+SkeletonSequence parseMsrAction3dSkeleton(const std::string& text, const std::string& source);
+SkeletonSequence parseMsrAction3dSkeleton(const std::string& text, const std::string& source, const IoOptions& io);
 /// Reads one file (see parseMsrAction3dSkeleton). Throws Error naming the file when unreadable.
-SkeletonSequence readMsrAction3dSkeleton(const std::string& path, const IoOptions& io = {});
+SkeletonSequence readMsrAction3dSkeleton(const std::string& path);
+SkeletonSequence readMsrAction3dSkeleton(const std::string& path, const IoOptions& io);
 /// Reads every aXX_sYY_eZZ_skeleton3D.txt of a folder, sorted by name, the action attached from
 /// the file name. All-zero sequences are kept (flag all_zero). Throws Error when none is found.
-std::vector<SkeletonSequence> readMsrAction3dDataset(const std::string& folder, const IoOptions& io = {});
+std::vector<SkeletonSequence> readMsrAction3dDataset(const std::string& folder);
+std::vector<SkeletonSequence> readMsrAction3dDataset(const std::string& folder, const IoOptions& io);
 
 // ---- UTKinect-Action3D: joints_sNN_eMM.txt + actionLabel.txt -------------------------------
 
@@ -65,9 +68,10 @@ const std::vector<std::string>& utkinectActions();
 /// ("<source>: line N: ...") for a wrong column count, a non-numeric / non-finite value, a frame
 /// number that is not a non-negative integer or that decreases, an implausible coordinate, or an
 /// empty text. A `source` named joints_sNN_eMM.txt fills name, subject and execution.
-SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string& source,
-                                     const IoOptions& io = {});
-SkeletonSequence readUtkinectJoints(const std::string& path, const IoOptions& io = {});
+SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string& source);
+SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string& source, const IoOptions& io);
+SkeletonSequence readUtkinectJoints(const std::string& path);
+SkeletonSequence readUtkinectJoints(const std::string& path, const IoOptions& io);
 
 /// Action segments per sequence name ("s01_e01").
 using UtkinectLabels = std::map<std::string, std::vector<ActionSegment>>;
@@ -83,7 +87,8 @@ UtkinectLabels readUtkinectLabels(const std::string& path);
 /// `label_file` (a path relative to the folder, or absolute; empty = no labels). Throws Error
 /// when no joints file is found or when the label file has no entry for a sequence.
 std::vector<SkeletonSequence> readUtkinectDataset(const std::string& folder,
-                                                  const std::string& label_file = "actionLabel.txt",
-                                                  const IoOptions& io = {});
+                                                  const std::string& label_file = "actionLabel.txt");
+std::vector<SkeletonSequence> readUtkinectDataset(const std::string& folder, const std::string& label_file,
+                                                  const IoOptions& io);
 
 }  // namespace rgbd_people

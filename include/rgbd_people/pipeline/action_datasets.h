@@ -14,7 +14,7 @@
 #include "rgbd_people/action/options.h"
 #include "rgbd_people/action/sequence.h"
 #include "rgbd_people/core/skeleton_sequence.h"
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/io/options.h"
 
 namespace rgbd_people {

@@ -10,11 +10,16 @@
 #include <memory>
 #include <string>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/reid/signature.h"
 #include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/track/tracker.h"
+
+namespace rgbd_people {
+struct ReidOptions;       // reid/options.h
+struct ReidTrackOptions;  // reid/options.h
+}  // namespace rgbd_people
 
 namespace rgbd_people::track {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/pipeline/reid_longterm.h"
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/reid/signature.h"

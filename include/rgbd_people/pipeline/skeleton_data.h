@@ -12,7 +12,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/forest.h"

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/pipeline/people_tracker.h"

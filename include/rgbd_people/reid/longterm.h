@@ -20,7 +20,7 @@
 
 #include "rgbd_people/core/ground_plane.h"
 #include "rgbd_people/core/intrinsics.h"
-#include "rgbd_people/reid/options.h"
+#include "rgbd_people/reid/longterm_options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/reid/signature.h"
 

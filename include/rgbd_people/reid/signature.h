@@ -1,6 +1,6 @@
 // Short-term re-identification (thesis 4.1): one person in one frame (PersonView), its
 // Skeleton-based Person Signature (SPS, eqs. 4.2-4.4) and the extractors that compute it.
-// docs/reid.md describes the methods; ReidOptions (core/parameters.h, section `reid`) their defaults.
+// docs/reid.md describes the methods; ReidOptions (reid/options.h, section `reid`) their defaults.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +12,12 @@
 #include <opencv2/core/matx.hpp>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/skeleton.h"
+
+namespace rgbd_people {
+struct ReidOptions;       // reid/options.h
+struct ReidTrackOptions;  // reid/options.h
+}  // namespace rgbd_people
 
 namespace rgbd_people::reid {
 

@@ -10,9 +10,13 @@
 #include <memory>
 #include <vector>
 
-#include "rgbd_people/reid/options.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/reid/signature.h"
+
+namespace rgbd_people {
+struct ReidOptions;       // reid/options.h
+struct ReidTrackOptions;  // reid/options.h
+}  // namespace rgbd_people
 
 namespace rgbd_people::reid {
 

@@ -9,10 +9,13 @@
 #include <vector>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/io/options.h"
 #include "rgbd_people/sim/options.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
+
+namespace rgbd_people {
+struct IoOptions;  // io/options.h: the disparity model and the VGA intrinsics of the readers
+}  // namespace rgbd_people
 
 namespace rgbd_people::sim {
 
@@ -28,10 +31,13 @@ Pose planarPose(double x, double y, double yaw);
 
 /// Expected std of the depth error at depth z (m): |a| z^2 sqrt(disparity_noise^2 + 1/12), i.e. thesis
 /// eq. 2.3 sigma_z = z^2 sigma_d / (f B) with f B = 1 / (8 |a|) and sigma_d the noise + quantization std.
-double depthErrorStd(double z, const SensorOptions& options, const IoOptions& io = {});
+/// `io`: the disparity model (io.disparity_*); without it the defaults of IoOptions.
+double depthErrorStd(double z, const SensorOptions& options);
+double depthErrorStd(double z, const SensorOptions& options, const IoOptions& io);
 /// The Kinect measurement of a true depth: disparity, noise `disparity_noise_raw` (raw units), 1/8 px
 /// quantization, back to depth; NaN when outside [min_range, max_range] or an invalid raw value.
-double measureDepth(double z, double disparity_noise_raw, const SensorOptions& options, const IoOptions& io = {});
+double measureDepth(double z, double disparity_noise_raw, const SensorOptions& options);
+double measureDepth(double z, double disparity_noise_raw, const SensorOptions& options, const IoOptions& io);
 
 /// One simulated frame with its exact ground-truth images.
 struct SimulatedFrame {
@@ -46,7 +52,10 @@ struct SimulatedFrame {
 /// the same sequence of calls give the same frames.
 class KinectSensor {
  public:
-  explicit KinectSensor(const SensorOptions& options = {}, const IoOptions& io = {});
+  /// `io`: the VGA intrinsics and the disparity model (io.kinect_*, io.disparity_*); without it the
+  /// defaults of IoOptions.
+  explicit KinectSensor(const SensorOptions& options = {});
+  KinectSensor(const SensorOptions& options, const IoOptions& io);
 
   const Intrinsics& intrinsics() const { return intrinsics_; }
   const SensorOptions& options() const { return options_; }
@@ -63,7 +72,8 @@ class KinectSensor {
 
  private:
   SensorOptions options_;
-  IoOptions io_;
+  double disparity_a_ = 0, disparity_b_ = 0;  // io.disparity_a, io.disparity_b
+  int disparity_invalid_ = 0;                // io.disparity_invalid
   Intrinsics intrinsics_;
   std::mt19937_64 rng_;
   double gain_ = 1.0;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "rgbd_people/action/sequence.h"
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/skeleton.h"
 
 namespace rgbd_people::suites {

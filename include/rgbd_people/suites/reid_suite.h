@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/eval/reid_eval.h"
 #include "rgbd_people/reid/signature.h"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/sim/scenario.h"

@@ -39,7 +39,7 @@ class AppearanceTerm {
 /// "fixed" (the same, trained only from the first detection, thesis 3.9.3), "bhattacharyya" (the
 /// Bhattacharyya distance between the detection's histogram and the histogram of the track's last
 /// associated detection, mapped to [-1, 1] as 2 d - 1, thesis 3.9.3). Throws Error for another mode or invalid options.
-std::unique_ptr<AppearanceTerm> makeColorAppearance(const std::string& mode, const ColorClassifierOptions& options,
+std::unique_ptr<AppearanceTerm> makeColorAppearance(AppearanceMode mode, const ColorClassifierOptions& options,
                                                     std::uint64_t seed);
 
 }  // namespace rgbd_people::track

@@ -18,8 +18,7 @@
 
 namespace rgbd_people::track {
 
-enum class ColorSpace { RGB, HSV, Lab, Luv };
-/// "rgb", "hsv", "lab", "luv".
+/// "rgb", "hsv", "lab", "luv" (ColorSpace is in track/options.h).
 const char* toString(ColorSpace space);
 /// Inverse of toString; throws Error("color_classifier", ...) for another name.
 ColorSpace colorSpaceFromString(const std::string& name);

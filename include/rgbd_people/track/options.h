@@ -13,10 +13,52 @@
 
 namespace rgbd_people {
 
+namespace track {
+/// Colour space of the appearance histograms (ColorClassifierOptions::color_space; thesis 3.5, Table 3.7).
+enum class ColorSpace { RGB, HSV, Lab, Luv };
+}  // namespace track
+template <>
+struct EnumNames<track::ColorSpace> {
+  static constexpr std::pair<track::ColorSpace, const char*> values[] = {{track::ColorSpace::HSV, "hsv"},
+                                                                       {track::ColorSpace::RGB, "rgb"},
+                                                                       {track::ColorSpace::Lab, "lab"},
+                                                                       {track::ColorSpace::Luv, "luv"}};
+};
+
+/// The tracker's appearance term (TrackerOptions::appearance; thesis 3.5, 3.9.3).
+enum class AppearanceMode {
+  Online,         ///< "online": the thesis's online Adaboost colour classifier
+  Fixed,          ///< "fixed": the classifier trained once at track creation (thesis 3.9.3)
+  Bhattacharyya,  ///< "bhattacharyya": distance of global colour histograms (thesis 3.9.3)
+  None,           ///< "none": motion and detector terms only
+};
+template <>
+struct EnumNames<AppearanceMode> {
+  static constexpr std::pair<AppearanceMode, const char*> values[] = {{AppearanceMode::Online, "online"},
+                                                                      {AppearanceMode::Fixed, "fixed"},
+                                                                      {AppearanceMode::Bhattacharyya, "bhattacharyya"},
+                                                                      {AppearanceMode::None, "none"}};
+};
+
+/// The world frame of the tracks (TrackerOptions::world_frame; thesis 3.9.2).
+enum class WorldFrameMode {
+  Auto,        ///< "auto": odometry when frames carry it, else the sensor pose, else the ground frame
+  Odometry,    ///< "odometry": T_odom_base x the camera mount
+  SensorPose,  ///< "sensor_pose": Frame::sensor_pose
+  Ground,      ///< "ground": the floor below a static camera
+};
+template <>
+struct EnumNames<WorldFrameMode> {
+  static constexpr std::pair<WorldFrameMode, const char*> values[] = {{WorldFrameMode::Auto, "auto"},
+                                                                  {WorldFrameMode::Odometry, "odometry"},
+                                                                  {WorldFrameMode::SensorPose, "sensor_pose"},
+                                                                  {WorldFrameMode::Ground, "ground"}};
+};
+
 /// The online colour classifier of each track (thesis 3.5, Table 3.8, Fig. 3.18g).
 struct ColorClassifierOptions {
   /// Colour space of the histogram: "hsv" (Table 3.8, Table 3.7), "rgb", "lab", "luv".
-  std::string color_space = "hsv";
+  track::ColorSpace color_space = track::ColorSpace::HSV;
   /// Histogram bins per channel (thesis 3.5: 16).
   int bins = 16;
   /// Pool of weak classifiers: random axis-aligned parallelepipeds in the histogram (thesis 3.9.3: 250).
@@ -52,7 +94,7 @@ struct TrackerOptions {
   /// Appearance term: "online" (the thesis's online Adaboost colour classifier), "fixed" (the classifier
   /// trained once at track creation, thesis 3.9.3), "bhattacharyya" (distance of global histograms,
   /// thesis 3.9.3), "none".
-  std::string appearance = "online";
+  AppearanceMode appearance = AppearanceMode::Online;
   /// Chi-square gate probability of the Mahalanobis distance (thesis 3.6; OpenPTrack: 0.99).
   double gate_probability = 0.99;
   /// Measurement = position + the velocity the track would have with this detection (eq. 3.3-3.4);
@@ -93,7 +135,7 @@ struct TrackerOptions {
   double min_new_track_distance = 0.3;
   /// World frame: "auto" (odometry when frames carry it, else the sensor pose, else the ground frame),
   /// "odometry" (T_odom_base x camera mount), "sensor_pose" (Frame::sensor_pose), "ground" (static camera).
-  std::string world_frame = "auto";
+  WorldFrameMode world_frame = WorldFrameMode::Auto;
   /// Camera mount on the robot base for world_frame odometry: forward offset (m) and yaw (deg); height
   /// and tilt come from the ground plane.
   double mount_forward = 0.0;

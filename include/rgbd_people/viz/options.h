@@ -28,6 +28,8 @@ struct OutputOptions {
     v("topview_pixels_per_metre", topview_pixels_per_metre, "px/m", "scale of the top-view trajectory plot", "project choice (thesis Fig. 3.21)");
     v("topview_margin", topview_margin, "m", "margin around the plotted trajectories", "project choice");
   }
+  /// Throws Error("output", "<key>: ...") for a value out of range. Defined in src/viz/video.cpp.
+  void validate() const;
 };
 
 }  // namespace rgbd_people

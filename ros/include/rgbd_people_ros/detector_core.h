@@ -19,7 +19,7 @@
 #include <string>
 
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/detect/people_detector.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people_ros/frame_conversions.h"
@@ -52,7 +52,7 @@ class DetectorCore {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& cloud);
 
   DetectorNodeStats stats() const;
-  const Config& config() const { return config_; }
+  const Config& config() const { return *config_; }
   /// The address of the last DetectionArray published (zero-copy check in nodelets).
   const void* lastPublished() const { return last_published_; }
 
@@ -63,7 +63,7 @@ class DetectorCore {
 
   using Policy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::CameraInfo,
                                                                  sensor_msgs::Image, sensor_msgs::CameraInfo>;
-  Config config_;
+  std::unique_ptr<Config> config_;  ///< from the private parameters (configFromParameters)
   ros::NodeHandle nh_, pnh_;
   std::string sensor_id_;
   std::unique_ptr<detect::PeopleDetector> detector_;

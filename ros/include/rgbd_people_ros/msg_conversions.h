@@ -11,7 +11,7 @@
 
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/core/track.h"
 #include "rgbd_people/detect/people_detector.h"

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 
 namespace rgbd_people::ros_adapter {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "rgbd_people/config/config.h"
+#include "rgbd_people/config/fwd.h"
 #include "rgbd_people/pipeline/people_tracker.h"
 #include "rgbd_people/track/tracker.h"
 #include "rgbd_people_ros/msg_conversions.h"
@@ -47,7 +47,7 @@ class TrackerCore {
   void flush();
 
   TrackerNodeStats stats() const;
-  const Config& config() const { return config_; }
+  const Config& config() const { return *config_; }
   /// The address of the last detection array received, to verify zero-copy delivery in nodelets.
   const void* lastReceived() const { return last_received_; }
 
@@ -57,7 +57,7 @@ class TrackerCore {
   std::map<std::pair<std::string, std::int64_t>, rgbd_people_msgs::DetectionArray::ConstPtr> held_;
   void onIdle(const ros::WallTimerEvent&);
 
-  Config config_;
+  std::unique_ptr<Config> config_;  ///< from the private parameters (configFromParameters)
   ros::NodeHandle nh_, pnh_;
   std::vector<ros::Subscriber> subs_;
   ros::Publisher tracks_pub_, markers_pub_;
