@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "mot_json.h"
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/eval/hota.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/mot.h"
 
@@ -86,6 +87,7 @@ void requireWorld(const MotFile& f, const std::string& path) {
 struct Sequence {
   std::string name, gt, pred;
   eval::MotMetrics metrics;
+  eval::HotaMetrics hota;
 };
 
 
@@ -111,6 +113,7 @@ void addEvalMot(CLI::App& eval, Global& global) {
   struct Args {
     std::vector<std::string> gt, pred;
     bool three_d = false, devkit = false, json = false;
+    std::string mt_rule;  // empty: devkit with --devkit-preprocess, else motmetrics
     double max_distance = 0.3, min_iou = 0.5;
     int reentry_frames = 30;
   };
@@ -123,6 +126,10 @@ void addEvalMot(CLI::App& eval, Global& global) {
   cmd->add_flag("--devkit-preprocess", a->devkit,
                 "MOT16/17 devkit: drop predictions matched to distractor classes 2, 7, 8, 12; keep gt class 1 with "
                 "consider = 1");
+  cmd->add_option("--mt-rule", a->mt_rule,
+                  "MT/PT/ML binning of the tracked ratio: devkit (MT > 80 %, the MOTChallenge devkit / TrackEval; the "
+                  "default with --devkit-preprocess) or motmetrics (MT >= 80 %, py-motmetrics; the default otherwise)")
+      ->check(CLI::IsMember({"devkit", "motmetrics"}));
   cmd->add_option("--max-distance", a->max_distance, "3d: a match needs a ground-plane distance <= this (m)")
       ->capture_default_str();
   cmd->add_option("--min-iou", a->min_iou, "2d: a match needs IoU >= this")->capture_default_str();
@@ -150,6 +157,9 @@ void addEvalMot(CLI::App& eval, Global& global) {
       throw Error("eval mot", "--devkit-preprocess applies to MOT16/17 boxes (9-column gt has no world coordinates), "
                               "not to --3d");
     const bool box2d = options.mode == eval::MotMode::Box2D;
+    const eval::TrackedRatioRule rule =
+        a->mt_rule == "devkit" || (a->mt_rule.empty() && a->devkit) ? eval::TrackedRatioRule::Devkit
+                                                                    : eval::TrackedRatioRule::Motmetrics;
 
     std::vector<Sequence> seqs;
     std::set<std::string> used;
@@ -175,12 +185,18 @@ void addEvalMot(CLI::App& eval, Global& global) {
         throw Error(s.gt, e.problem());
       }
       const eval::MotAccumulator acc = eval::accumulate(frames, options, s.gt + " vs " + s.pred);
-      s.metrics = eval::computeMetrics(acc);
+      s.metrics = eval::computeMetrics(acc, rule);
+      s.hota = eval::computeHota(eval::hotaFrames(frames, options, s.gt + " vs " + s.pred));
       seqs.push_back(std::move(s));
     }
     std::vector<eval::MotMetrics> all;
-    for (const Sequence& s : seqs) all.push_back(s.metrics);
+    std::vector<eval::HotaMetrics> all_hota;
+    for (const Sequence& s : seqs) {
+      all.push_back(s.metrics);
+      all_hota.push_back(s.hota);
+    }
     const eval::MotMetrics overall = eval::overallMetrics(all);
+    const eval::HotaMetrics overall_hota = eval::combineHota(all_hota);
 
     if (a->json) {
       json out;
@@ -190,16 +206,19 @@ void addEvalMot(CLI::App& eval, Global& global) {
       else
         out["max_distance"] = options.max_distance;
       out["devkit_preprocess"] = a->devkit;
+      out["mt_rule"] = eval::toString(rule);
       out["reentry_frames"] = options.reentry_frames;
       json per = json::object();
       for (const Sequence& s : seqs) {
         json j = motMetricsJson(s.metrics, box2d);
+        j["hota"] = hotaJson(s.hota);
         j["gt"] = s.gt;
         j["pred"] = s.pred;
         per[s.name] = j;
       }
       out["sequences"] = per;
       out["overall"] = motMetricsJson(overall, box2d);
+      out["overall"]["hota"] = hotaJson(overall_hota);
       std::cout << out.dump(2) << "\n";
       return;
     }
@@ -223,6 +242,18 @@ void addEvalMot(CLI::App& eval, Global& global) {
     };
     for (const Sequence& s : seqs) row(s.name, s.metrics);
     row("OVERALL", overall);
+    std::printf("\nHOTA (TrackEval's definitions; %s; means over alpha = 0.05 ... 0.95)\n\n", box2d ? "similarity: IoU"
+                : ("similarity: 1 - distance / " + fixed(options.max_distance, 2) + " m").c_str());
+    std::printf("| sequence | HOTA | DetA | AssA | DetRe | DetPr | AssRe | AssPr | LocA | HOTA(0) | LocA(0) |\n");
+    std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+    auto hrow = [&](const std::string& name, const eval::HotaMetrics& h) {
+      std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", name.c_str(), percent(h.HOTA).c_str(),
+                  percent(h.DetA).c_str(), percent(h.AssA).c_str(), percent(h.DetRe).c_str(), percent(h.DetPr).c_str(),
+                  percent(h.AssRe).c_str(), percent(h.AssPr).c_str(), percent(h.LocA).c_str(), percent(h.HOTA0).c_str(),
+                  percent(h.LocA0).c_str());
+    };
+    for (const Sequence& s : seqs) hrow(s.name, s.hota);
+    hrow("OVERALL", overall_hota);
   });
 }
 
@@ -253,6 +284,30 @@ json motMetricsJson(const eval::MotMetrics& m, bool box2d) {
   j["idtp"] = m.idtp;
   j["idfp"] = m.idfp;
   j["idfn"] = m.idfn;
+  return j;
+}
+
+json hotaJson(const eval::HotaMetrics& h) {
+  json j;
+  j["hota"] = h.HOTA;
+  j["deta"] = h.DetA;
+  j["assa"] = h.AssA;
+  j["detre"] = h.DetRe;
+  j["detpr"] = h.DetPr;
+  j["assre"] = h.AssRe;
+  j["asspr"] = h.AssPr;
+  j["loca"] = h.LocA;
+  j["hota0"] = h.HOTA0;
+  j["loca0"] = h.LocA0;
+  j["hotaloca0"] = h.HOTALocA0;
+  json alphas = json::array(), per = json::array();
+  for (std::size_t a = 0; a < eval::kHotaAlphas; ++a) {
+    alphas.push_back(eval::hotaAlphas()[a]);
+    per.push_back({{"hota", h.hota[a]}, {"deta", h.deta[a]}, {"assa", h.assa[a]}, {"loca", h.loca[a]},
+                   {"tp", h.tp[a]}, {"fn", h.fn[a]}, {"fp", h.fp[a]}});
+  }
+  j["alphas"] = alphas;
+  j["per_alpha"] = per;
   return j;
 }
 

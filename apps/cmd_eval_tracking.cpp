@@ -60,14 +60,23 @@ void addEvalTracking(CLI::App& eval, Global& global) {
       j["seed"] = r.seed;
       j["frames"] = r.frames;
       j["overall"] = metricsJson(r.full().d2);
+      j["overall"]["hota"] = hotaJson(r.full().h2);
       j["3d"] = metricsJson(r.full().d3);
+      j["3d"]["hota"] = hotaJson(r.full().h3);
       json videos = json::object();
-      for (const auto& v : r.full().videos) videos[v.video.scenario] = json{{"2d", metricsJson(v.d2)}, {"3d", metricsJson(v.d3)}};
+      for (const auto& v : r.full().videos) {
+        json v2 = metricsJson(v.d2), v3 = metricsJson(v.d3);
+        v2["hota"] = hotaJson(v.h2);
+        v3["hota"] = hotaJson(v.h3);
+        videos[v.video.scenario] = json{{"2d", v2}, {"3d", v3}};
+      }
       j["videos"] = videos;
       json variants = json::array();
       for (std::size_t k = 1; k < r.variants.size(); ++k) {
         const auto& v = r.variants[k];
         json jv{{"group", v.group}, {"name", v.name}, {"2d", metricsJson(v.d2)}, {"3d", metricsJson(v.d3)}};
+        jv["2d"]["hota"] = hotaJson(v.h2);
+        jv["3d"]["hota"] = hotaJson(v.h3);
         if (v.reid)
           jv["linker"] = json{{"decided", v.linker.decided},         {"relinked", v.linker.relinked},
                               {"no_candidate", v.linker.no_candidate}, {"timed_out", v.linker.timed_out},

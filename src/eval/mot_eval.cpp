@@ -173,7 +173,9 @@ void MotAccumulator::update(const std::vector<int>& objects, const std::vector<i
 
 // ---- metrics --------------------------------------------------------------------------------------
 
-MotMetrics computeMetrics(const MotAccumulator& acc) {
+const char* toString(TrackedRatioRule rule) { return rule == TrackedRatioRule::Devkit ? "devkit" : "motmetrics"; }
+
+MotMetrics computeMetrics(const MotAccumulator& acc, TrackedRatioRule rule) {
   MotMetrics m;
   m.frames = acc.frameCount();
   m.iou_distances = acc.iouDistances();
@@ -216,7 +218,7 @@ MotMetrics computeMetrics(const MotAccumulator& acc) {
   for (const auto& [id, h] : hist) {
     (void)id;
     const double r = double(h.tracked) / double(h.present);
-    if (r >= 0.8)
+    if (rule == TrackedRatioRule::Devkit ? r > 0.8 : r >= 0.8)
       ++m.mt;
     else if (r >= 0.2)
       ++m.pt;
@@ -294,12 +296,12 @@ MotMetrics overallMetrics(const std::vector<MotMetrics>& seqs) {
   return m;
 }
 
-MotMetrics overallMetrics(const std::vector<const MotAccumulator*>& seqs) {
+MotMetrics overallMetrics(const std::vector<const MotAccumulator*>& seqs, TrackedRatioRule rule) {
   std::vector<MotMetrics> per;
   per.reserve(seqs.size());
   for (const MotAccumulator* a : seqs) {
     require(a != nullptr, "mot metrics", "null accumulator");
-    per.push_back(computeMetrics(*a));
+    per.push_back(computeMetrics(*a, rule));
   }
   return overallMetrics(per);
 }
@@ -357,6 +359,25 @@ Eigen::MatrixXd motDistances(const std::vector<MotObject>& truth, const std::vec
   return d;
 }
 
+MotFrame withoutDontCare(const MotFrame& f, const MotOptions& options, const std::string& source) {
+  const bool any_dont_care = std::any_of(f.truth.begin(), f.truth.end(), [](const MotObject& t) { return t.dont_care; });
+  if (!any_dont_care) return f;
+  const Eigen::MatrixXd all = motDistances(f.truth, f.hypotheses, options, f.frame, source);
+  std::vector<char> drop(f.hypotheses.size(), 0);
+  if (!f.hypotheses.empty()) {
+    const std::vector<int> r2c = solveAssignment(all);
+    for (std::size_t i = 0; i < f.truth.size(); ++i)
+      if (f.truth[i].dont_care && r2c[i] >= 0 && std::isfinite(all(Eigen::Index(i), r2c[i]))) drop[std::size_t(r2c[i])] = 1;
+  }
+  MotFrame out;
+  out.frame = f.frame;
+  for (const MotObject& t : f.truth)
+    if (!t.dont_care) out.truth.push_back(t);
+  for (std::size_t j = 0; j < f.hypotheses.size(); ++j)
+    if (!drop[j]) out.hypotheses.push_back(f.hypotheses[j]);
+  return out;
+}
+
 MotAccumulator accumulate(const std::vector<MotFrame>& frames, const MotOptions& options, const std::string& source) {
   options.validate();
   MotAccumulator acc(options.reentry_frames);
@@ -369,31 +390,11 @@ MotAccumulator accumulate(const std::vector<MotFrame>& frames, const MotOptions&
                               " (frames must increase)");
     first = false;
     last = f.frame;
-    const Eigen::MatrixXd all = motDistances(f.truth, f.hypotheses, options, f.frame, source);
-    std::vector<char> drop(f.hypotheses.size(), 0);
-    const bool any_dont_care =
-        std::any_of(f.truth.begin(), f.truth.end(), [](const MotObject& t) { return t.dont_care; });
-    if (any_dont_care && !f.hypotheses.empty()) {
-      const std::vector<int> r2c = solveAssignment(all);
-      for (std::size_t i = 0; i < f.truth.size(); ++i)
-        if (f.truth[i].dont_care && r2c[i] >= 0 && std::isfinite(all(Eigen::Index(i), r2c[i])))
-          drop[std::size_t(r2c[i])] = 1;
-    }
-    std::vector<Eigen::Index> ti, hi;
+    const MotFrame kept = withoutDontCare(f, options, source);
     std::vector<int> oids, hids;
-    for (std::size_t i = 0; i < f.truth.size(); ++i)
-      if (!f.truth[i].dont_care) {
-        ti.push_back(Eigen::Index(i));
-        oids.push_back(f.truth[i].id);
-      }
-    for (std::size_t j = 0; j < f.hypotheses.size(); ++j)
-      if (!drop[j]) {
-        hi.push_back(Eigen::Index(j));
-        hids.push_back(f.hypotheses[j].id);
-      }
-    Eigen::MatrixXd d(Eigen::Index(ti.size()), Eigen::Index(hi.size()));
-    for (std::size_t a = 0; a < ti.size(); ++a)
-      for (std::size_t b = 0; b < hi.size(); ++b) d(Eigen::Index(a), Eigen::Index(b)) = all(ti[a], hi[b]);
+    for (const MotObject& t : kept.truth) oids.push_back(t.id);
+    for (const MotObject& h : kept.hypotheses) hids.push_back(h.id);
+    const Eigen::MatrixXd d = motDistances(kept.truth, kept.hypotheses, options, f.frame, source);
     try {
       acc.update(oids, hids, d, f.frame);
     } catch (const Error& e) {

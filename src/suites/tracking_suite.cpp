@@ -3,6 +3,7 @@
 #include "rgbd_people/suites/tracking_suite.h"
 
 #include <algorithm>
+#include <iomanip>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -222,6 +223,8 @@ SequenceScore score(const DetectedVideo& v, const std::vector<TrackFrame>& track
   eval::MotAccumulator a3 = eval::accumulate(frames, o3, v.video.scenario);
   s.d2 = eval::computeMetrics(a2);
   s.d3 = eval::computeMetrics(a3);
+  s.h2 = eval::computeHota(eval::hotaFrames(frames, o2, v.video.scenario));
+  s.h3 = eval::computeHota(eval::hotaFrames(frames, o3, v.video.scenario));
   if (acc3_out) *acc3_out = std::move(a3);
   return s;
 }
@@ -560,12 +563,17 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
       vs.linker.held_frames += l.held_frames;
     }
     std::vector<eval::MotMetrics> m2, m3;
+    std::vector<eval::HotaMetrics> hm2, hm3;
     for (const SequenceScore& s : vs.videos) {
       m2.push_back(s.d2);
       m3.push_back(s.d3);
+      hm2.push_back(s.h2);
+      hm3.push_back(s.h3);
     }
     vs.d2 = eval::overallMetrics(m2);
     vs.d3 = eval::overallMetrics(m3);
+    vs.h2 = eval::combineHota(hm2);
+    vs.h3 = eval::combineHota(hm3);
     if (is_full) {
       std::vector<double> all_ms;
       for (auto& t : tms) all_ms.insert(all_ms.end(), t.begin(), t.end());
@@ -672,6 +680,20 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
   s << "\n3D:\n\n" << kHead << row3d("full method", full.d3);
   for (const VariantScore& v : r.variants)
     if (v.group == "appearance" || v.group == "motion" || (v.group == "detector" && v.key.empty())) s << row3d(v.name, v.d3);
+  s << "\n### HOTA (TrackEval's definitions, docs/evaluation.md)\n\n"
+    << "| | HOTA | DetA | AssA | DetRe | DetPr | AssRe | AssPr | LocA |\n|---|---|---|---|---|---|---|---|---|\n";
+  auto hrow = [&](const std::string& name, const eval::HotaMetrics& h) {
+    std::ostringstream r;
+    r << std::fixed << std::setprecision(1) << "| " << name << " | " << 100 * h.HOTA << " | " << 100 * h.DetA << " | "
+      << 100 * h.AssA << " | " << 100 * h.DetRe << " | " << 100 * h.DetPr << " | " << 100 * h.AssRe << " | "
+      << 100 * h.AssPr << " | " << 100 * h.LocA << " |\n";
+    return r.str();
+  };
+  s << hrow("full method, 2D (IoU)", full.h2) << hrow("full method, 3D (1 - d / 0.3 m)", full.h3);
+  for (const VariantScore& v : r.variants)
+    if (v.group == "appearance" || v.group == "motion" || v.group == "reid" ||
+        (v.group == "detector" && v.key.empty()))
+      s << hrow(v.name + ", 2D", v.h2);
   for (const VariantScore& v : r.variants) {
     if (v.group != "reid") continue;
     const reid::TrackLinkerStats& l = v.linker;

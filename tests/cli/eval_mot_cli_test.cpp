@@ -1,6 +1,7 @@
 // End-to-end tests of `rgbd-people eval mot` on small hand-made MOTChallenge files.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -80,6 +81,25 @@ TEST(EvalMotCli, JsonPerSequenceAndOverall) {
   EXPECT_NEAR(o["mota"].get<double>(), 1.0 - 3.0 / 16.0, 1e-12);
   EXPECT_EQ(o["mt"], 3);  // person 2 of SEQ-A is tracked 3 of 4 frames (0.75): PT
   EXPECT_EQ(o["pt"], 1);
+  EXPECT_EQ(j["mt_rule"], "motmetrics");
+
+  // HOTA, worked out by hand (docs/evaluation.md, "HOTA"; every matched IoU is 1). SEQ-A: TP 7 (person 1
+  // in 4 frames, person 2 in 3), FN 1, FP 1 -> DetA 7/9; AssA: person 1 - track 7 share all 4 frames (1
+  // per TP), person 2 - track 8 share 2 of 4 + 2 (0.5 per TP), person 2 - track 9 1 of 4 + 1 (0.25):
+  // (4 + 2 x 0.5 + 0.25) / 7 = 0.75; HOTA = sqrt(7/9 x 0.75). The perfect tracker: 1. Both: TP 15, FN 1,
+  // FP 1, AssA (0.75 x 7 + 8) / 15.
+  const auto& ha = a["hota"];
+  EXPECT_NEAR(ha["deta"].get<double>(), 7.0 / 9.0, 1e-12);
+  EXPECT_NEAR(ha["assa"].get<double>(), 0.75, 1e-12);
+  EXPECT_NEAR(ha["hota"].get<double>(), std::sqrt(7.0 / 9.0 * 0.75), 1e-12);
+  EXPECT_NEAR(ha["loca"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(ha["per_alpha"].size(), 19u);
+  EXPECT_NEAR(b["hota"]["hota"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(o["hota"]["deta"].get<double>(), 15.0 / 17.0, 1e-12);
+  EXPECT_NEAR(o["hota"]["assa"].get<double>(), (0.75 * 7 + 8) / 15.0, 1e-12);
+  const auto devkit = runCli("eval mot --gt " + dir + "/SEQ-A/gt/gt.txt --pred " + dir + "/a.txt --mt-rule devkit --json");
+  ASSERT_EQ(devkit.status, 0) << devkit.err;
+  EXPECT_EQ(nlohmann::json::parse(devkit.out)["mt_rule"], "devkit");
 
   // The Markdown table: one row per sequence and OVERALL.
   const auto t = runCli("eval mot --gt " + dir + "/SEQ-A/gt/gt.txt --pred " + dir + "/a.txt");
@@ -87,6 +107,7 @@ TEST(EvalMotCli, JsonPerSequenceAndOverall) {
   EXPECT_NE(t.out.find("| SEQ-A |"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("| OVERALL |"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("MOTP (IoU)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("| sequence | HOTA | DetA | AssA |"), std::string::npos) << t.out;
 }
 
 TEST(EvalMotCli, ThreeDComparesTheWorldColumns) {

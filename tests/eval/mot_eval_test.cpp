@@ -207,16 +207,11 @@ TEST(MotAccumulator, RejectsBadInput) {
   EXPECT_THROW(MotAccumulator(0), Error);
 }
 
-TEST(MotMetrics, MostlyTrackedPartlyTrackedMostlyLostAndFragmentations) {
-  // Per object, the frames it is present in ('T' tracked, 'M' missed), frames 0..9.
-  const std::map<int, std::string> schedule = {
-      {1, "TTTTTMTTTT"},  // 0.9: MT, 1 fragmentation
-      {2, "TTTMMMMMMM"},  // 0.3: PT, trailing misses are no fragmentation
-      {3, "MMMMTMMMMM"},  // 0.1: ML, 0
-      {4, "TMTMT....."},  // 0.6: PT, 2
-      {5, "TMMMM....."},  // 0.2: PT (>= 0.2), 0
-      {6, "TTTTM....."},  // 0.8: MT (>= 0.8), 0
-  };
+namespace {
+
+// Ten frames of objects by schedule: 'T' tracked (the object's own hypothesis, id 100 + object, at
+// distance 0.1), 'M' missed, '.' absent.
+MotAccumulator accumulateSchedule(const std::map<int, std::string>& schedule) {
   MotAccumulator acc;
   for (int f = 0; f < 10; ++f) {
     std::vector<int> objs, hyps;
@@ -231,6 +226,22 @@ TEST(MotMetrics, MostlyTrackedPartlyTrackedMostlyLostAndFragmentations) {
         if (hyps[j] == 100 + objs[i]) d(Eigen::Index(i), Eigen::Index(j)) = 0.1;
     acc.update(objs, hyps, d, f);
   }
+  return acc;
+}
+
+}  // namespace
+
+TEST(MotMetrics, MostlyTrackedPartlyTrackedMostlyLostAndFragmentations) {
+  // Per object, the frames it is present in ('T' tracked, 'M' missed), frames 0..9.
+  const std::map<int, std::string> schedule = {
+      {1, "TTTTTMTTTT"},  // 0.9: MT, 1 fragmentation
+      {2, "TTTMMMMMMM"},  // 0.3: PT, trailing misses are no fragmentation
+      {3, "MMMMTMMMMM"},  // 0.1: ML, 0
+      {4, "TMTMT....."},  // 0.6: PT, 2
+      {5, "TMMMM....."},  // 0.2: PT (>= 0.2), 0
+      {6, "TTTTM....."},  // 0.8: MT (>= 0.8), 0
+  };
+  const MotAccumulator acc = accumulateSchedule(schedule);
   const MotMetrics m = computeMetrics(acc);
   EXPECT_EQ(m.unique_objects, 6u);
   EXPECT_EQ(m.mt, 2u);
@@ -647,4 +658,31 @@ TEST(MotMetrics, IdentityCountsEqualPyMotmetricsSquareFormulationOnRandomSequenc
     EXPECT_EQ(m.mt + m.pt + m.ml, m.unique_objects);
     EXPECT_LE(m.idtp, m.detections + m.fn);
   }
+}
+
+// The MOTChallenge devkit (TrackEval's CLEAR) counts a trajectory as mostly tracked only above 80 %
+// (tracked_ratio > 0.8) and as partially tracked from 20 % (>= 0.2); py-motmetrics takes >= 0.8 as
+// mostly tracked. The two agree everywhere but at exactly 80 %.
+TEST(MotMetrics, TheDevkitCountsExactlyEightyPercentAsPartlyTracked) {
+  const std::map<int, std::string> schedule = {
+      {1, "TTTTTMTTTT"},  // 0.9: MT for both
+      {5, "TMMMM....."},  // 0.2: PT for both
+      {6, "TTTTM....."},  // 0.8: MT for py-motmetrics, PT for the devkit
+      {7, "TTTTTTTTMM"},  // 0.8 again
+      {8, "MMMMMMMMMT"},  // 0.1: ML for both
+  };
+  const MotAccumulator acc = accumulateSchedule(schedule);
+  const MotMetrics motmetrics = computeMetrics(acc, TrackedRatioRule::Motmetrics);
+  EXPECT_EQ(motmetrics.mt, 3u);
+  EXPECT_EQ(motmetrics.pt, 1u);
+  EXPECT_EQ(motmetrics.ml, 1u);
+  const MotMetrics devkit = computeMetrics(acc, TrackedRatioRule::Devkit);
+  EXPECT_EQ(devkit.mt, 1u);
+  EXPECT_EQ(devkit.pt, 3u);
+  EXPECT_EQ(devkit.ml, 1u);
+  // Everything else is the same.
+  EXPECT_EQ(devkit.fn, motmetrics.fn);
+  EXPECT_EQ(devkit.frag, motmetrics.frag);
+  EXPECT_EQ(computeMetrics(acc).mt, motmetrics.mt);  // py-motmetrics' rule is the default
+  EXPECT_STREQ(toString(TrackedRatioRule::Devkit), "devkit");
 }

@@ -110,7 +110,7 @@ struct MotMetrics {
   std::size_t idsw_reentry = 0;    ///< switches of objects absent for >= reentry_frames
   std::size_t detections = 0;      ///< num_detections = matches + idsw
   std::size_t unique_objects = 0;  ///< num_unique_objects
-  std::size_t mt = 0, pt = 0, ml = 0;  ///< tracked >= 80 %, in [20, 80) %, < 20 % of the frames present
+  std::size_t mt = 0, pt = 0, ml = 0;  ///< tracked >= 80 % (devkit: > 80 %), in [20, 80) %, < 20 % of the frames present
   std::size_t frag = 0;            ///< num_fragmentations: tracked -> missed transitions within each track span
   std::size_t idtp = 0, idfp = 0, idfn = 0;
   double distance_sum = 0.0;       ///< sum of the distances of matches and switches
@@ -125,15 +125,25 @@ struct MotMetrics {
   bool iou_distances = false;      ///< motp_iou is defined
 };
 
+/// How the tracked ratio of a ground-truth trajectory (frames matched / frames present) is binned into
+/// mostly tracked, partially tracked and mostly lost. The two differ at exactly 80 % only.
+enum class TrackedRatioRule {
+  Motmetrics,  ///< py-motmetrics: MT >= 0.8, ML < 0.2, PT between
+  Devkit,      ///< the MOTChallenge devkit (TrackEval's CLEAR): MT > 0.8, PT >= 0.2 and not MT, ML the rest
+};
+const char* toString(TrackedRatioRule rule);  ///< "motmetrics" / "devkit"
+
 /// The metrics of one accumulator. IDF1/IDP/IDR come from the global minimum-cost bipartite matching of
 /// object and hypothesis trajectories (py-motmetrics' id_global_assignment), solved with solveAssignment.
-MotMetrics computeMetrics(const MotAccumulator& acc);
+/// MT / PT / ML with `rule`.
+MotMetrics computeMetrics(const MotAccumulator& acc, TrackedRatioRule rule = TrackedRatioRule::Motmetrics);
 
 /// py-motmetrics' generate_overall: counts (including idtp/idfp/idfn, mt/pt/ml, frag, unique objects,
 /// frames) summed over the sequences, ratios recomputed from the sums; motp = summed distances over
 /// summed detections.
 MotMetrics overallMetrics(const std::vector<MotMetrics>& sequences);
-MotMetrics overallMetrics(const std::vector<const MotAccumulator*>& sequences);
+MotMetrics overallMetrics(const std::vector<const MotAccumulator*>& sequences,
+                          TrackedRatioRule rule = TrackedRatioRule::Motmetrics);
 
 // ---- from boxes / positions to accumulators ---------------------------------------------------
 
@@ -172,6 +182,12 @@ struct MotOptions {
 /// Error(source, "frame N, ...") for a non-finite or negative box (2D) or a non-finite position (3D).
 Eigen::MatrixXd motDistances(const std::vector<MotObject>& truth, const std::vector<MotObject>& hypotheses,
                              const MotOptions& options, std::int64_t frame, const std::string& source = "mot");
+
+/// The frame without its don't-care truth: all truth objects and hypotheses are assigned with
+/// solveAssignment on the distances, the hypotheses assigned to a don't-care object are removed, and the
+/// don't-care objects are removed (the devkit's treatment of distractors). Throws as motDistances when
+/// the frame has don't-care truth (it computes the distances then).
+MotFrame withoutDontCare(const MotFrame& frame, const MotOptions& options, const std::string& source = "mot");
 
 /// Feeds the frames (in increasing frame order) to a new accumulator. Per frame, first the don't-care
 /// truth: all truth objects and hypotheses are assigned with solveAssignment on the distances, the

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rgbd_people/config/fwd.h"
+#include "rgbd_people/eval/hota.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/reid/track_linker.h"
 #include "rgbd_people/sim/scenario.h"
@@ -56,6 +57,7 @@ struct SequenceScore {
   SuiteVideo video;
   std::size_t frames = 0;
   eval::MotMetrics d2, d3;
+  eval::HotaMetrics h2, h3;  ///< HOTA, 2D (IoU similarity) and 3D (1 - distance / 0.3 m)
 };
 
 /// One method variant over the whole suite.
@@ -66,6 +68,7 @@ struct VariantScore {
   double value = 0;   ///< its value
   std::vector<SequenceScore> videos;
   eval::MotMetrics d2, d3;  ///< overall (py-motmetrics' overall: summed counts)
+  eval::HotaMetrics h2, h3; ///< overall HOTA (TrackEval's combination of the videos)
   bool reid = false;                ///< output passed through the track linker
   reid::TrackLinkerStats linker;    ///< its counts summed over the videos (reid variants)
 };
