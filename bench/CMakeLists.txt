@@ -55,3 +55,9 @@ if(PCL_FOUND)
     ${PCL_KDTREE_LIBRARY} ${PCL_COMMON_LIBRARY})
 endif()
 rgbdp_warnings(bench_reid_longterm)
+
+# Detection's building blocks (ground plane, one classifier window): what unit tests used to time.
+add_executable(bench_detect bench_detect.cpp)
+target_link_libraries(bench_detect PRIVATE rgbd_people benchmark::benchmark)
+target_compile_definitions(bench_detect PRIVATE RGBDP_SHARED_DATA="${RGBDP_SHARED_DATA}")
+rgbdp_warnings(bench_detect)

@@ -2,6 +2,8 @@
 // Target (issue 3): one frame in at most 20 ms on one core. Run: bench_render --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include "rgbd_people/sim/body.h"
+#include "rgbd_people/sim/motion.h"
 #include "rgbd_people/sim/render.h"
 #include "rgbd_people/sim/scene.h"
 #include "rgbd_people/sim/sensor.h"
@@ -76,6 +78,23 @@ void BM_WorldFrameKtpGroup(benchmark::State& state) {
   state.counters["people_in_truth"] = frames ? double(people) / double(frames) : 0.0;
 }
 BENCHMARK(BM_WorldFrameKtpGroup)->Arg(640)->Arg(160)->Unit(benchmark::kMillisecond)->Iterations(150);
+
+/// One body's gait pose and primitives (the world builds five per frame; budget: well under a
+/// millisecond for five, issue 3). Formerly timed inside tests/sim/body_test.cpp.
+void BM_GaitPoseAndBodyPrimitives(benchmark::State& state) {
+  const BodyShape s = BodyShape::standard();
+  const Clothing c;
+  const Gait g = Gait::forSpeed(s, 1.3);
+  std::vector<Primitive> out;
+  out.reserve(kBodyPrimitiveCount);
+  int i = 0;
+  for (auto _ : state) {
+    out.clear();
+    appendBodyPrimitives(s, c, locomotionPose(s, g, 0.01 * i++), 1, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_GaitPoseAndBodyPrimitives)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

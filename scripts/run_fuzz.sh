@@ -11,7 +11,8 @@ rm -rf "$work" && mkdir -p "$work/corpus" "$work/artifacts"
 regressions="$src/fuzz/regressions/$name"
 if [ -d "$regressions" ] && [ -n "$(ls -A "$regressions")" ]; then
   echo "replaying $(ls "$regressions" | wc -l) regression input(s) from fuzz/regressions/$name"
-  "$bin" -runs=1 "$regressions"/* >"$work/regressions.log" 2>&1 || { tail -40 "$work/regressions.log"; exit 1; }
+  # The same watchdog as the fuzzing below: a regression input that takes seconds again fails here.
+  "$bin" -runs=1 -timeout=20 -rss_limit_mb=3072 "$regressions"/* >"$work/regressions.log" 2>&1 || { tail -40 "$work/regressions.log"; exit 1; }
 fi
 
 n=0

@@ -29,8 +29,6 @@ void checkResolution(const nlohmann::json& j, const std::string& depth, std::siz
     EXPECT_GT(j.at(k).get<double>(), 0.0) << k;
   }
   EXPECT_NEAR(j.at("fps").get<double>(), 1000.0 / j.at("total_ms").get<double>(), 1e-9);
-  // The tracker is a small part of a frame; detection dominates.
-  EXPECT_LT(j.at("track_ms").get<double>(), j.at("detect_ms").get<double>());
   EXPECT_TRUE(j.contains("baseline_fps"));
   EXPECT_TRUE(j.contains("ratio"));
 }

@@ -476,36 +476,7 @@ TEST(GroundEstimator, FixedPointsAndLockedModes) {
   EXPECT_EQ(gl.update({}).status, GroundStatus::Kept);
 }
 
-// ---------------------------------------------------------------------------------------------
-// Speed (printed; generous bounds so a loaded machine does not fail the test)
-
-TEST(GroundEstimator, SpeedOnTwentyThousandPoints) {
-  SceneBuilder s = room(41, 2500);
-  const Pose T = cameraPose(1.2, 15.0);
-  Cloud cloud = s.view(T, 0.03);
-  while (cloud.size() < 20000) cloud.push_back(cloud[cloud.size() % 1000]);  // pad to ~20k
-  cloud.resize(20000);
-  using Clock = std::chrono::steady_clock;
-  double init_ms = 1e9, track_ms = 1e9;
-  for (int rep = 0; rep < 5; ++rep) {
-    GroundEstimator g;
-    auto t0 = Clock::now();
-    const GroundResult r = g.update(cloud);
-    auto t1 = Clock::now();
-    const GroundResult q = g.update(cloud);
-    auto t2 = Clock::now();
-    ASSERT_EQ(r.status, GroundStatus::Initialised);
-    ASSERT_EQ(q.status, GroundStatus::Tracked);
-    init_ms = std::min(init_ms, std::chrono::duration<double, std::milli>(t1 - t0).count());
-    track_ms = std::min(track_ms, std::chrono::duration<double, std::milli>(t2 - t1).count());
-  }
-  std::printf("[ground] %zu points: initialisation %.3f ms, tracking %.3f ms (best of 5)\n", cloud.size(), init_ms,
-              track_ms);
-  RecordProperty("init_ms", std::to_string(init_ms));
-  RecordProperty("track_ms", std::to_string(track_ms));
-  EXPECT_LT(init_ms, 30.0);
-  EXPECT_LT(track_ms, 5.0);
-}
+// Speed: bench/bench_detect.cpp (BM_GroundInitialisation, BM_GroundTracking).
 
 // ---------------------------------------------------------------------------------------------
 // Synthetic world frames

@@ -310,27 +310,4 @@ TEST(PersonClassifier, InvalidImagesAreErrors) {
   EXPECT_THROW(pclHog(std::vector<float>(10), 64, 128), Error);
 }
 
-// Speed of one window (the detector scores every candidate): printed; a loose bound. Thread CPU
-// time does not count other processes sharing the machine.
-double cpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-TEST(PersonClassifier, TimePerWindow) {
-  RGBDP_REQUIRE_SHARED(kSvm);
-  const Shot s = personShot(2, 3.0);
-  for (auto& c : {makeOpenCvClassifier(), makePclClassifier(realSvm())}) {
-    const int n = 200;
-    double sum = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = cpuMs();
-    for (int i = 0; i < n; ++i) sum += c->score(s.bgr, {s.box.x + (i % 7), s.box.y, s.box.width, s.box.height});
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
-    const double cpu = (cpuMs() - c0) / n;
-    std::printf("%s: %.3f ms thread CPU (%.3f ms wall) per %.0f px window (checksum %.3f)\n", c->name().c_str(), cpu,
-                ms, s.box.height, sum);
-    EXPECT_LT(ms, 20.0);  // loose: shared CI machines; the documented figure is measured on an idle one
-  }
-}
+// Speed of one window: bench/bench_detect.cpp (BM_PersonWindow).

@@ -133,12 +133,13 @@ TEST(Ply, CarriageReturnInACommentIsKeptAsASpace) {
     EXPECT_EQ(parsePly(encodePly(c, e), "again.ply").comments, c.comments);
 }
 
-TEST(Ply, HugeCountsOverLittleDataAreQuick) {
+TEST(Ply, HugeCountsOverLittleDataAreReadCorrectly) {
   // A vertex count of 2^28 over 38 bytes of data used to allocate 5 GB (xyz, colour, label) before
   // reading them (libFuzzer: out-of-memory), and 2^28 items of an element without properties took
-  // seconds to step through (libFuzzer: timeout). Both now take milliseconds.
+  // seconds to step through (libFuzzer: timeout). The answers are checked here; that they come at
+  // once is checked by the fuzz.ply test, which replays these inputs under libFuzzer's time and
+  // memory limits.
   const std::string dir = std::string(RGBDP_SOURCE_DIR) + "/fuzz/regressions/ply/";
-  const auto start = std::chrono::steady_clock::now();
   try {
     readPlyFile(dir + "huge_vertex_count_tiny_data.ply");
     ADD_FAILURE() << "no error for 2^28 vertices in 38 bytes";
@@ -150,8 +151,6 @@ TEST(Ply, HugeCountsOverLittleDataAreQuick) {
   const PlyCloud c = readPlyFile(dir + "empty_element_huge_count.ply");
   ASSERT_EQ(c.cloud.xyz.size(), 1u);
   EXPECT_EQ(c.cloud.xyz[0], Eigen::Vector3f(0.5f, -1.f, 2.f));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 1.0);  // before the fix: 7 s and 6 s (Release)
 }
 
 TEST(PcdLabels, LabelAndCommentsRoundTripInEveryEncoding) {

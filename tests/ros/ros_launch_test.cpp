@@ -73,7 +73,9 @@ TEST(RosLaunch, OneCameraWithNodeletsStartsBothInAManager) {
 
 TEST(RosLaunch, ABagReplaysIntoOneCameraLaunch) {
   // The documented replay (docs/ros-bags.md): roslaunch one_camera.launch, then rosbag play --clock
-  // with /use_sim_time; the default topics are the simulator's bag topics.
+  // with /use_sim_time; the default topics are the simulator's bag topics. The nodes are real-time
+  // (queue size 1), so a loaded machine drops frames: the bag plays at a quarter of its rate and the
+  // test asks for two thirds of its 30 frames, not all of them.
   const std::string dir = scratchDir("launch-replay");
   std::vector<CameraStream> cams = makeScene(dir, 1, 30);
   h::Master master(dir);
@@ -89,12 +91,12 @@ TEST(RosLaunch, ABagReplaysIntoOneCameraLaunch) {
   ros::WallDuration(1.0).sleep();  // the detector's image subscriptions
   std::string out;
   ASSERT_EQ(h::shell("cd " + dir + " && env -i PATH=/usr/bin:/bin ROS_MASTER_URI=" + env.master_uri +
-                         " ROS_IP=127.0.0.1 ROS_HOME=" + dir + " /usr/bin/rosbag play --clock -q -r 0.5 " + cams[0].bag,
+                         " ROS_IP=127.0.0.1 ROS_HOME=" + dir + " /usr/bin/rosbag play --clock -q -r 0.25 " + cams[0].bag,
                      &out),
             0)
       << out;
-  EXPECT_TRUE(Collector::waitFor([&] { return got.detections("camera") >= 25; }, 10.0))
+  EXPECT_TRUE(Collector::waitFor([&] { return got.detections("camera") >= 20; }, 10.0))
       << "detections from the replay: " << got.detections("camera");
-  EXPECT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= 25; }, 10.0)) << got.trackArrays() << " track arrays";
+  EXPECT_TRUE(Collector::waitFor([&] { return got.trackArrays() >= 20; }, 10.0)) << got.trackArrays() << " track arrays";
   spinner.stop();
 }

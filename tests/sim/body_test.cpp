@@ -277,27 +277,7 @@ TEST(Body, BadPosesAreRejected) {
   EXPECT_NO_THROW(forwardKinematics(s, p));
 }
 
-TEST(Body, PrimitivesForOnePoseTakeMicroseconds) {
-  const BodyShape s = BodyShape::standard();
-  const Clothing c;
-  const Gait g = Gait::forSpeed(s, 1.3);
-  std::vector<Primitive> out;
-  out.reserve(kBodyPrimitiveCount);
-  const int n = 2000;
-  double checksum = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < n; ++i) {
-    out.clear();
-    const BodyPose p = locomotionPose(s, g, 0.01 * i);
-    appendBodyPrimitives(s, c, p, 1, out);
-    checksum += out[0].ellipsoid.centre.z();
-  }
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
-  RecordProperty("gait_pose_plus_primitives_us", std::to_string(us));
-  std::printf("gait pose + primitives: %.2f us per body\n", us);
-  EXPECT_GT(checksum, 0);
-  EXPECT_LT(us, 200.0);  // budget: 5 bodies in well under a millisecond (Release: a few us)
-}
+// Speed of a body pose + primitives: bench/bench_render.cpp (BM_GaitPoseAndBodyPrimitives).
 
 }  // namespace
 }  // namespace rgbd_people::sim
