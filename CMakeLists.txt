@@ -143,6 +143,8 @@ add_executable(rgbd-people ${app_srcs})
 target_link_libraries(rgbd-people PRIVATE rgbd_people rgbd_people_suites CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}")
 rgbdp_warnings(rgbd-people)
+rgbdp_precompile(rgbd-people <CLI/CLI.hpp> <spdlog/spdlog.h> <nlohmann/json.hpp> <opencv2/core.hpp> <Eigen/Core>
+                 <Eigen/Geometry> <map> <memory> <string> <vector>)
 if(TARGET rgbd_people_baseline)  # PCL's people detector for `rgbd-people bench detect --baseline pcl`
   target_link_libraries(rgbd-people PRIVATE rgbd_people_baseline)
 endif()

@@ -105,12 +105,12 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
       line["people"] = r.frame.detections.size();
       Json list = Json::array();
       std::size_t frame_skeletons = 0;
-      for (std::size_t i = 0; i < r.frame.detections.size() && r.ground.plane; ++i) {
+      const std::vector<std::optional<Skeleton>> found =
+          r.ground.plane ? pose::detectionSkeletons(f, r.frame.detections, *r.ground.plane, estimator, c.skeleton, &ms)
+                         : std::vector<std::optional<Skeleton>>();
+      for (std::size_t i = 0; i < found.size(); ++i) {
         const Detection& d = r.frame.detections[i];
-        const auto t0 = std::chrono::steady_clock::now();
-        const cv::Mat mask = pose::personMask(f, d, *r.ground.plane, c.skeleton);
-        const std::optional<Skeleton> s = estimator.estimate(f, mask, -1, std::nullopt, d.height);
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        const std::optional<Skeleton>& s = found[i];
         if (!s) continue;
         ++frame_skeletons;
         const std::vector<std::string> bad = implausibleBones(*s, d.height);

@@ -12,7 +12,10 @@ set(RGBDP_FUZZ_BUILD_DIR ${CMAKE_BINARY_DIR}/fuzz-build)
 ExternalProject_Add(rgbdp_fuzz_build
   SOURCE_DIR ${PROJECT_SOURCE_DIR}
   BINARY_DIR ${RGBDP_FUZZ_BUILD_DIR}
-  CMAKE_ARGS -DCMAKE_CXX_COMPILER=${RGBDP_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRGBDP_FUZZ_ONLY=ON
+  # -O1 with line tables only: ASan's usual optimisation level, readable stack traces, and a third
+  # less compile time than RelWithDebInfo's -O2 -g.
+  CMAKE_ARGS -DCMAKE_CXX_COMPILER=${RGBDP_CLANGXX} -DCMAKE_BUILD_TYPE=Fuzz "-DCMAKE_CXX_FLAGS_FUZZ=-O1 -gline-tables-only"
+             -DRGBDP_FUZZ_ONLY=ON
              -DRGBDP_BUILD_TESTS=OFF -DRGBDP_BUILD_BENCH=OFF -DRGBDP_BUILD_FUZZ=OFF
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON

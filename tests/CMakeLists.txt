@@ -20,6 +20,8 @@ function(rgbdp_room_tests room)
   add_executable(test_${room} ${srcs})
   target_link_libraries(test_${room} PRIVATE rgbdp_test_support GTest::gtest_main ${ARGN})
   rgbdp_warnings(test_${room})
+  rgbdp_precompile(test_${room} <gtest/gtest.h> <opencv2/core.hpp> <Eigen/Core> <Eigen/Geometry> <map> <memory>
+                   <string> <vector>)
   gtest_discover_tests(test_${room} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "RGBDP_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()

@@ -98,17 +98,15 @@ void DetectorCore::process(Frame& frame) {
   if (skeletons_ && r.ground.plane) {
     // One skeleton per detection, without temporal smoothing (no track ids here: the tracker's
     // ids come later, on another computer perhaps).
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < r.frame.detections.size(); ++k) {
-      const Detection& d = r.frame.detections[k];
-      const cv::Mat mask = pose::personMask(frame, d, *r.ground.plane, config_->skeleton);
-      const std::optional<Skeleton> s = skeletons_->estimate(frame, mask, -1, std::nullopt, d.height);
-      if (s) {
-        msg->detections[k].skeleton.push_back(toMessage(*s));
+    std::vector<double> ms;
+    const std::vector<std::optional<Skeleton>> s =
+        pose::detectionSkeletons(frame, r.frame.detections, *r.ground.plane, *skeletons_, config_->skeleton, &ms);
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (s[k]) {
+        msg->detections[k].skeleton.push_back(toMessage(*s[k]));
         ++stats_.skeletons;
       }
-    }
-    stats_.skeleton_ms_total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    for (double x : ms) stats_.skeleton_ms_total += x;
   }
   last_published_ = msg.get();
   // Published as a shared pointer to const: subscribers in the same process (nodelets) get this very

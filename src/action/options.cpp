@@ -1,4 +1,4 @@
-// Validation of the action-recognition options (core/parameters.h, section action).
+// Validation of the action-recognition options (action/options.h, section action).
 #include <cmath>
 #include <string>
 

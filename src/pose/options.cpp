@@ -1,4 +1,4 @@
-// Validation of the skeletal tracker's options (core/parameters.h, sections skeleton and skeleton_train).
+// Validation of the skeletal tracker's options (pose/options.h, sections skeleton and skeleton_train).
 #include <cmath>
 #include <string>
 

@@ -2,6 +2,8 @@
 // joint proposals -> assembly -> front/back -> per-joint smoothing -> link orientations.
 #include "rgbd_people/pose/skeleton_estimator.h"
 
+#include "rgbd_people/pose/person_mask.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -351,6 +353,20 @@ std::optional<Skeleton> SkeletonEstimator::fromProbabilities(const PixelProbabil
   if (person) person->previous = s;
   d.assembly_ms = msSince(t0);
   return s;
+}
+
+std::vector<std::optional<Skeleton>> detectionSkeletons(const Frame& frame, const std::vector<Detection>& detections,
+                                                        const GroundPlane& ground, SkeletonEstimator& estimator,
+                                                        const SkeletonOptions& options, std::vector<double>* ms) {
+  std::vector<std::optional<Skeleton>> out;
+  out.reserve(detections.size());
+  for (const Detection& d : detections) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const cv::Mat mask = personMask(frame, d, ground, options);
+    out.push_back(estimator.estimate(frame, mask, -1, std::nullopt, d.height));
+    if (ms) ms->push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return out;
 }
 
 }  // namespace rgbd_people::pose

@@ -1,4 +1,4 @@
-// Validation of the long-term re-identification options (core/parameters.h, section reid_longterm).
+// Validation of the long-term re-identification options (reid/longterm_options.h, section reid_longterm).
 #include <cmath>
 #include <string>
 

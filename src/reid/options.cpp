@@ -1,4 +1,4 @@
-// Validation of the re-identification options (core/parameters.h, sections reid and reid_track).
+// Validation of the re-identification options (reid/options.h, sections reid and reid_track).
 #include <algorithm>
 #include <cmath>
 #include <string>

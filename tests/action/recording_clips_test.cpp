@@ -1,4 +1,4 @@
-// Recordings with labelled actions as clip datasets (src/action/recording_clips.cpp): a small generated
+// Recordings with labelled actions as clip datasets (src/pipeline/action_datasets.cpp): a small generated
 // recording of two actors doing two actions each.
 #include "rgbd_people/pipeline/action_datasets.h"
 

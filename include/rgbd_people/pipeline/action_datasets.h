@@ -40,7 +40,7 @@ SkeletonDataset readUtkinectClips(const std::string& folder, const std::string& 
 SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions& io = {});
 
 /// Reads `folder` in `format` (datasetFormats(); "recording": readRecordingClips in
-/// action/recording_clips.h, tracker-like skeletons). Throws Error("action", ...) listing the names for an
+/// below, tracker-like skeletons). Throws Error("action", ...) listing the names for an
 /// unknown format.
 SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io = {});
 

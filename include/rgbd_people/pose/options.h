@@ -67,7 +67,7 @@ struct SkeletonOptions {
   double heading_velocity_weight = 0.3;
   /// A person whose tracked state is older than this is forgotten (a new person then), s.
   double forget_after = 1.0;
-  /// Person mask from a detection (detect/person_mask.h): depth pixels inside the detection's box whose
+  /// Person mask from a detection (pose/person_mask.h): depth pixels inside the detection's box whose
   /// point lies within this horizontal radius of the person's position and above the floor band, m.
   double mask_radius_m = 0.45;
   double mask_floor_band_m = 0.04;

@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/frame.h"
+#include "rgbd_people/core/ground_plane.h"
 #include "rgbd_people/pose/options.h"
 #include "rgbd_people/core/skeleton.h"
 #include "rgbd_people/pose/forest.h"
@@ -80,5 +82,15 @@ void setLinkOrientations(Skeleton& skeleton);
 /// Left/right mirror of a skeleton (a person seen from the other side): each left joint takes its right
 /// counterpart's position and state, link orientations recomputed.
 Skeleton mirrorLeftRight(const Skeleton& skeleton);
+
+/// The skeletons of one frame's detections without tracking (what `skeleton draw` and the ROS
+/// detector node give): each detection's person mask (personMask with `options`) and the estimator's
+/// skeleton with person id -1 (no temporal state: no ids before tracking) and the detection's height;
+/// nullopt where the estimator gives none. `ms`, when given, receives the time per detection (mask +
+/// estimate). Throws as personMask and estimate do.
+std::vector<std::optional<Skeleton>> detectionSkeletons(const Frame& frame, const std::vector<Detection>& detections,
+                                                        const GroundPlane& ground, SkeletonEstimator& estimator,
+                                                        const SkeletonOptions& options,
+                                                        std::vector<double>* ms = nullptr);
 
 }  // namespace rgbd_people::pose

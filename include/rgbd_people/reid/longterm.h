@@ -225,7 +225,7 @@ cv::Mat renderBodyModel(const BodyModel& model, int size = 400);
 // ---- frame selection (thesis 4.2.7) ----------------------------------------------------------------
 
 /// Which frames are used (thesis 4.2.7): the thresholds are the parameter table's section
-/// reid_frames (core/parameters.h).
+/// reid_frames (reid/longterm_options.h).
 using FrameSelectionOptions = rgbd_people::FrameSelectionOptions;
 
 struct FrameVerdict {

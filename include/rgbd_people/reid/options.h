@@ -142,8 +142,8 @@ struct ReidOptions {
 /// Re-identification inside tracking (beyond the thesis: its stated future work, 4.3): a new track is
 /// compared with the tracks lost recently and takes the id of the one it matches.
 struct ReidTrackOptions {
-  /// `rgbd-people track` links tracks by default when this is on (or with --reid); the library's
-  /// TrackingPipeline does not use it (the linker is a separate stage, docs/tracking.md).
+  /// On: track::PeopleTracker (and so TrackingPipeline, `rgbd-people track`, the ROS tracker node)
+  /// re-identifies new tracks against lost ones (`track --reid` turns it on; docs/tracking.md).
   bool enabled = false;
   /// A new track is decided after this many frames with a usable signature (multi-frame voting, 4.1.8).
   int min_frames = 5;

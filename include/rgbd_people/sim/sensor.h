@@ -19,7 +19,7 @@ struct IoOptions;  // io/options.h: the disparity model and the VGA intrinsics o
 
 namespace rgbd_people::sim {
 
-/// SensorOptions lives in core/parameters.h (section `sensor` of the parameter table).
+/// SensorOptions lives in sim/options.h (section `sensor` of the parameter table).
 using rgbd_people::SensorOptions;
 
 /// The camera's pose on the robot: T_base_camera (base: x forward, y left, z up; camera optical frame).

@@ -17,7 +17,7 @@
 
 namespace rgbd_people::sim {
 
-/// SimSkeletonOptions lives in core/parameters.h (section `sim_skeleton` of the parameter table).
+/// SimSkeletonOptions lives in sim/options.h (section `sim_skeleton` of the parameter table).
 using rgbd_people::SimSkeletonOptions;
 
 /// Per-joint visibility of a true skeleton (camera optical frame) in a true render.

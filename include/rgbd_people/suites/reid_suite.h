@@ -18,7 +18,7 @@ namespace rgbd_people::suites {
 
 struct ReidSuiteOptions {
   /// biwi-like | ias-like-a | ias-like-b | biwi-like-longterm-still | biwi-like-longterm-walking
-  /// (the long-term ones: suites/reid_longterm_suite.h)
+  /// (the long-term ones: suites/reid_longterm_suite.h, pipeline/reid_longterm.h)
   std::string suite = "biwi-like";
   std::uint64_t seed = 1;
   /// Methods to score (ReidOptions::method names); each with the config's `reid` section otherwise.

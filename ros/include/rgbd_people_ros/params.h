@@ -1,5 +1,5 @@
 // ROS parameters onto the library's Config (docs/ros.md, "Parameters"): one set of defaults, the
-// parameter table (core/parameters.h); a node only overrides what its private namespace sets.
+// parameter table (config/config.h); a node only overrides what its private namespace sets.
 #pragma once
 #include <ros/node_handle.h>
 
