@@ -11,7 +11,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Asan: AddressSanitizer + UndefinedBehaviorSanitizer, for running the test suite under sanitizers.
-set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: Eigen turns its malloc-based aligned allocation off when it sees
+# __SANITIZE_ADDRESS__ and then frees with its own offset scheme, while Debian's libpcl (built without
+# sanitizers) allocates with plain malloc; memory that crosses the library boundary (point clouds,
+# Eigen members of PCL objects) would be freed the other way. glibc's and ASan's malloc both return
+# 16-byte-aligned blocks, which Eigen asserts on every allocation in this (assertion-enabled) build.
+set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
     CACHE STRING "" FORCE)
 set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
@@ -143,6 +148,7 @@ add_executable(rgbd-people ${app_srcs})
 target_link_libraries(rgbd-people PRIVATE rgbd_people rgbd_people_suites CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(rgbd-people PRIVATE RGBDP_VERSION="${PROJECT_VERSION}")
 rgbdp_warnings(rgbd-people)
+rgbdp_unity(rgbd-people)
 rgbdp_precompile(rgbd-people <CLI/CLI.hpp> <spdlog/spdlog.h> <nlohmann/json.hpp> <opencv2/core.hpp> <Eigen/Core>
                  <Eigen/Geometry> <map> <memory> <string> <vector>)
 if(TARGET rgbd_people_baseline)  # PCL's people detector for `rgbd-people bench detect --baseline pcl`

@@ -25,7 +25,7 @@
 namespace rgbd_people::cli {
 namespace {
 
-using json = nlohmann::json;
+using sorted_json = nlohmann::json;  // keys sorted, as this command has always printed them
 namespace fs = std::filesystem;
 
 std::string labelName(const std::vector<std::string>& names, int label) {
@@ -102,7 +102,7 @@ void addRecognize(CLI::App& action, Global& global) {
     for (const action::ActionStream& s : streams) {
       for (const action::DetectedAction& d :
            action::detectActions(classifier, o, train.no_action, s.frames, s.stamps, s.frame_numbers)) {
-        json j;
+        sorted_json j;
         j["person"] = s.subject;
         j["label"] = labelName(train.names, d.label);
         j["start_frame"] = d.start_frame;
@@ -167,7 +167,7 @@ void addDetectEval(CLI::App& action, Global& global) {
       acc.add(s.frame_numbers, truth, intervals(sd.detected), s.name);
       if (file)
         for (const action::DetectedAction& x : sd.detected)
-          file->writeLine(json{{"stream", s.name}, {"person", s.subject}, {"label", labelName(d.names, x.label)},
+          file->writeLine(sorted_json{{"stream", s.name}, {"person", s.subject}, {"label", labelName(d.names, x.label)},
                                {"start_frame", x.start_frame}, {"end_frame", x.end_frame}, {"start", x.start},
                                {"end", x.end}, {"score", x.score}}
                               .dump());
@@ -175,7 +175,7 @@ void addDetectEval(CLI::App& action, Global& global) {
     if (file) file->commit();
     const eval::ActionDetectionScores sc = acc.scores();
     if (a->json) {
-      json j;
+      sorted_json j;
       j["dataset"] = a->dataset;
       j["format"] = a->format;
       j["method"] = a->method;
@@ -193,7 +193,7 @@ void addDetectEval(CLI::App& action, Global& global) {
       j["f1"] = sc.f1;
       j["macro_f1"] = sc.macro_f1;
       j["min_iou"] = a->min_iou;
-      json per = json::array();
+      sorted_json per = sorted_json::array();
       for (std::size_t c = 0; c < sc.per_class.size(); ++c) {
         const eval::ClassDetectionScores& k = sc.per_class[c];
         per.push_back({{"label", d.names[c]}, {"truths", k.truths}, {"detections", k.detections},

@@ -16,6 +16,7 @@
 #include "rgbd_people/eval/detection_eval.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/jsonl.h"
+#include "json_number.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -36,7 +37,6 @@ std::string fileLabel(const std::string& label) {
   return s.empty() ? "run" : s;
 }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
 

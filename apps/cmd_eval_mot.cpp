@@ -16,6 +16,7 @@
 #include "rgbd_people/eval/hota.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/mot.h"
+#include "json_number.h"
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -24,7 +25,6 @@ namespace rgbd_people::cli {
 
 namespace {
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 /// MOTChallenge layout SEQ/gt/gt.txt -> SEQ; otherwise the file stem.
 std::string sequenceName(const std::string& path) {

@@ -26,6 +26,7 @@
 #include "rgbd_people/pipeline/reid_recordings.h"
 #include "rgbd_people/suites/reid_suite.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
+#include "json_number.h"
 
 namespace rgbd_people::cli {
 
@@ -60,7 +61,6 @@ std::vector<std::unique_ptr<reid::Extractor>> makeExtractors(const std::vector<s
 }
 
 // JSON of a number that may be +inf (no comparable joint): null then.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json methodJson(const suites::ReidMethodResult& m) {
   json j;

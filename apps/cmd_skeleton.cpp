@@ -20,6 +20,7 @@
 #include "rgbd_people/pose/forest.h"
 #include "rgbd_people/pose/skeleton_estimator.h"
 #include "rgbd_people/suites/skeleton_data.h"
+#include "json_number.h"
 
 namespace rgbd_people::cli {
 
@@ -30,7 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string suitesHelp() {
   std::string s = "suite:";

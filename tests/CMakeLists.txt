@@ -20,8 +20,15 @@ function(rgbdp_room_tests room)
   add_executable(test_${room} ${srcs})
   target_link_libraries(test_${room} PRIVATE rgbdp_test_support GTest::gtest_main ${ARGN})
   rgbdp_warnings(test_${room})
-  rgbdp_precompile(test_${room} <gtest/gtest.h> <opencv2/core.hpp> <Eigen/Core> <Eigen/Geometry> <map> <memory>
-                   <string> <vector>)
+  rgbdp_unity(test_${room})
+  # One precompiled header for every test executable (test_core's): with unity batches a target has
+  # only a few translation units, too few to pay for a header of its own.
+  if(RGBDP_PCH AND TARGET test_core AND NOT room STREQUAL "core")
+    target_precompile_headers(test_${room} REUSE_FROM test_core)
+  else()
+    rgbdp_precompile(test_${room} <gtest/gtest.h> <opencv2/core.hpp> <Eigen/Core> <Eigen/Geometry> <map> <memory>
+                     <string> <vector>)
+  endif()
   gtest_discover_tests(test_${room} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "RGBDP_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
@@ -62,6 +69,13 @@ if(TARGET rgbd_people_bag)
     endif()
     target_compile_definitions(test_ros PRIVATE RGBDP_ROS_BIN_DIR="${PROJECT_BINARY_DIR}/ros"
                                RGBDP_ROS_SHARE_DIR="${PROJECT_BINARY_DIR}/ros/share")
+    if(CMAKE_BUILD_TYPE STREQUAL "Asan")  # Debian's nodelet manager loading the sanitized plugins
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_runtime
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      target_compile_definitions(test_ros PRIVATE RGBDP_SANITIZER_PRELOAD="${asan_runtime}:${ubsan_runtime}")
+    endif()
     add_dependencies(test_ros rgbd-people)  # the CLI tests on bags
     foreach(node rgbd_people_detector rgbd_people_tracker rgbd_people_nodelets)
       if(TARGET ${node})

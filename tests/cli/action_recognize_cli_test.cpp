@@ -20,14 +20,8 @@ namespace {
 
 using test::CliRun;
 
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-void expectOneLineError(const std::string& args, const std::string& needle) {
-  const CliRun r = test::runCli(args);
-  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
-  EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
-  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+void expectRunFailsWithOneLine(const std::string& args, const std::string& needle) {
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli(args), args, needle);
 }
 
 // Small classifier settings: few training windows, short sequence descriptors, no PCA.
@@ -38,15 +32,15 @@ const char* kFast = "-q --set action.frames=10 --set action.pca_variance=0";
 TEST(ActionRecognizeCli, BadInputGivesOneLineErrors) {
   const std::string dir = test::tempDir();
   const std::string missing = dir + "/nowhere";
-  expectOneLineError("action detect-eval --dataset " + missing + " --format utkinect", missing);
-  expectOneLineError("action detect-eval --dataset " + missing + " --format recording", missing);
-  expectOneLineError("action detect-eval --dataset " + dir + " --format msr", "unknown dataset format 'msr'");
-  expectOneLineError("action recognize " + missing + " --train-dataset " + dir, missing);
+  expectRunFailsWithOneLine("action detect-eval --dataset " + missing + " --format utkinect", missing);
+  expectRunFailsWithOneLine("action detect-eval --dataset " + missing + " --format recording", missing);
+  expectRunFailsWithOneLine("action detect-eval --dataset " + dir + " --format msr", "unknown dataset format 'msr'");
+  expectRunFailsWithOneLine("action recognize " + missing + " --train-dataset " + dir, missing);
   // A folder that is not a recording, and a joints file that is not one.
-  expectOneLineError("action detect-eval --dataset " + dir + " --format recording", "no recording.yaml");
+  expectRunFailsWithOneLine("action detect-eval --dataset " + dir + " --format recording", "no recording.yaml");
   const std::string bad = dir + "/joints_s01_e01.txt";
   std::ofstream(bad) << "12 0.1 0.2\n";
-  expectOneLineError("action recognize " + bad + " --train-dataset " + dir, bad);
+  expectRunFailsWithOneLine("action recognize " + bad + " --train-dataset " + dir, bad);
   const std::string good = dir + "/good/joints_s02_e01.txt";
   fs::create_directories(dir + "/good");
   {
@@ -57,15 +51,15 @@ TEST(ActionRecognizeCli, BadInputGivesOneLineErrors) {
       g << "\n";
     }
   }
-  expectOneLineError("action recognize " + good + " --train-dataset " + missing + " --train-format utkinect", missing);
-  expectOneLineError("action recognize " + good + " --train-dataset " + dir + " --train-format recording",
+  expectRunFailsWithOneLine("action recognize " + good + " --train-dataset " + missing + " --train-format utkinect", missing);
+  expectRunFailsWithOneLine("action recognize " + good + " --train-dataset " + dir + " --train-format recording",
                      "no recording.yaml");
-  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --skeletons guessed", "--skeletons");
-  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --method nope", "unknown skeleton method");
-  expectOneLineError("action recognize " + bad + " --train-dataset " + dir + " --train-step 0", "--train-step");
-  expectOneLineError("--set action.window_s=0 action recognize " + bad + " --train-dataset " + dir, "window_s");
+  expectRunFailsWithOneLine("action recognize " + bad + " --train-dataset " + dir + " --skeletons guessed", "--skeletons");
+  expectRunFailsWithOneLine("action recognize " + bad + " --train-dataset " + dir + " --method nope", "unknown skeleton method");
+  expectRunFailsWithOneLine("action recognize " + bad + " --train-dataset " + dir + " --train-step 0", "--train-step");
+  expectRunFailsWithOneLine("--set action.window_s=0 action recognize " + bad + " --train-dataset " + dir, "window_s");
   // An empty UTKinect folder.
-  expectOneLineError("action detect-eval --dataset " + dir + " --format utkinect", dir);
+  expectRunFailsWithOneLine("action detect-eval --dataset " + dir + " --format utkinect", dir);
 }
 
 TEST(ActionRecognizeCli, UtkinectSequenceGivesJsonLines) {
@@ -75,7 +69,7 @@ TEST(ActionRecognizeCli, UtkinectSequenceGivesJsonLines) {
   // A broken joints file as input: error naming it, and no output written.
   const std::string bad = test::tempDir() + "/joints_s09_e09.txt";
   std::ofstream(bad) << "12 0.1 0.2\n";
-  expectOneLineError(std::string(kFast) + " action recognize " + bad + " --train-dataset " + data +
+  expectRunFailsWithOneLine(std::string(kFast) + " action recognize " + bad + " --train-dataset " + data +
                          " --train-format utkinect --train-step 3 -o " + out,
                      bad);
   EXPECT_FALSE(fs::exists(out));

@@ -12,8 +12,6 @@ using namespace rgbd_people;
 
 namespace {
 
-const char* kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
-
 nlohmann::json runJson(const std::string& args) {
   const test::CliRun r = test::runCli("bench track " + args + " --json");
   EXPECT_EQ(r.status, 0) << r.err;
@@ -75,9 +73,9 @@ TEST(BenchTrackCli, BadArgumentsFailWithAMessage) {
 }
 
 TEST(BenchTrackCli, PclBaselineGivesItsFrameRateAndTheRatio) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const test::CliRun r =
-      test::runCli("bench track --frames 2 --start 0 --depth qqvga --baseline pcl --json --svm " + test::sharedData(kSvm));
+      test::runCli("bench track --frames 2 --start 0 --depth qqvga --baseline pcl --json --svm " + test::sharedData(rgbd_people::test::kPclSvm));
   if (r.status != 0 && r.err.find("no PCL baseline") != std::string::npos) GTEST_SKIP() << "built without PCL";
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);

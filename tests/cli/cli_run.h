@@ -4,11 +4,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace rgbd_people::test {
 
@@ -34,6 +37,15 @@ inline CliRun runCli(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
   std::filesystem::remove(err_file);
   return r;
+}
+
+/// The run failed with exit status 1 and one line on stderr, "rgbd-people: error: ..." containing
+/// `needle` (the README's rule for bad input); `args` names the invocation in the failure message.
+inline void expectOneLineError(const CliRun& r, const std::string& args, const std::string& needle) {
+  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
 }
 
 }  // namespace rgbd_people::test

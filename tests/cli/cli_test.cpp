@@ -18,49 +18,43 @@ using namespace rgbd_people;
 namespace {
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::runCli(args); }
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 }  // namespace
 
 TEST(Cli, HelpForEverySubcommand) {
   for (const char* sub : {"", "info", "config", "config dump", "convert", "demo", "simulate", "detect", "track", "eval detect",
                           "eval mot", "eval tracking", "bench detect"}) {
-    const CliRun r = run(std::string(sub) + " --help");
+    const CliRun r = rgbd_people::test::runCli(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
   }
-  EXPECT_NE(run("--version").out.find("rgbd-people "), std::string::npos);
-  EXPECT_NE(run("").status, 0);  // a subcommand is required
+  EXPECT_NE(rgbd_people::test::runCli("--version").out.find("rgbd-people "), std::string::npos);
+  EXPECT_NE(rgbd_people::test::runCli("").status, 0);  // a subcommand is required
 }
 
 TEST(Cli, ConfigDumpLoadsBack) {
   const std::string dir = test::tempDir();
-  const CliRun dump = run("--set io.kinect_fx=580 config dump");
+  const CliRun dump = rgbd_people::test::runCli("--set io.kinect_fx=580 config dump");
   ASSERT_EQ(dump.status, 0) << dump.err;
   EXPECT_NE(dump.out.find("kinect_fx: 580"), std::string::npos);
-  write(dir + "/c.yaml", dump.out);
-  const CliRun check = run("config check " + dir + "/c.yaml");
+  rgbd_people::test::writeText(dir + "/c.yaml", dump.out);
+  const CliRun check = rgbd_people::test::runCli("config check " + dir + "/c.yaml");
   EXPECT_EQ(check.status, 0) << check.err;
-  write(dir + "/bad.yaml", "io:\n  kinect_fx: abc\n  bogus: 3\n");
-  const CliRun bad = run("config check " + dir + "/bad.yaml");
+  rgbd_people::test::writeText(dir + "/bad.yaml", "io:\n  kinect_fx: abc\n  bogus: 3\n");
+  const CliRun bad = rgbd_people::test::runCli("config check " + dir + "/bad.yaml");
   EXPECT_EQ(bad.status, 1);
-  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_EQ(rgbd_people::test::lineCount(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("bad.yaml (io."), std::string::npos) << bad.err;
   // Values out of range: every one named with its key and the range it must lie in.
-  write(dir + "/range.yaml", "detector:\n  voxel_size: 0\n  use_image: always\nground:\n  mode: fixed\ntracker:\n  gate_probability: 2\n");
-  const CliRun range = run("config check " + dir + "/range.yaml");
+  rgbd_people::test::writeText(dir + "/range.yaml", "detector:\n  voxel_size: 0\n  use_image: always\nground:\n  mode: fixed\ntracker:\n  gate_probability: 2\n");
+  const CliRun range = rgbd_people::test::runCli("config check " + dir + "/range.yaml");
   EXPECT_EQ(range.status, 1);
-  EXPECT_EQ(lines(range.err), 3) << range.err;
+  EXPECT_EQ(rgbd_people::test::lineCount(range.err), 3) << range.err;
   EXPECT_NE(range.err.find("range.yaml (detector.voxel_size): must lie in [0.005, 0.5] m"), std::string::npos) << range.err;
   EXPECT_NE(range.err.find("range.yaml (ground.coefficients): mode fixed needs a,b,c,d"), std::string::npos) << range.err;
   EXPECT_NE(range.err.find("range.yaml (tracker.gate_probability): "), std::string::npos) << range.err;
   // An enumeration takes its names only, and says which.
-  write(dir + "/enum.yaml", "detector:\n  use_image: sometimes\n");
-  const CliRun e = run("config check " + dir + "/enum.yaml");
+  rgbd_people::test::writeText(dir + "/enum.yaml", "detector:\n  use_image: sometimes\n");
+  const CliRun e = rgbd_people::test::runCli("config check " + dir + "/enum.yaml");
   EXPECT_EQ(e.status, 1);
   EXPECT_NE(e.err.find("enum.yaml (detector.use_image): 'sometimes': must be auto, never or always"), std::string::npos)
       << e.err;
@@ -69,9 +63,9 @@ TEST(Cli, ConfigDumpLoadsBack) {
 TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
   const std::string dir = test::tempDir();
   fs::create_directories(dir + "/empty");
-  write(dir + "/trunc.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+  rgbd_people::test::writeText(dir + "/trunc.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                             "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA binary\nabc");
-  write(dir + "/x.unknown", "hello");
+  rgbd_people::test::writeText(dir + "/x.unknown", "hello");
   struct Case {
     std::string args, needle;
   } cases[] = {
@@ -87,11 +81,11 @@ TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
       {"simulate --scenario " + dir + "/bad_scenario.yaml -o " + dir + "/out", "bad_scenario.yaml: people[0].script[0]"},
       {"simulate --scenario ktp-still", "--output"},
   };
-  write(dir + "/bad_scenario.yaml", "people: [{script: [{fly: 1}]}]\n");
+  rgbd_people::test::writeText(dir + "/bad_scenario.yaml", "people: [{script: [{fly: 1}]}]\n");
   for (const Case& c : cases) {
-    const CliRun r = run(c.args);
+    const CliRun r = rgbd_people::test::runCli(c.args);
     EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(rgbd_people::test::lineCount(r.err), 1) << c.args << "\n" << r.err;
     EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
   }
@@ -100,7 +94,7 @@ TEST(Cli, BadInputGivesOneLineErrorNamingTheFile) {
 
 TEST(Cli, DemoWritesEveryOutput) {
   const std::string dir = test::tempDir() + "/demo";
-  const CliRun r = run("demo --frames 4 --scenario actions --output " + dir);
+  const CliRun r = rgbd_people::test::runCli("demo --frames 4 --scenario actions --output " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"recording/recording.yaml", "tracks.jsonl", "tracks_mot.txt", "detections.jsonl", "annotated.png",
                         "demo.mp4", "topview.png"})
@@ -108,7 +102,7 @@ TEST(Cli, DemoWritesEveryOutput) {
   // It tracks and scores the tracks against the ground truth, and says so.
   EXPECT_NE(r.out.find("detected and tracked"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2D MOTA"), std::string::npos) << r.out;
-  const CliRun info = run("info --json " + dir + "/recording");
+  const CliRun info = rgbd_people::test::runCli("info --json " + dir + "/recording");
   ASSERT_EQ(info.status, 0) << info.err;
   const auto j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j["kind"], "recording");
@@ -121,7 +115,7 @@ TEST(Cli, DemoWritesEveryOutput) {
 
 TEST(Cli, InfoOnRealKinectFrames) {
   RGBDP_REQUIRE_SHARED("kinect-negatives");
-  const CliRun r = run("info --json " + test::sharedData("kinect-negatives"));
+  const CliRun r = rgbd_people::test::runCli("info --json " + test::sharedData("kinect-negatives"));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kind"], "pcd");
@@ -135,12 +129,12 @@ TEST(Cli, InfoOnRealKinectFrames) {
 
 TEST(Cli, InfoOnSkeletonFiles) {
   RGBDP_REQUIRE_SHARED("utkinect-action3d");
-  const CliRun r = run("info --json " + test::sharedData("utkinect-action3d/joints_s01_e01.txt"));
+  const CliRun r = rgbd_people::test::runCli("info --json " + test::sharedData("utkinect-action3d/joints_s01_e01.txt"));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["kind"], "utkinect-action3d");
   EXPECT_EQ(j["frames"], 545);  // 560 rows, repeated frame numbers removed
-  const CliRun d = run("info --json " + test::sharedData("utkinect-action3d"));
+  const CliRun d = rgbd_people::test::runCli("info --json " + test::sharedData("utkinect-action3d"));
   ASSERT_EQ(d.status, 0) << d.err;
   EXPECT_EQ(nlohmann::json::parse(d.out)["sequences"], 20);
 }
@@ -148,9 +142,9 @@ TEST(Cli, InfoOnSkeletonFiles) {
 TEST(Cli, ConvertToRecording) {
   RGBDP_REQUIRE_SHARED("kinect-negatives/tiff");
   const std::string dir = test::tempDir() + "/rec";
-  const CliRun r = run("-q convert " + test::sharedData("kinect-negatives/tiff") + " -o " + dir);
+  const CliRun r = rgbd_people::test::runCli("-q convert " + test::sharedData("kinect-negatives/tiff") + " -o " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
-  const CliRun info = run("info --json " + dir);
+  const CliRun info = rgbd_people::test::runCli("info --json " + dir);
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_EQ(nlohmann::json::parse(info.out)["frames_read"], 3);
 }
@@ -177,18 +171,18 @@ TEST(Cli, InterruptLeavesNoPartialOutput) {
 }
 
 TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
-  const CliRun list = run("simulate --list");
+  const CliRun list = rgbd_people::test::runCli("simulate --list");
   ASSERT_EQ(list.status, 0) << list.err;
-  EXPECT_EQ(lines(list.out), 28) << list.out;
+  EXPECT_EQ(rgbd_people::test::lineCount(list.out), 28) << list.out;
   EXPECT_NE(list.out.find("ktp-group-rotation"), std::string::npos);
   const std::string dir = test::tempDir();
   // --print gives a scenario file that simulate takes back.
-  const CliRun print = run("simulate --scenario ktp-random-walk-still --seed 4 --print");
+  const CliRun print = rgbd_people::test::runCli("simulate --scenario ktp-random-walk-still --seed 4 --print");
   ASSERT_EQ(print.status, 0) << print.err;
-  write(dir + "/rw.yaml", print.out);
-  const CliRun a = run("-q --set sensor.resolution_scale=0.25 simulate --scenario " + dir + "/rw.yaml --seed 4 --frames 6 -o " + dir + "/a");
+  rgbd_people::test::writeText(dir + "/rw.yaml", print.out);
+  const CliRun a = rgbd_people::test::runCli("-q --set sensor.resolution_scale=0.25 simulate --scenario " + dir + "/rw.yaml --seed 4 --frames 6 -o " + dir + "/a");
   ASSERT_EQ(a.status, 0) << a.err;
-  const CliRun b = run("-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --seed 4 --frames 6 -o " + dir + "/b");
+  const CliRun b = rgbd_people::test::runCli("-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --seed 4 --frames 6 -o " + dir + "/b");
   ASSERT_EQ(b.status, 0) << b.err;
   // Same scenario, same seed: the same recording, byte for byte.
   for (const char* f : {"frames.jsonl", "groundtruth.jsonl", "depth/000005.png", "color/000005.png", "mask/000005.png"}) {
@@ -197,7 +191,7 @@ TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
     EXPECT_FALSE(sa.empty()) << f;
     EXPECT_EQ(sa, sb) << f;
   }
-  const CliRun info = run("info --json " + dir + "/b");
+  const CliRun info = rgbd_people::test::runCli("info --json " + dir + "/b");
   ASSERT_EQ(info.status, 0) << info.err;
   const auto j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j["frames_read"], 6);
@@ -207,7 +201,7 @@ TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
 TEST(Cli, DetectFindsTheFivePeopleAndWritesJsonLines) {
   RGBDP_REQUIRE_SHARED("pcl-five-people/five_people.pcd");
   const std::string dir = test::tempDir();
-  const CliRun r = run("-q detect " + test::sharedData("pcl-five-people/five_people.pcd") + " -o " + dir + "/d.jsonl --images " +
+  const CliRun r = rgbd_people::test::runCli("-q detect " + test::sharedData("pcl-five-people/five_people.pcd") + " -o " + dir + "/d.jsonl --images " +
                        dir + "/img");
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(dir + "/d.jsonl");
@@ -222,26 +216,26 @@ TEST(Cli, DetectFindsTheFivePeopleAndWritesJsonLines) {
   }
   EXPECT_TRUE(fs::exists(dir + "/img/000000.png"));
   // PCL's unit-test setting through the flags: given ground, PCL's SVM, threshold -1.5.
-  const CliRun p = run("-q --set detector.voxel_size=0.06 detect " + test::sharedData("pcl-five-people/five_people.pcd") +
+  const CliRun p = rgbd_people::test::runCli("-q --set detector.voxel_size=0.06 detect " + test::sharedData("pcl-five-people/five_people.pcd") +
                        " --ground -0.0103586,0.997011,0.0765573,-1.26614 --svm " +
                        test::sharedData("pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml") + " --min-confidence -1.5");
   ASSERT_EQ(p.status, 0) << p.err;
   EXPECT_EQ(nlohmann::json::parse(p.out)["detections"].size(), 5u);
   // Bad input: a one-line error naming the problem.
-  const CliRun bad = run("detect " + test::sharedData("pcl-five-people/five_people.pcd") + " --ground 1,2,x,4");
+  const CliRun bad = rgbd_people::test::runCli("detect " + test::sharedData("pcl-five-people/five_people.pcd") + " --ground 1,2,x,4");
   EXPECT_EQ(bad.status, 1);
-  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_EQ(rgbd_people::test::lineCount(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("ground"), std::string::npos) << bad.err;
 }
 
 TEST(Cli, BenchDetectAgainstPcl) {
   RGBDP_REQUIRE_SHARED("pcl-five-people/five_people.pcd");
   const std::string svm = test::sharedData("pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
-  const CliRun ours = run("bench detect --baseline none --frames 1 --repeat 1 --json " +
+  const CliRun ours = rgbd_people::test::runCli("bench detect --baseline none --frames 1 --repeat 1 --json " +
                           test::sharedData("pcl-five-people/five_people.pcd"));
   ASSERT_EQ(ours.status, 0) << ours.err;
   EXPECT_GT(nlohmann::json::parse(ours.out)["ours_ms_median"].get<double>(), 0.0);
-  const CliRun r = run("bench detect --svm " + svm + " --frames 1 --repeat 1 --json --depth qvga " +
+  const CliRun r = rgbd_people::test::runCli("bench detect --svm " + svm + " --frames 1 --repeat 1 --json --depth qvga " +
                        test::sharedData("pcl-five-people/five_people.pcd"));
   if (r.status != 0 && r.err.find("no PCL baseline") != std::string::npos) GTEST_SKIP() << "built without PCL";
   ASSERT_EQ(r.status, 0) << r.err;
@@ -250,7 +244,7 @@ TEST(Cli, BenchDetectAgainstPcl) {
   EXPECT_EQ(j["ours_detections"], 5);
   EXPECT_EQ(j["pcl_detections"], 5);
   EXPECT_EQ(j["matched_detections"], 5);
-  const CliRun nosvm = run("bench detect --frames 1 " + test::sharedData("pcl-five-people/five_people.pcd"));
+  const CliRun nosvm = rgbd_people::test::runCli("bench detect --frames 1 " + test::sharedData("pcl-five-people/five_people.pcd"));
   EXPECT_EQ(nosvm.status, 1);
   EXPECT_NE(nosvm.err.find("--svm"), std::string::npos) << nosvm.err;
 }

@@ -23,10 +23,6 @@ using namespace rgbd_people;
 namespace {
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::runCli(args); }
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 struct Fixture {
   std::string dir, rec, perfect, corrupted;
   std::size_t required = 0, dropped = 0, extra = 0;
@@ -89,7 +85,7 @@ TEST(EvalCli, PerfectAndCorruptedDetections) {
   ASSERT_GE(f.required, 40u);
   ASSERT_GT(f.dropped, 0u);
 
-  const CliRun p = run("eval detect --detections " + f.perfect + " --truth " + f.rec + " --json");
+  const CliRun p = rgbd_people::test::runCli("eval detect --detections " + f.perfect + " --truth " + f.rec + " --json");
   ASSERT_EQ(p.status, 0) << p.err;
   const auto j = nlohmann::json::parse(p.out);
   EXPECT_EQ(j["frames"], 40);
@@ -103,7 +99,7 @@ TEST(EvalCli, PerfectAndCorruptedDetections) {
     EXPECT_EQ(j[m]["frr_at_fppf_0.01"], 0.0) << m;
   }
 
-  const CliRun c = run("eval detect --detections " + f.corrupted + " --truth " + f.rec + " --json --match 3d --frame camera");
+  const CliRun c = rgbd_people::test::runCli("eval detect --detections " + f.corrupted + " --truth " + f.rec + " --json --match 3d --frame camera");
   ASSERT_EQ(c.status, 0) << c.err;
   const auto k = nlohmann::json::parse(c.out);
   EXPECT_FALSE(k.contains("2d"));
@@ -112,7 +108,7 @@ TEST(EvalCli, PerfectAndCorruptedDetections) {
   EXPECT_DOUBLE_EQ(k["3d"]["fppf"].get<double>(), f.extra / 40.0);
   EXPECT_DOUBLE_EQ(k["3d"]["frr"].get<double>(), double(f.dropped) / double(f.required));
   // Above the false detections' confidence (0.2) only the drops remain.
-  const CliRun t = run("eval detect --detections " + f.corrupted + " --truth " + f.rec + " --json --threshold 0.5");
+  const CliRun t = rgbd_people::test::runCli("eval detect --detections " + f.corrupted + " --truth " + f.rec + " --json --threshold 0.5");
   ASSERT_EQ(t.status, 0) << t.err;
   const auto tj = nlohmann::json::parse(t.out);
   EXPECT_EQ(tj["threshold"], 0.5);
@@ -125,16 +121,16 @@ TEST(EvalCli, PerfectAndCorruptedDetections) {
 TEST(EvalCli, WritesCsvAndPlot) {
   const Fixture f = makeFixture();
   const std::string out = f.dir + "/out";
-  const CliRun one = run("-q eval detect --detections " + f.corrupted + " --truth " + f.rec + " --output " + out);
+  const CliRun one = rgbd_people::test::runCli("-q eval detect --detections " + f.corrupted + " --truth " + f.rec + " --output " + out);
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_NE(one.out.find("corrupted: 40 frames"), std::string::npos) << one.out;
   for (const char* file : {"det_2d.csv", "det_3d.csv", "det.png"}) EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
   const std::string csv = readFile(out + "/det_2d.csv");
   EXPECT_EQ(csv.rfind("threshold,fppf,frr,tp,fp,fn\ninf,0,1,0,0," + std::to_string(f.required) + "\n", 0), 0u) << csv;
-  EXPECT_EQ(lines(csv), 4);  // header, inf, 1.0, 0.2
+  EXPECT_EQ(rgbd_people::test::lineCount(csv), 4);  // header, inf, 1.0, 0.2
 
   const std::string out2 = f.dir + "/out2";
-  const CliRun two = run("-q eval detect --detections " + f.perfect + " --label perfect --detections " + f.corrupted +
+  const CliRun two = rgbd_people::test::runCli("-q eval detect --detections " + f.perfect + " --label perfect --detections " + f.corrupted +
                          " --label 'drop and add' --truth " + f.rec + " --output " + out2 + " --json");
   ASSERT_EQ(two.status, 0) << two.err;
   const auto j = nlohmann::json::parse(two.out);
@@ -170,14 +166,14 @@ TEST(EvalCli, BadInputGivesOneLineErrorNamingTheFile) {
       {"--detections " + f.perfect + " --detections " + f.perfect + " --label a" + truth, "--label"},
   };
   for (const Case& c : cases) {
-    const CliRun r = run("eval detect " + c.args + " --output " + f.dir + "/out");
+    const CliRun r = rgbd_people::test::runCli("eval detect " + c.args + " --output " + f.dir + "/out");
     EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(rgbd_people::test::lineCount(r.err), 1) << c.args << "\n" << r.err;
     EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
   }
   EXPECT_FALSE(fs::exists(f.dir + "/out"));
-  const CliRun help = run("eval detect --help");
+  const CliRun help = rgbd_people::test::runCli("eval detect --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("--min-visible"), std::string::npos);
 }

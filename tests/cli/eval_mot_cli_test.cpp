@@ -14,11 +14,6 @@ using rgbd_people::test::runCli;
 
 namespace {
 
-void write(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path) << text;
-}
-
 // Two people over 4 frames. Tracker: person 1 followed by id 7 all along, person 2 by id 8 then id 9
 // (one switch at frame 3), a false track in frame 2, person 2 missed in frame 4.
 const char* kGt =
@@ -45,10 +40,10 @@ const char* kPred =
 
 TEST(EvalMotCli, JsonPerSequenceAndOverall) {
   const std::string dir = rgbd_people::test::tempDir();
-  write(dir + "/SEQ-A/gt/gt.txt", kGt);
-  write(dir + "/a.txt", kPred);
-  write(dir + "/other_gt.txt", kGt);
-  write(dir + "/b.txt", kGt);  // a perfect tracker
+  rgbd_people::test::writeText(dir + "/SEQ-A/gt/gt.txt", kGt);
+  rgbd_people::test::writeText(dir + "/a.txt", kPred);
+  rgbd_people::test::writeText(dir + "/other_gt.txt", kGt);
+  rgbd_people::test::writeText(dir + "/b.txt", kGt);  // a perfect tracker
   const auto r = runCli("eval mot --gt " + dir + "/SEQ-A/gt/gt.txt --pred " + dir + "/a.txt --gt " + dir +
                         "/other_gt.txt --pred " + dir + "/b.txt --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -112,8 +107,8 @@ TEST(EvalMotCli, JsonPerSequenceAndOverall) {
 
 TEST(EvalMotCli, ThreeDComparesTheWorldColumns) {
   const std::string dir = rgbd_people::test::tempDir();
-  write(dir + "/gt.txt", kGt);
-  write(dir + "/a.txt", kPred);
+  rgbd_people::test::writeText(dir + "/gt.txt", kGt);
+  rgbd_people::test::writeText(dir + "/a.txt", kPred);
   auto r = runCli("eval mot --gt " + dir + "/gt.txt --pred " + dir + "/a.txt --3d --json");
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
@@ -132,7 +127,7 @@ TEST(EvalMotCli, ThreeDComparesTheWorldColumns) {
   // Unknown world coordinates are an error naming the file and the line (blank lines counted).
   std::string bad = kPred;
   bad.replace(bad.find("3,9,105,11,20,40,1,3.2,2.0,1.7"), 30, "3,9,105,11,20,40,1,-1,-1,-1");
-  write(dir + "/bad.txt", bad);
+  rgbd_people::test::writeText(dir + "/bad.txt", bad);
   r = runCli("eval mot --gt " + dir + "/gt.txt --pred " + dir + "/bad.txt --3d");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find(dir + "/bad.txt:8"), std::string::npos) << r.err;
@@ -142,9 +137,9 @@ TEST(EvalMotCli, ThreeDComparesTheWorldColumns) {
 
 TEST(EvalMotCli, BadInputGivesOneLineErrorNamingTheFile) {
   const std::string dir = rgbd_people::test::tempDir();
-  write(dir + "/gt.txt", kGt);
-  write(dir + "/a.txt", kPred);
-  write(dir + "/broken.txt", "1,7,11,11,20,40,1,1.0,2.1,1.7\n2,7,abc,11,20,40,1,1.0,2.1,1.7\n");
+  rgbd_people::test::writeText(dir + "/gt.txt", kGt);
+  rgbd_people::test::writeText(dir + "/a.txt", kPred);
+  rgbd_people::test::writeText(dir + "/broken.txt", "1,7,11,11,20,40,1,1.0,2.1,1.7\n2,7,abc,11,20,40,1,1.0,2.1,1.7\n");
   auto one_line = [](const std::string& s) { return std::count(s.begin(), s.end(), '\n') <= 1; };
 
   auto r = runCli("eval mot --gt " + dir + "/gt.txt --pred " + dir + "/a.txt --gt " + dir + "/gt.txt");

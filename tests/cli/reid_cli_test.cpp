@@ -23,17 +23,6 @@ using namespace rgbd_people;
 namespace {
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::runCli(args); }
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-void expectOneLineError(const CliRun& r, const std::string& args, const std::string& needle) {
-  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
-  EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
-  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-}
-
 // Small, short sessions: QVGA at 2 frames per second (about 50 frames for two people), the
 // skeletal tracker acquiring within a frame.
 const char* kSmall = "-q --set sensor.resolution_scale=0.5 --set sensor.frame_rate=2 --set sim_skeleton.acquisition_frames=1";
@@ -41,7 +30,7 @@ const char* kSmall = "-q --set sensor.resolution_scale=0.5 --set sensor.frame_ra
 std::string simulate(const std::string& dir, const std::string& scenario) {
   const std::string out = dir + "/" + scenario;
   const std::string args = std::string(kSmall) + " simulate --scenario " + scenario + " --people 2 --seed 4 -o " + out;
-  const CliRun r = run(args);
+  const CliRun r = rgbd_people::test::runCli(args);
   EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
   return out;
 }
@@ -59,17 +48,17 @@ std::vector<nlohmann::json> jsonLines(const std::string& text) {
 
 TEST(ReidCli, BadArgumentsGiveOneLineErrors) {
   const std::string dir = test::tempDir();
-  expectOneLineError(run("reid bench --suite nope --method sift"), "unknown suite", "unknown suite 'nope'");
-  expectOneLineError(run("reid bench --suite biwi-like --method nope --people 2 --frames 2"), "unknown method", "nope");
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid bench --suite nope --method sift"), "unknown suite", "unknown suite 'nope'");
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid bench --suite biwi-like --method nope --people 2 --frames 2"), "unknown method", "nope");
   const std::string missing = dir + "/missing";
-  expectOneLineError(run("reid eval --gallery " + missing + " --probe " + missing + " --method global-hist"),
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid eval --gallery " + missing + " --probe " + missing + " --method global-hist"),
                      "missing recording", missing);
   const std::string out = dir + "/g.rgbg";
-  expectOneLineError(run("reid enroll " + missing + " -o " + out), "enroll missing", missing);
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid enroll " + missing + " -o " + out), "enroll missing", missing);
   EXPECT_FALSE(fs::exists(out));
   // A corrupt gallery file.
   std::ofstream(dir + "/bad.rgbg", std::ios::binary) << "not a gallery";
-  expectOneLineError(run("reid identify " + missing + " --gallery " + dir + "/bad.rgbg -o " + dir + "/out.jsonl"),
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid identify " + missing + " --gallery " + dir + "/bad.rgbg -o " + dir + "/out.jsonl"),
                      "corrupt gallery", "bad.rgbg");
   EXPECT_FALSE(fs::exists(dir + "/out.jsonl"));
 }
@@ -91,7 +80,7 @@ TEST(ReidCli, RecordingWithoutTrackerSkeletonsIsRejected) {
     w.commit();
   }
   const std::string out = dir + "/g.rgbg";
-  expectOneLineError(run("reid enroll " + rec + " -o " + out + " --method global-hist"), "no skeletons",
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli("reid enroll " + rec + " -o " + out + " --method global-hist"), "no skeletons",
                      "no frame has a tracker skeleton");
   EXPECT_FALSE(fs::exists(out));
 }
@@ -101,13 +90,13 @@ TEST(ReidCli, EnrollIdentifyRoundTripAndEval) {
   const std::string a = simulate(dir, "reid-a");
   const std::string b = simulate(dir, "reid-b");
   const std::string gallery = dir + "/a.rgbg";
-  CliRun r = run(std::string(kSmall) + " reid enroll " + a + " -o " + gallery + " --method global-hist");
+  CliRun r = rgbd_people::test::runCli(std::string(kSmall) + " reid enroll " + a + " -o " + gallery + " --method global-hist");
   ASSERT_EQ(r.status, 0) << r.err;
   ASSERT_TRUE(fs::exists(gallery));
 
   // The gallery's own recording: every frame finds itself (distance 0), every person is voted right.
   const std::string out = dir + "/id.jsonl";
-  r = run(std::string(kSmall) + " reid identify " + a + " --gallery " + gallery + " -o " + out);
+  r = rgbd_people::test::runCli(std::string(kSmall) + " reid identify " + a + " --gallery " + gallery + " -o " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out);
   std::stringstream text;
@@ -130,13 +119,13 @@ TEST(ReidCli, EnrollIdentifyRoundTripAndEval) {
   ASSERT_EQ(voted.size(), 2u);
   for (const auto& [person, identity] : voted) EXPECT_EQ(person, identity);
   // --json prints the same lines; without it a table.
-  r = run(std::string(kSmall) + " reid identify " + a + " --gallery " + gallery + " --json --top 1");
+  r = rgbd_people::test::runCli(std::string(kSmall) + " reid identify " + a + " --gallery " + gallery + " --json --top 1");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(jsonLines(r.out).size(), l.size());
   EXPECT_EQ(jsonLines(r.out).front()["ranking"].size(), 1u);
 
   // Session b (the same people in the office) against session a: the JSON keys of issue 8.
-  r = run(std::string(kSmall) + " reid eval --gallery " + a + " --probe " + b + " --method global-hist --json --cmc-plot " +
+  r = rgbd_people::test::runCli(std::string(kSmall) + " reid eval --gallery " + a + " --probe " + b + " --method global-hist --json --cmc-plot " +
           dir + "/cmc.png");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -145,7 +134,7 @@ TEST(ReidCli, EnrollIdentifyRoundTripAndEval) {
   EXPECT_DOUBLE_EQ(j["cmc"][1].get<double>(), 1.0);
   EXPECT_TRUE(fs::exists(dir + "/cmc.png"));
   // Two methods: keyed by method.
-  r = run(std::string(kSmall) + " reid eval --gallery " + a + " --probe " + b + " --method global-hist --method brief --json");
+  r = rgbd_people::test::runCli(std::string(kSmall) + " reid eval --gallery " + a + " --probe " + b + " --method global-hist --method brief --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json two = nlohmann::json::parse(r.out);
   ASSERT_TRUE(two.contains("methods"));

@@ -19,18 +19,16 @@ namespace fs = std::filesystem;
 namespace {
 
 using rgbd_people::test::CliRun;
-CliRun run(const std::string& args) { return rgbd_people::test::runCli(args); }
-
-const char* kSmall = "-q --set sensor.resolution_scale=0.5";
+const char* kSmallLongTerm = "-q --set sensor.resolution_scale=0.5";
 
 TEST(ReidLongTermCli, BenchPrintsTablesAndWritesPlots) {
   const std::string dir = rgbd_people::test::tempDir();
   const std::string cmc = dir + "/cmc.png", rank = dir + "/rank.png";
-  const std::string args = std::string(kSmall) +
+  const std::string args = std::string(kSmallLongTerm) +
                            " reid bench --suite ias-like-a --method pcm --method pcm-no-warp --method skeleton "
                            "--method pcm+skeleton --method face --method face+skeleton --people 3 --frames 10 --json --cmc-plot " + cmc +
                            " --ranking-plot " + rank;
-  const CliRun r = run(args);
+  const CliRun r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["suite"], "ias-like-a");
@@ -59,13 +57,13 @@ TEST(ReidLongTermCli, EvalOnRecordingsSelectsKinectFramesByTheirFaces) {
   // skeletons, faces drawn), every long-term method.
   const std::string dir = rgbd_people::test::tempDir();
   for (const char* s : {"reid-a", "reid-c"}) {
-    const std::string args = std::string(kSmall) + " simulate --scenario " + s + " --people 2 --seed 4 -o " + dir + "/" + s;
-    const CliRun r = run(args);
+    const std::string args = std::string(kSmallLongTerm) + " simulate --scenario " + s + " --people 2 --seed 4 -o " + dir + "/" + s;
+    const CliRun r = rgbd_people::test::runCli(args);
     ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   }
   const std::string eval = " reid eval --gallery " + dir + "/reid-a --probe " + dir + "/reid-c --folds 0 --json";
-  std::string args = std::string(kSmall) + eval + " --method pcm --method pcm-no-warp --method skeleton --method pcm+skeleton --method face --method face+skeleton";
-  CliRun r = run(args);
+  std::string args = std::string(kSmallLongTerm) + eval + " --method pcm --method pcm-no-warp --method skeleton --method pcm+skeleton --method face --method face+skeleton";
+  CliRun r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["rejected"].value("no face near the head joint", 0), 0) << j["rejected"].dump();
@@ -82,15 +80,15 @@ TEST(ReidLongTermCli, EvalOnRecordingsSelectsKinectFramesByTheirFaces) {
   for (const char* m : {"pcm", "skeleton", "face", "face+skeleton"})
     EXPECT_GT(j["methods"][m]["test"]["rank1"].get<double>(), 0.6) << m;
   // The pose test instead of the faces.
-  args = std::string(kSmall) + " --set reid_frames.kinect_view_check=pose" + eval + " --method skeleton";
-  r = run(args);
+  args = std::string(kSmallLongTerm) + " --set reid_frames.kinect_view_check=pose" + eval + " --method skeleton";
+  r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["rejected"].count("no face near the head joint"), 0u) << j["rejected"].dump();
   EXPECT_GT(j["rejected"].value("feet point away from the camera", 0), 0) << j["rejected"].dump();
   // No face found anywhere: one line that says why and how to select without faces.
-  args = std::string(kSmall) + " --set reid_face.min_face_px=1000" + eval + " --method skeleton";
-  r = run(args);
+  args = std::string(kSmallLongTerm) + " --set reid_face.min_face_px=1000" + eval + " --method skeleton";
+  r = rgbd_people::test::runCli(args);
   EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("no face near the head joint"), std::string::npos) << r.err;
@@ -102,7 +100,7 @@ TEST(ReidLongTermCli, BadArgumentsGiveOneLineErrors) {
            {"reid bench --suite nope --method pcm", "unknown long-term suite 'nope'"},
            {"reid bench --suite ias-like-a --method pcm --method sift", "cannot be mixed"},
            {"reid bench --suite ias-like-a --method skeleton --skeleton-classifier knn --people 2 --frames 2", "knn"}}) {
-    const CliRun r = run(args);
+    const CliRun r = rgbd_people::test::runCli(args);
     EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
@@ -112,20 +110,20 @@ TEST(ReidLongTermCli, BadArgumentsGiveOneLineErrors) {
 TEST(ReidLongTermCli, ModelBuildWritesModelsAndViewRendersThem) {
   const std::string dir = rgbd_people::test::tempDir();
   const std::string ply = dir + "/person2.ply", png = dir + "/person2.png", png2 = dir + "/person2_view.png";
-  std::string args = std::string(kSmall) + " reid model build --suite ias-like-a --people 2 --frames 12 --person 2 --output " +
+  std::string args = std::string(kSmallLongTerm) + " reid model build --suite ias-like-a --people 2 --frames 12 --person 2 --output " +
                      ply + " --view " + png + " --size 120";
-  CliRun r = run(args);
+  CliRun r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   ASSERT_TRUE(fs::exists(ply));
   EXPECT_GT(fs::file_size(ply), 10000u);
   EXPECT_TRUE(fs::exists(png));
   args = "-q reid model view " + ply + " --output " + png2 + " --size 100";
-  r = run(args);
+  r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   EXPECT_TRUE(fs::exists(png2));
   // All people into a folder as PCD.
-  args = std::string(kSmall) + " reid model build --suite ias-like-a --people 2 --frames 12 --format pcd --output " + dir + "/models";
-  r = run(args);
+  args = std::string(kSmallLongTerm) + " reid model build --suite ias-like-a --people 2 --frames 12 --format pcd --output " + dir + "/models";
+  r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   EXPECT_TRUE(fs::exists(dir + "/models/person_2.pcd"));
   EXPECT_TRUE(fs::exists(dir + "/models/person_1.pcd"));
@@ -138,7 +136,7 @@ TEST(ReidLongTermCli, ModelBuildWritesModelsAndViewRendersThem) {
            {"reid model view " + dir + "/none.pcd --output " + dir + "/x.png", "none.pcd"},
            {"reid model build --output " + dir + "/x.ply", "give --suite or --recording"},
            {"reid model build --suite ias-like-a --people 2 --frames 2 --person 7 --output " + dir + "/x.ply", "no view of person 7"}}) {
-    r = run(a);
+    r = rgbd_people::test::runCli(a);
     EXPECT_EQ(r.status, 1) << a << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << a << "\n" << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << a << "\n" << r.err;

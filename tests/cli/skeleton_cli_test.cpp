@@ -19,15 +19,6 @@ namespace {
 
 using test::CliRun;
 
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-void expectOneLineError(const CliRun& r, const std::string& needle) {
-  EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-}
-
 // A tiny forest: 40 views, one tree of depth 6, few candidate features.
 const std::string& tinyModel() {
   static const std::string path = [] {
@@ -92,20 +83,20 @@ TEST(SkeletonCli, BadInputGivesOneLineErrors) {
   const std::string dir = test::tempDir() + "/skeleton_cli_bad";
   fs::create_directories(dir);
   const std::string missing = dir + "/missing.rgbf";
-  expectOneLineError(test::runCli("skeleton eval --suite frontal --clips 1 --frames 1 --model " + missing), missing);
+  rgbd_people::test::expectOneLineError(test::runCli("skeleton eval --suite frontal --clips 1 --frames 1 --model " + missing), "", missing);
   const std::string corrupt = dir + "/corrupt.rgbf";
   {
     std::ofstream f(corrupt, std::ios::binary);
     f << "not a forest at all";
   }
-  expectOneLineError(test::runCli("skeleton eval --suite frontal --clips 1 --frames 1 --model " + corrupt), corrupt);
+  rgbd_people::test::expectOneLineError(test::runCli("skeleton eval --suite frontal --clips 1 --frames 1 --model " + corrupt), "", corrupt);
   // Unknown suite: the error lists the suites.
   const CliRun u = test::runCli("skeleton eval --suite nowhere --model " + missing);
-  expectOneLineError(u, "nowhere");
+  rgbd_people::test::expectOneLineError(u, "", "nowhere");
   EXPECT_NE(u.err.find("frontal"), std::string::npos) << u.err;
   EXPECT_NE(u.err.find("occluded"), std::string::npos) << u.err;
   // Invalid training options are refused before anything is generated or written.
-  expectOneLineError(test::runCli("skeleton train --images 5 --validation -1 -o " + dir + "/x.rgbf"), "validation");
+  rgbd_people::test::expectOneLineError(test::runCli("skeleton train --images 5 --validation -1 -o " + dir + "/x.rgbf"), "", "validation");
   EXPECT_FALSE(fs::exists(dir + "/x.rgbf"));
 }
 

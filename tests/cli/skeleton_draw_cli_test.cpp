@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 namespace rgbd_people {
 namespace {
 
-std::size_t lines(const std::string& path) {
+std::size_t nonEmptyLines(const std::string& path) {
   std::ifstream in(path);
   std::size_t n = 0;
   for (std::string l; std::getline(in, l);) n += !l.empty();
@@ -42,7 +42,7 @@ TEST(SkeletonDrawCli, RealNegativesGiveNoSkeleton) {
   const test::CliRun r = test::runCli("skeleton draw " + test::sharedData("kinect-negatives") + " --images " + dir);
   if (r.status == 1 && r.err.find(".rgbf") != std::string::npos) GTEST_SKIP() << "no shipped model: " << r.err;
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(lines(dir + "/skeletons.jsonl"), 3u);
+  EXPECT_EQ(nonEmptyLines(dir + "/skeletons.jsonl"), 3u);
   std::size_t pngs = 0;
   for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, 3u);

@@ -24,19 +24,6 @@ using namespace rgbd_people;
 namespace {
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::runCli(args); }
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
 // 40 QVGA frames of two people walking side by side towards a still robot (they enter at about
 // frame 15), written to <dir>/rec.
 std::string makeRecording(const std::string& dir) {
@@ -48,13 +35,6 @@ std::string makeRecording(const std::string& dir) {
   return rec;
 }
 
-void expectOneLineError(const CliRun& r, const std::string& args, const std::string& needle) {
-  EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
-  EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
-  EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
-}
-
 }  // namespace
 
 TEST(TrackCli, WritesTracksMotVideoAndTopView) {
@@ -63,7 +43,7 @@ TEST(TrackCli, WritesTracksMotVideoAndTopView) {
   fs::create_directories(dir);
   const std::string args = "-q track " + rec + " -o " + dir + "/t.jsonl --mot " + dir + "/t.txt --video " + dir +
                            "/t.mp4 --topview " + dir + "/t.png";
-  const CliRun r = run(args);
+  const CliRun r = rgbd_people::test::runCli(args);
   ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;  // with --output nothing goes to standard output
 
@@ -104,25 +84,25 @@ TEST(TrackCli, WritesTracksMotVideoAndTopView) {
   EXPECT_EQ(entries, 4u);
 
   // The tracker's DET curve (thesis Fig. 3.7) and the MOT metrics against the recording's truth.
-  const CliRun det = run("-q eval detect --tracks " + dir + "/t.jsonl --truth " + rec + " --json");
+  const CliRun det = rgbd_people::test::runCli("-q eval detect --tracks " + dir + "/t.jsonl --truth " + rec + " --json");
   ASSERT_EQ(det.status, 0) << det.err;
   EXPECT_NE(det.out.find("\"label\": \"t\""), std::string::npos) << det.out;
   EXPECT_NE(det.out.find("\"2d\""), std::string::npos) << det.out;
-  const CliRun none = run("-q eval detect --truth " + rec);
+  const CliRun none = rgbd_people::test::runCli("-q eval detect --truth " + rec);
   EXPECT_NE(none.status, 0);
   EXPECT_NE(none.err.find("--detections and/or --tracks"), std::string::npos) << none.err;
 }
 
 TEST(TrackCli, WithoutOutputPrintsOneJsonLinePerFrame) {
-  const CliRun r = run("-q track " + makeRecording(test::tempDir()) + " --max-frames 5");
+  const CliRun r = rgbd_people::test::runCli("-q track " + makeRecording(test::tempDir()) + " --max-frames 5");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(lines(r.out), 5) << r.out;
+  EXPECT_EQ(rgbd_people::test::lineCount(r.out), 5) << r.out;
 }
 
 TEST(TrackCli, BadInputGivesOneLineErrorAndKeepsExistingOutputs) {
   const std::string dir = test::tempDir();
   const std::string rec = makeRecording(dir);
-  write(dir + "/file.txt", "not a folder");
+  rgbd_people::test::writeText(dir + "/file.txt", "not a folder");
   const std::string keep = "{\"keep\": true}\n";
 
   struct Case {
@@ -137,12 +117,12 @@ TEST(TrackCli, BadInputGivesOneLineErrorAndKeepsExistingOutputs) {
        "world_frame"},
   };
   for (const Case& c : cases) {
-    write(dir + "/old.jsonl", keep);
-    write(dir + "/old.txt", keep);
-    const CliRun r = run(c.args);
-    expectOneLineError(r, c.args, c.needle);
-    EXPECT_EQ(readAll(dir + "/old.jsonl"), keep) << c.args;
-    EXPECT_EQ(readAll(dir + "/old.txt"), keep) << c.args;
+    rgbd_people::test::writeText(dir + "/old.jsonl", keep);
+    rgbd_people::test::writeText(dir + "/old.txt", keep);
+    const CliRun r = rgbd_people::test::runCli(c.args);
+    rgbd_people::test::expectOneLineError(r, c.args, c.needle);
+    EXPECT_EQ(rgbd_people::test::readText(dir + "/old.jsonl"), keep) << c.args;
+    EXPECT_EQ(rgbd_people::test::readText(dir + "/old.txt"), keep) << c.args;
   }
 }
 
@@ -153,16 +133,16 @@ TEST(TrackCli, BadInputGivesOneLineErrorAndKeepsExistingOutputs) {
 TEST(TrackCli, UnwritableTopViewLeavesExistingOutputsUntouched) {
   const std::string dir = test::tempDir();
   const std::string rec = makeRecording(dir);
-  write(dir + "/file.txt", "not a folder");
+  rgbd_people::test::writeText(dir + "/file.txt", "not a folder");
   const std::string keep = "{\"keep\": true}\n";
-  write(dir + "/old.jsonl", keep);
-  write(dir + "/old.txt", keep);
+  rgbd_people::test::writeText(dir + "/old.jsonl", keep);
+  rgbd_people::test::writeText(dir + "/old.txt", keep);
   const std::string args =
       "track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt --topview " + dir + "/file.txt/t.png";
-  const CliRun r = run(args);
-  expectOneLineError(r, args, "file.txt/t.png");
-  EXPECT_EQ(readAll(dir + "/old.jsonl"), keep);
-  EXPECT_EQ(readAll(dir + "/old.txt"), keep);
+  const CliRun r = rgbd_people::test::runCli(args);
+  rgbd_people::test::expectOneLineError(r, args, "file.txt/t.png");
+  EXPECT_EQ(rgbd_people::test::readText(dir + "/old.jsonl"), keep);
+  EXPECT_EQ(rgbd_people::test::readText(dir + "/old.txt"), keep);
 }
 
 TEST(TrackCli, CorruptFrameMidwayLeavesExistingOutputsUntouched) {
@@ -171,14 +151,14 @@ TEST(TrackCli, CorruptFrameMidwayLeavesExistingOutputsUntouched) {
   // A frame file gone missing (a truncated PNG would do too, but libpng adds its own lines on stderr).
   fs::remove(rec + "/depth/000020.png");
   const std::string keep = "{\"keep\": true}\n";
-  write(dir + "/old.jsonl", keep);
-  write(dir + "/old.txt", keep);
+  rgbd_people::test::writeText(dir + "/old.jsonl", keep);
+  rgbd_people::test::writeText(dir + "/old.txt", keep);
   const std::string args = "-q track " + rec + " -o " + dir + "/old.jsonl --mot " + dir + "/old.txt --video " + dir +
                            "/new.mp4 --topview " + dir + "/new.png";
-  const CliRun r = run(args);
-  expectOneLineError(r, args, "000020.png");
-  EXPECT_EQ(readAll(dir + "/old.jsonl"), keep);
-  EXPECT_EQ(readAll(dir + "/old.txt"), keep);
+  const CliRun r = rgbd_people::test::runCli(args);
+  rgbd_people::test::expectOneLineError(r, args, "000020.png");
+  EXPECT_EQ(rgbd_people::test::readText(dir + "/old.jsonl"), keep);
+  EXPECT_EQ(rgbd_people::test::readText(dir + "/old.txt"), keep);
   EXPECT_FALSE(fs::exists(dir + "/new.mp4"));
   EXPECT_FALSE(fs::exists(dir + "/new.png"));
   // Only what was there before (no temporary files).
@@ -193,14 +173,14 @@ TEST(TrackCli, CorruptFrameMidwayLeavesExistingOutputsUntouched) {
 TEST(TrackCli, ReidKeepsIdsWhenNobodyReenters) {
   const std::string dir = test::tempDir();
   const std::string rec = makeRecording(dir);
-  const CliRun plain = run("-q track " + rec + " -o " + dir + "/plain.jsonl");
+  const CliRun plain = rgbd_people::test::runCli("-q track " + rec + " -o " + dir + "/plain.jsonl");
   ASSERT_EQ(plain.status, 0) << plain.err;
-  const CliRun linked = run("-q track " + rec + " --reid -o " + dir + "/linked.jsonl");
+  const CliRun linked = rgbd_people::test::runCli("-q track " + rec + " --reid -o " + dir + "/linked.jsonl");
   ASSERT_EQ(linked.status, 0) << linked.err;
-  const std::string a = readAll(dir + "/plain.jsonl"), b = readAll(dir + "/linked.jsonl");
-  EXPECT_EQ(lines(a), 40);
+  const std::string a = rgbd_people::test::readText(dir + "/plain.jsonl"), b = rgbd_people::test::readText(dir + "/linked.jsonl");
+  EXPECT_EQ(rgbd_people::test::lineCount(a), 40);
   EXPECT_EQ(a, b);
   const std::string args = "-q --set reid_track.min_frames=0 track " + rec + " --reid -o " + dir + "/bad.jsonl";
-  expectOneLineError(run(args), args, "min_frames");
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli(args), args, "min_frames");
   EXPECT_FALSE(fs::exists(dir + "/bad.jsonl"));
 }

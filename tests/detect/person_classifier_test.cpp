@@ -28,8 +28,6 @@ using namespace rgbd_people::detect;
 
 namespace {
 
-const char* const kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
-
 // A small valid SVM text: a 24x24 window has 36 * 1 * 1 features.
 std::string tinySvm(int count = 36, const std::string& extra = "") {
   std::string s = "window_height: 24\nwindow_width: 24\nb: 0.5\nweights: [";
@@ -46,7 +44,7 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
-LinearSvm realSvm() { return loadLinearSvm(test::sharedData(kSvm)); }
+LinearSvm realSvm() { return loadLinearSvm(test::sharedData(rgbd_people::test::kPclSvm)); }
 
 // One rendered scene: a person standing `dist` m in front of the camera in the lab (or nobody, the
 // camera facing the lab's east wall), with its KTP box.
@@ -95,7 +93,7 @@ Shot wallShot() {
 // ---- SVM file ------------------------------------------------------------------------------------
 
 TEST(LinearSvm, ReadsPclsFile) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const LinearSvm svm = realSvm();
   EXPECT_EQ(svm.window_height, 128);
   EXPECT_EQ(svm.window_width, 64);
@@ -205,7 +203,7 @@ TEST(LinearSvm, MissingFileAndMakeClassifier) {
 // ---- scores --------------------------------------------------------------------------------------
 
 TEST(PersonClassifier, RenderedPeopleAboveThresholdAWallBelow) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const auto opencv = makeOpenCvClassifier();
   const auto pcl = makePclClassifier(realSvm());
   EXPECT_EQ(opencv->threshold(), DetectorOptions{}.min_confidence_opencv);
@@ -269,7 +267,7 @@ TEST(PersonClassifier, OpenCvWindowOfAnInsideBoxIsTheResizedRegion) {
 }
 
 TEST(PersonClassifier, BoxesLeavingTheImageArePaddedWithBlack) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const Shot s = personShot(1, 2.5);
   const auto opencv = makeOpenCvClassifier();
   const auto pcl = makePclClassifier(realSvm());

@@ -51,7 +51,7 @@ void writeText(const fs::path& p, const std::string& text) {
 
 /// Expects `f` to throw Error whose message contains `part`.
 template <class F>
-void expectError(F&& f, const std::string& part) {
+void expectPairError(F&& f, const std::string& part) {
   try {
     f();
     ADD_FAILURE() << "no Error thrown; expected one containing '" << part << "'";
@@ -120,7 +120,7 @@ TEST(ImagePairs, KinectNegativesTiffPairs) {
   ASSERT_TRUE(source.next(f));
   EXPECT_EQ(f.index, 1);
   EXPECT_EQ(f.validDepthCount(), valid[1]);
-  expectError([&] { source.seek(4); }, "cannot seek");
+  expectPairError([&] { source.seek(4); }, "cannot seek");
 }
 
 TEST(ImagePairs, KinectNegativesTiffDepthMatchesThePcd) {
@@ -255,7 +255,7 @@ TEST(ImagePairs, LowResolutionDepthWithVgaColour) {
   write(bad / "x_depth.png", syntheticDepth(160, 120));
   write(bad / "x_rgb.png", syntheticColor(640, 360));
   ImagePairSource bad_source(bad.string());
-  expectError([&] { bad_source.next(f); }, "aspect");
+  expectPairError([&] { bad_source.next(f); }, "aspect");
 }
 
 TEST(ImagePairs, FloatTiffInMetres) {
@@ -276,7 +276,7 @@ TEST(ImagePairs, FloatTiffInMetres) {
   const fs::path mm = root / "mm";
   write(mm / "a_depth.tiff", cv::Mat(3, 4, CV_32FC1, cv::Scalar(1250.0f)));
   ImagePairSource mm_source(mm.string());
-  expectError([&] { mm_source.next(f); }, "expected metres");
+  expectPairError([&] { mm_source.next(f); }, "expected metres");
 }
 
 TEST(ImagePairs, IntrinsicsPrecedence) {
@@ -316,7 +316,7 @@ TEST(ImagePairs, IntrinsicsPrecedence) {
     EXPECT_EQ(f.color_intrinsics, *options.intrinsics);
   }
   options.intrinsics = Intrinsics{700, 700, 319.5, 239.5, 640, 400};
-  expectError([&] { ImagePairSource s(dir.string(), options); s.next(f); }, "aspect ratio");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); s.next(f); }, "aspect ratio");
 }
 
 // ---- associations file ---------------------------------------------------------------------------
@@ -328,7 +328,7 @@ TEST(ImagePairs, AssociationsFilePairsAndStamps) {
   write(dir / "depth/1305031102.194330.png", syntheticDepth(8, 6, 1));
   write(dir / "rgb/1305031102.211214.png", syntheticColor(8, 6, 1));
   // Without the associations the names do not pair.
-  expectError([&] { ImagePairSource s(dir.string()); }, "without a colour partner");
+  expectPairError([&] { ImagePairSource s(dir.string()); }, "without a colour partner");
 
   writeText(dir / "associations.txt",
             "# TUM RGB-D associations\n\n"
@@ -355,28 +355,28 @@ TEST(ImagePairs, AssociationsErrors) {
   SourceOptions options;
   options.associations_file = (dir / "a.txt").string();
   writeText(options.associations_file, "1.0 rgb/1.png 1.0 depth/2.png\n");
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "line 1: ");
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "depth/2.png does not exist");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "line 1: ");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "depth/2.png does not exist");
   writeText(options.associations_file, "# c\n1.0 rgb/1.png 1.0\n");
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "line 2: expected 4 fields");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "line 2: expected 4 fields");
   writeText(options.associations_file, "nan rgb/1.png 1.0 depth/1.png\n");
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "not a finite number");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "not a finite number");
   writeText(options.associations_file, "# only a comment\n");
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "no image pairs");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "no image pairs");
   options.associations_file = (dir / "missing.txt").string();
-  expectError([&] { ImagePairSource s(dir.string(), options); }, "missing.txt");
+  expectPairError([&] { ImagePairSource s(dir.string(), options); }, "missing.txt");
 }
 
 // ---- errors --------------------------------------------------------------------------------------
 
 TEST(ImagePairs, MissingAndEmptyFolder) {
   const std::string dir = test::tempDir();
-  expectError([&] { ImagePairSource s(dir + "/nope"); }, "nope: no such folder");
-  expectError([&] { ImagePairSource s(dir); }, "no depth images found");
+  expectPairError([&] { ImagePairSource s(dir + "/nope"); }, "nope: no such folder");
+  expectPairError([&] { ImagePairSource s(dir); }, "no depth images found");
   writeText(fs::path(dir) / "readme.txt", "x");
-  expectError([&] { ImagePairSource s(dir); }, "no depth images found");
+  expectPairError([&] { ImagePairSource s(dir); }, "no depth images found");
   fs::create_directories(fs::path(dir) / "depth");
-  expectError([&] { ImagePairSource s(dir); }, "no depth images");
+  expectPairError([&] { ImagePairSource s(dir); }, "no depth images");
 }
 
 TEST(ImagePairs, EightBitDepthIsRefused) {
@@ -384,7 +384,7 @@ TEST(ImagePairs, EightBitDepthIsRefused) {
   write(dir / "a_depth.png", cv::Mat(6, 8, CV_8UC1, cv::Scalar(100)));
   ImagePairSource source(dir.string());
   Frame f;
-  expectError([&] { source.next(f); }, "a_depth.png: depth image is 8-bit; expected 16-bit millimetres");
+  expectPairError([&] { source.next(f); }, "a_depth.png: depth image is 8-bit; expected 16-bit millimetres");
 }
 
 TEST(ImagePairs, ColourDepthIsRefused) {
@@ -392,7 +392,7 @@ TEST(ImagePairs, ColourDepthIsRefused) {
   write(dir / "a_depth.png", cv::Mat(6, 8, CV_16UC3, cv::Scalar(100, 100, 100)));
   ImagePairSource source(dir.string());
   Frame f;
-  expectError([&] { source.next(f); }, "a_depth.png: depth image has 3 channels");
+  expectPairError([&] { source.next(f); }, "a_depth.png: depth image has 3 channels");
 }
 
 TEST(ImagePairs, UnpairedImagesAreErrors) {
@@ -400,22 +400,22 @@ TEST(ImagePairs, UnpairedImagesAreErrors) {
   write(dir / "a_depth.png", syntheticDepth(8, 6));
   write(dir / "a_rgb.png", syntheticColor(8, 6));
   write(dir / "b_depth.png", syntheticDepth(8, 6));
-  expectError([&] { ImagePairSource s(dir.string()); }, "1 depth image(s) without a colour partner, first b_depth.png");
+  expectPairError([&] { ImagePairSource s(dir.string()); }, "1 depth image(s) without a colour partner, first b_depth.png");
   fs::remove(dir / "b_depth.png");
   write(dir / "c_rgb.png", syntheticColor(8, 6));
-  expectError([&] { ImagePairSource s(dir.string()); }, "colour image(s) without a depth partner, first c_rgb.png");
+  expectPairError([&] { ImagePairSource s(dir.string()); }, "colour image(s) without a depth partner, first c_rgb.png");
   fs::remove(dir / "c_rgb.png");
   write(dir / "a_depth.tiff", syntheticDepth(8, 6));
-  expectError([&] { ImagePairSource s(dir.string()); }, "two depth images for frame 'a'");
+  expectPairError([&] { ImagePairSource s(dir.string()); }, "two depth images for frame 'a'");
 }
 
 TEST(ImagePairs, CorruptImageBytes) {
-  expectError([] { decodeImagePair("", "", "m.png"); }, "m.png: empty image file");
-  expectError([] { decodeImagePair("hello world", "", "m.png"); }, "not a PNG, TIFF or JPEG");
+  expectPairError([] { decodeImagePair("", "", "m.png"); }, "m.png: empty image file");
+  expectPairError([] { decodeImagePair("hello world", "", "m.png"); }, "not a PNG, TIFF or JPEG");
   std::vector<uchar> png;
   cv::imencode(".png", syntheticDepth(32, 24), png);
   const std::string truncated(png.begin(), png.begin() + static_cast<long>(png.size() / 2));
-  expectError([&] { decodeImagePair(truncated, "", "t.png"); }, "t.png: cannot decode image");
+  expectPairError([&] { decodeImagePair(truncated, "", "t.png"); }, "t.png: cannot decode image");
   // A forged header asking for 100000 x 100000 pixels is refused before decoding.
   std::string huge(png.begin(), png.end());
   for (int i : {16, 20}) {
@@ -424,9 +424,9 @@ TEST(ImagePairs, CorruptImageBytes) {
     huge[static_cast<std::size_t>(i) + 2] = static_cast<char>(0x86);
     huge[static_cast<std::size_t>(i) + 3] = static_cast<char>(0xa0);
   }
-  expectError([&] { decodeImagePair(huge, "", "h.png"); }, "h.png: image header gives 100000x100000 pixels");
+  expectPairError([&] { decodeImagePair(huge, "", "h.png"); }, "h.png: image header gives 100000x100000 pixels");
   // Colour bytes are checked as well, naming the same in-memory source.
-  expectError([&] { decodeImagePair(std::string(png.begin(), png.end()), "GIF89a", "p.png"); }, "not a PNG, TIFF or JPEG");
+  expectPairError([&] { decodeImagePair(std::string(png.begin(), png.end()), "GIF89a", "p.png"); }, "not a PNG, TIFF or JPEG");
 }
 
 // ---- name stamps ---------------------------------------------------------------------------------
@@ -468,44 +468,44 @@ TEST(IntrinsicsYaml, WriteReadRoundTripIsExact) {
   const Intrinsics k{525.123456789012345, 0.1 + 0.2, 319.5, 1.0 / 3.0, 641, 479};
   writeIntrinsicsYaml(path, k);
   EXPECT_EQ(readIntrinsicsYaml(path), k);
-  expectError([&] { writeIntrinsicsYaml(path, Intrinsics{}); }, path);
+  expectPairError([&] { writeIntrinsicsYaml(path, Intrinsics{}); }, path);
   EXPECT_EQ(readIntrinsicsYaml(path), k);  // untouched by the failed write
 }
 
 TEST(IntrinsicsYaml, InvalidValuesNameFileAndKey) {
   const std::string base = "fy: 525\ncx: 319.5\ncy: 239.5\nwidth: 640\nheight: 480\n";
-  expectError([&] { parseIntrinsicsYaml("fx: 0\n" + base, "k.yaml"); }, "k.yaml: key 'fx' must be positive");
-  expectError([&] { parseIntrinsicsYaml("fx: -525\n" + base, "k.yaml"); }, "k.yaml: key 'fx' must be positive");
-  expectError([&] { parseIntrinsicsYaml("fx: .nan\n" + base, "k.yaml"); }, "k.yaml: key 'fx' is not finite");
-  expectError([&] { parseIntrinsicsYaml("fx: .inf\n" + base, "k.yaml"); }, "key 'fx' is not finite");
-  expectError([&] { parseIntrinsicsYaml("fx: abc\n" + base, "k.yaml"); }, "key 'fx' is not a number");
-  expectError([&] { parseIntrinsicsYaml(base, "k.yaml"); }, "k.yaml: missing key 'fx'");
-  expectError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 1\ncy: 1\nwidth: 0\nheight: 480\n", "k.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml("fx: 0\n" + base, "k.yaml"); }, "k.yaml: key 'fx' must be positive");
+  expectPairError([&] { parseIntrinsicsYaml("fx: -525\n" + base, "k.yaml"); }, "k.yaml: key 'fx' must be positive");
+  expectPairError([&] { parseIntrinsicsYaml("fx: .nan\n" + base, "k.yaml"); }, "k.yaml: key 'fx' is not finite");
+  expectPairError([&] { parseIntrinsicsYaml("fx: .inf\n" + base, "k.yaml"); }, "key 'fx' is not finite");
+  expectPairError([&] { parseIntrinsicsYaml("fx: abc\n" + base, "k.yaml"); }, "key 'fx' is not a number");
+  expectPairError([&] { parseIntrinsicsYaml(base, "k.yaml"); }, "k.yaml: missing key 'fx'");
+  expectPairError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 1\ncy: 1\nwidth: 0\nheight: 480\n", "k.yaml"); },
               "key 'width' must be a positive integer");
-  expectError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 1\ncy: 1\nwidth: 64.5\nheight: 480\n", "k.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 1\ncy: 1\nwidth: 64.5\nheight: 480\n", "k.yaml"); },
               "key 'width' must be a positive integer");
-  expectError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 700\ncy: 1\nwidth: 640\nheight: 480\n", "k.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml("fx: 1\nfy: 1\ncx: 700\ncy: 1\nwidth: 640\nheight: 480\n", "k.yaml"); },
               "key 'cx' = 700");
-  expectError([&] { parseIntrinsicsYaml("fx: [1]\n" + base, "k.yaml"); }, "key 'fx' must be a number");
-  expectError([&] { parseIntrinsicsYaml("- 1\n- 2\n", "k.yaml"); }, "not a YAML map");
-  expectError([&] { parseIntrinsicsYaml("fx: [1\n", "k.yaml"); }, "k.yaml: invalid YAML");
-  expectError([&] { parseIntrinsicsYaml("camera_matrix: {data: [1,0,1,0,1,1,0,0,1]}\nfx: 1\n", "k.yaml"); }, "mixes");
-  expectError([&] { parseIntrinsicsYaml("foo: 1\n", "k.yaml"); }, "no intrinsics found");
+  expectPairError([&] { parseIntrinsicsYaml("fx: [1]\n" + base, "k.yaml"); }, "key 'fx' must be a number");
+  expectPairError([&] { parseIntrinsicsYaml("- 1\n- 2\n", "k.yaml"); }, "not a YAML map");
+  expectPairError([&] { parseIntrinsicsYaml("fx: [1\n", "k.yaml"); }, "k.yaml: invalid YAML");
+  expectPairError([&] { parseIntrinsicsYaml("camera_matrix: {data: [1,0,1,0,1,1,0,0,1]}\nfx: 1\n", "k.yaml"); }, "mixes");
+  expectPairError([&] { parseIntrinsicsYaml("foo: 1\n", "k.yaml"); }, "no intrinsics found");
 }
 
 TEST(IntrinsicsYaml, InvalidRosValues) {
   auto ros = [](const std::string& data, const std::string& extra = "") {
     return "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [" + data + "]\n" + extra;
   };
-  expectError([&] { parseIntrinsicsYaml(ros("0, 0, 320, 0, 525, 240, 0, 0, 1"), "c.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml(ros("0, 0, 320, 0, 525, 240, 0, 0, 1"), "c.yaml"); },
               "c.yaml: key 'camera_matrix.data[0] (fx)' must be positive");
-  expectError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, -5, 240, 0, 0, 1"), "c.yaml"); }, "data[4] (fy)' must be positive");
-  expectError([&] { parseIntrinsicsYaml(ros("525, 0, .nan, 0, 525, 240, 0, 0, 1"), "c.yaml"); }, "data[2]' is not finite");
-  expectError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, 525, 240, 0, 0"), "c.yaml"); }, "list of 9 numbers");
-  expectError([&] { parseIntrinsicsYaml(ros("525, 1, 320, 0, 525, 240, 0, 0, 1"), "c.yaml"); }, "skew");
-  expectError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, 525, 240, 0, 0, 1", "distortion_coefficients:\n  data: [0.1, 0, 0, 0, 0]\n"), "c.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, -5, 240, 0, 0, 1"), "c.yaml"); }, "data[4] (fy)' must be positive");
+  expectPairError([&] { parseIntrinsicsYaml(ros("525, 0, .nan, 0, 525, 240, 0, 0, 1"), "c.yaml"); }, "data[2]' is not finite");
+  expectPairError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, 525, 240, 0, 0"), "c.yaml"); }, "list of 9 numbers");
+  expectPairError([&] { parseIntrinsicsYaml(ros("525, 1, 320, 0, 525, 240, 0, 0, 1"), "c.yaml"); }, "skew");
+  expectPairError([&] { parseIntrinsicsYaml(ros("525, 0, 320, 0, 525, 240, 0, 0, 1", "distortion_coefficients:\n  data: [0.1, 0, 0, 0, 0]\n"), "c.yaml"); },
               "non-zero lens distortion");
-  expectError([&] { parseIntrinsicsYaml("image_width: -640\nimage_height: 480\ncamera_matrix: {data: [1,0,1,0,1,1,0,0,1]}\n", "c.yaml"); },
+  expectPairError([&] { parseIntrinsicsYaml("image_width: -640\nimage_height: 480\ncamera_matrix: {data: [1,0,1,0,1,1,0,0,1]}\n", "c.yaml"); },
               "key 'image_width' must be a positive integer");
 }
 
@@ -513,5 +513,5 @@ TEST(IntrinsicsYaml, BadIntrinsicsFileFailsTheSource) {
   const fs::path dir = test::tempDir();
   write(dir / "depth/0.png", syntheticDepth(8, 6));
   writeText(dir / "intrinsics.yaml", "fx: -1\nfy: 1\ncx: 1\ncy: 1\nwidth: 8\nheight: 6\n");
-  expectError([&] { ImagePairSource s(dir.string()); }, "intrinsics.yaml: key 'fx' must be positive");
+  expectPairError([&] { ImagePairSource s(dir.string()); }, "intrinsics.yaml: key 'fx' must be positive");
 }

@@ -15,7 +15,7 @@ using namespace rgbd_people;
 
 namespace {
 
-std::vector<TrackFrame> sampleTracks() {
+std::vector<TrackFrame> sampleMotTracks() {
   std::vector<TrackFrame> frames(2);
   frames[0].frame = 0;
   frames[1].frame = 1;
@@ -54,7 +54,7 @@ std::string errorOf(const std::string& text) {
 
 TEST(Mot, TracksRoundTripAndOneBasedFrames) {
   const std::string path = test::tempDir() + "/tracks.txt";
-  writeMot(path, sampleTracks());
+  writeMot(path, sampleMotTracks());
   const std::string text = readFile(path);
   EXPECT_EQ(text.substr(0, text.find('\n')), "1,1,100.5,50.25,40.125,120.0000000000001,0.87654321,2.5,-0.75,0");
   const auto rows = readMot(path);
@@ -62,7 +62,7 @@ TEST(Mot, TracksRoundTripAndOneBasedFrames) {
   EXPECT_EQ(rows[0].frame, 1);
   EXPECT_EQ(rows[0].frameIndex(), 0);
   EXPECT_EQ(rows[0].id, 1);
-  EXPECT_EQ(rows[0].box, sampleTracks()[0].tracks[0].box);  // exact
+  EXPECT_EQ(rows[0].box, sampleMotTracks()[0].tracks[0].box);  // exact
   EXPECT_EQ(rows[0].confidence, 0.87654321);
   EXPECT_EQ(rows[0].xyz, Eigen::Vector3d(2.5, -0.75, 0.0));
   EXPECT_FALSE(rows[0].ground_truth);
@@ -76,7 +76,7 @@ TEST(Mot, TrackFilter) {
   MotTrackFilter f;
   f.include_new = false;
   f.include_invisible = false;
-  const auto frames = sampleTracks();
+  const auto frames = sampleMotTracks();
   EXPECT_EQ(toMotRows(frames[0], f).size(), 1u);
   EXPECT_EQ(toMotRows(frames[1], f).size(), 0u);
   f = MotTrackFilter();
@@ -147,7 +147,7 @@ TEST(Mot, MalformedRowsNameFileAndLine) {
 TEST(Mot, WriterRejectsBadBoxesAndLeavesNoFile) {
   const std::string dir = test::tempDir();
   const std::string path = dir + "/out.txt";
-  auto frames = sampleTracks();
+  auto frames = sampleMotTracks();
   frames[1].tracks[0].box.width = std::numeric_limits<double>::infinity();
   EXPECT_THROW(writeMot(path, frames), Error);
   EXPECT_FALSE(fs::exists(path));
@@ -181,7 +181,7 @@ TEST(Mot, WriterWithoutCommitLeavesExistingFileUntouched) {
   writeFileAtomic(path, "old\n");
   {
     MotWriter w(path);
-    for (const auto& f : sampleTracks()) w.write(f);
+    for (const auto& f : sampleMotTracks()) w.write(f);
     EXPECT_EQ(w.rowCount(), 3u);
   }
   EXPECT_EQ(readFile(path), "old\n");

@@ -23,7 +23,7 @@ using namespace rgbd_people;
 
 namespace {
 
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const float kNaNf = std::numeric_limits<float>::quiet_NaN();
 
 // A small organized cloud with NaN holes, awkward float values and colour.
 Frame makeFrame(int width = 8, int height = 6, bool colour = true) {
@@ -36,7 +36,7 @@ Frame makeFrame(int width = 8, int height = 6, bool colour = true) {
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
       cv::Vec3f p(coord(rng), coord(rng), 0.5f + std::abs(coord(rng)));
-      if ((u + 2 * v) % 7 == 3) p = cv::Vec3f(kNaN, kNaN, kNaN);
+      if ((u + 2 * v) % 7 == 3) p = cv::Vec3f(kNaNf, kNaNf, kNaNf);
       f.points.at<cv::Vec3f>(v, u) = p;
       if (colour) f.color.at<cv::Vec3b>(v, u) = cv::Vec3b(uint8_t(u * 31), uint8_t(v * 40 + 1), uint8_t(255 - u * v));
     }
@@ -76,7 +76,7 @@ std::string writeBytes(const std::string& dir, const std::string& name, const st
 }
 
 // Expects parsePcd(bytes) to throw a one-line Error naming `source` and containing `phrase`.
-void expectError(const std::string& bytes, const std::string& phrase, const std::string& source = "bad.pcd") {
+void expectPcdError(const std::string& bytes, const std::string& phrase, const std::string& source = "bad.pcd") {
   try {
     parsePcd(bytes, source);
     FAIL() << "no error; expected one about: " << phrase;
@@ -186,7 +186,7 @@ TEST_P(PcdRoundTrip, UnorganizedCloudReadsAsPointsButNotAsFrame) {
   c.height = 1;
   c.fields = {{"x", 4, 'F', 1}, {"y", 4, 'F', 1}, {"z", 4, 'F', 1}, {"rgba", 4, 'U', 1}};
   for (int i = 0; i < 5; ++i) {
-    c.cloud.xyz.emplace_back(0.25f * i, -1.0f * i, i == 2 ? kNaN : 1.0f + i);
+    c.cloud.xyz.emplace_back(0.25f * i, -1.0f * i, i == 2 ? kNaNf : 1.0f + i);
     c.cloud.bgr.emplace_back(uint8_t(i), uint8_t(10 * i), uint8_t(200 + i));
   }
   const PcdCloud back = parsePcd(encodePcd(c, GetParam()), "flat.pcd");
@@ -212,7 +212,7 @@ TEST(Pcd, DepthOnlyFrameIsBackProjected) {
   Frame f;
   f.source = "depth";
   f.depth = cv::Mat(4, 4, CV_32FC1, cv::Scalar(2.0f));
-  f.depth.at<float>(1, 1) = kNaN;
+  f.depth.at<float>(1, 1) = kNaNf;
   f.depth_intrinsics = Intrinsics::kinectV1().resized(4, 4);
   const PcdCloud c = frameToPcd(f);
   ASSERT_EQ(c.size(), 16u);
@@ -285,77 +285,77 @@ TEST(PcdErrors, MissingFile) {
 
 TEST(PcdErrors, TruncatedBinary) {
   const std::string bytes = encodePcd(frameToPcd(makeFrame()), PcdEncoding::Binary);
-  expectError(bytes.substr(0, bytes.size() - 1), "truncated: header says 48 points of 16 bytes (768 bytes) but binary DATA holds 767 bytes");
-  expectError(bytes.substr(0, bytes.find("DATA binary") + 12), "binary DATA holds 0 bytes");
+  expectPcdError(bytes.substr(0, bytes.size() - 1), "truncated: header says 48 points of 16 bytes (768 bytes) but binary DATA holds 767 bytes");
+  expectPcdError(bytes.substr(0, bytes.find("DATA binary") + 12), "binary DATA holds 0 bytes");
 }
 
 TEST(PcdErrors, TruncatedCompressed) {
   const std::string bytes = encodePcd(frameToPcd(makeFrame()), PcdEncoding::BinaryCompressed);
-  expectError(bytes.substr(0, bytes.size() - 10), "truncated: binary_compressed DATA announces");
+  expectPcdError(bytes.substr(0, bytes.size() - 10), "truncated: binary_compressed DATA announces");
   const std::size_t data = bytes.find("binary_compressed\n") + 18;
-  expectError(bytes.substr(0, data + 5), "less than its 8-byte size header");
+  expectPcdError(bytes.substr(0, data + 5), "less than its 8-byte size header");
 }
 
 TEST(PcdErrors, PointsInconsistentWithWidthTimesHeight) {
   std::string bytes = encodePcd(frameToPcd(makeFrame()), PcdEncoding::Binary);
   bytes.replace(bytes.find("POINTS 48"), 9, "POINTS 47");
-  expectError(bytes, "header says POINTS 47 but WIDTH x HEIGHT = 8 x 6 = 48");
+  expectPcdError(bytes, "header says POINTS 47 but WIDTH x HEIGHT = 8 x 6 = 48");
 }
 
 TEST(PcdErrors, UnknownDataKind) {
-  expectError(std::string(kHeaderXYZ) + "DATA binary_lz4\n", "unknown DATA kind 'binary_lz4'");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA binary_lz4\n", "unknown DATA kind 'binary_lz4'");
 }
 
 TEST(PcdErrors, NonNumericAsciiValue) {
-  expectError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 five 6\n", "ascii line 13: 'five' is not a valid F4 value (field 'y')");
-  expectError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5\n", "ascii line 13: 2 values but the header needs 3");
-  expectError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n", "truncated: ascii DATA holds 1 points but the header says 2");
-  expectError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5 6\n7 8 9\n", "more data lines than the 2 POINTS");
-  expectError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5 1e999\n", "'1e999' is not a valid F4 value");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 five 6\n", "ascii line 13: 'five' is not a valid F4 value (field 'y')");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5\n", "ascii line 13: 2 values but the header needs 3");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n", "truncated: ascii DATA holds 1 points but the header says 2");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5 6\n7 8 9\n", "more data lines than the 2 POINTS");
+  expectPcdError(std::string(kHeaderXYZ) + "DATA ascii\n1 2 3\n4 5 1e999\n", "'1e999' is not a valid F4 value");
 }
 
 TEST(PcdErrors, MissingXYZ) {
-  expectError(
+  expectPcdError(
       "VERSION 0.7\nFIELDS x y intensity\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
       "the cloud has no z field");
-  expectError("VERSION 0.7\nFIELDS rgb\nSIZE 4\nTYPE F\nCOUNT 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1\n",
+  expectPcdError("VERSION 0.7\nFIELDS rgb\nSIZE 4\nTYPE F\nCOUNT 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1\n",
               "the cloud has no x, y, z field");
 }
 
 TEST(PcdErrors, InconsistentHeaders) {
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "header lists 3 FIELDS but 2 SIZE values");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "header lists 3 FIELDS but 2 COUNT values");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "field 'z': SIZE '3' is not 1, 2, 4 or 8");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "a float (TYPE F) must have SIZE 4 or 8");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F X\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F X\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "TYPE 'X' is not F, U or I");
-  expectError("VERSION 0.7\nFIELDS x y x\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y x\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "field 'x': appears twice");
-  expectError("VERSION 0.7\nWIDTH 1\nWIDTH 1\n", "appears twice");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n", "the header has no POINTS line");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n", "the header has no DATA line");
-  expectError("VERSION 0.5\n", "unsupported version '0.5'");
-  expectError("VERSION 0.7\nFOO 1\n", "unknown keyword 'FOO'");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -1\n", "'-1' is not a non-negative integer");
-  expectError(
+  expectPcdError("VERSION 0.7\nWIDTH 1\nWIDTH 1\n", "appears twice");
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n", "the header has no POINTS line");
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n", "the header has no DATA line");
+  expectPcdError("VERSION 0.5\n", "unsupported version '0.5'");
+  expectPcdError("VERSION 0.7\nFOO 1\n", "unknown keyword 'FOO'");
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -1\n", "'-1' is not a non-negative integer");
+  expectPcdError(
       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n",
       "is absurdly large");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA binary\n", "the cloud is empty");
-  expectError(
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA binary\n", "the cloud is empty");
+  expectPcdError(
       "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 100000\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n",
       "COUNT '100000' is not between 1 and 65536");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 2 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 2 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "the quaternion is not of unit length");
-  expectError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 nan 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 nan 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
               "'nan' is not a finite number");
-  expectError("VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n",
+  expectPcdError("VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4\n",
               "colour field 'rgb' must have SIZE 4");
-  expectError("", "no DATA line");
-  expectError(std::string("\x89PNG\r\n\x1a\n", 8), "unknown keyword '?PNG'");
+  expectPcdError("", "no DATA line");
+  expectPcdError(std::string("\x89PNG\r\n\x1a\n", 8), "unknown keyword '?PNG'");
 }
 
 TEST(PcdErrors, CompressedSizesChecked) {
@@ -363,12 +363,12 @@ TEST(PcdErrors, CompressedSizesChecked) {
   const std::size_t data = bytes.find("binary_compressed\n") + 18;
   std::string wrong = bytes;
   wrong[data + 4] = static_cast<char>(wrong[data + 4] + 1);  // uncompressed size 769
-  expectError(wrong, "announces 769 uncompressed bytes but 48 points of 16 bytes need 768");
+  expectPcdError(wrong, "announces 769 uncompressed bytes but 48 points of 16 bytes need 768");
   // A huge cloud announced with a tiny payload: rejected before allocating.
   const std::string huge =
       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 16384\nHEIGHT 16384\nPOINTS 268435456\nDATA binary_compressed\n" +
       std::string("\x04\x00\x00\x00\x00\x00\x00\xc0\x00\x00\x00\x00", 12);
-  expectError(huge, "cannot expand to");
+  expectPcdError(huge, "cannot expand to");
 }
 
 TEST(PcdErrors, LzfGarbageInAFile) {
@@ -376,12 +376,12 @@ TEST(PcdErrors, LzfGarbageInAFile) {
   const std::size_t data = bytes.find("binary_compressed\n") + 18 + 8;
   // Replace the payload's first control byte by a back-reference into nothing.
   bytes[data] = '\xe0';
-  expectError(bytes, "LZF data corrupt: ");
+  expectPcdError(bytes, "LZF data corrupt: ");
   // Random bytes of the announced length.
   std::string garbage = bytes;
   std::mt19937 rng(11);
   for (std::size_t i = data; i < garbage.size(); ++i) garbage[i] = static_cast<char>(rng());
-  expectError(garbage, "LZF data corrupt: ");
+  expectPcdError(garbage, "LZF data corrupt: ");
 }
 
 TEST(PcdErrors, EmptyFolder) {
@@ -441,8 +441,8 @@ TEST(Pcd, AsciiIntegerRangesChecked) {
   const std::string header =
       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 1\nTYPE F F U\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n";
   EXPECT_EQ(parsePcd(header + "1 2 255\n", "u.pcd").cloud.xyz[0].z(), 255.f);
-  expectError(header + "1 2 256\n", "'256' is not a valid U1 value");
-  expectError(header + "1 2 -1\n", "'-1' is not a valid U1 value");
+  expectPcdError(header + "1 2 256\n", "'256' is not a valid U1 value");
+  expectPcdError(header + "1 2 -1\n", "'-1' is not a valid U1 value");
 }
 
 TEST(Pcd, IntrinsicsOverrideAndFallback) {

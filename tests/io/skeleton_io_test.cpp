@@ -45,7 +45,7 @@ std::string utkRow(long frame, double dx = 0.0) {
 
 // Runs `f`, expects an Error whose message contains every string of `parts`.
 template <class F>
-void expectError(F&& f, std::initializer_list<std::string> parts) {
+void expectSkeletonError(F&& f, std::initializer_list<std::string> parts) {
   try {
     f();
     ADD_FAILURE() << "no Error thrown";
@@ -226,9 +226,9 @@ TEST(MsrAction3d, NameScheme) {
   EXPECT_EQ(s.name, "fuzz");
   EXPECT_EQ(s.action, "");
   EXPECT_EQ(s.subject, -1);
-  expectError([] { parseMsrAction3dSkeleton(msrFrame(), "a21_s01_e01_skeleton3D.txt"); },
+  expectSkeletonError([] { parseMsrAction3dSkeleton(msrFrame(), "a21_s01_e01_skeleton3D.txt"); },
               {"a21_s01_e01_skeleton3D.txt: ", "outside 1..20"});
-  expectError([] { parseMsrAction3dSkeleton(msrFrame(), "a00_s01_e01_skeleton3D.txt"); }, {"outside 1..20"});
+  expectSkeletonError([] { parseMsrAction3dSkeleton(msrFrame(), "a00_s01_e01_skeleton3D.txt"); }, {"outside 1..20"});
 }
 
 TEST(MsrAction3d, AllZeroSequenceIsFlagged) {
@@ -274,37 +274,37 @@ TEST(MsrAction3d, ToleratesCrlfAndBlankLines) {
 
 TEST(MsrAction3d, Errors) {
   const std::string good = msrFrame() + msrFrame();
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 7, "0.1 0.2 2.0"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 7, "0.1 0.2 2.0"), "f.txt"); },
               {"f.txt: ", "line 7", "3 columns, expected 4"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 3, "0.1 0.2 2.0 1 5"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 3, "0.1 0.2 2.0 1 5"), "f.txt"); },
               {"line 3", "5 columns"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 22, "0.1 abc 2.0 1"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 22, "0.1 abc 2.0 1"), "f.txt"); },
               {"f.txt: line 22", "'abc' is not a number"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 2, "0.1 0.2 2.0x 1"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 2, "0.1 0.2 2.0x 1"), "f.txt"); },
               {"line 2", "not a number"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 40, "nan 0.2 2.0 1"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 40, "nan 0.2 2.0 1"), "f.txt"); },
               {"line 40", "not finite"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 40, "0.1 0.2 2.0 -inf"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 40, "0.1 0.2 2.0 -inf"), "f.txt"); },
               {"line 40", "confidence", "not finite"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 1, "0.1 0.2 1e999 1"), "f.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 1, "0.1 0.2 1e999 1"), "f.txt"); },
               {"line 1", "out of range"});
   // truncated last frame (21 rows)
-  expectError([&] { parseMsrAction3dSkeleton(good.substr(0, good.find('\n') + 1) + msrFrame(), "t.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(good.substr(0, good.find('\n') + 1) + msrFrame(), "t.txt"); },
               {"t.txt: line 21", "truncated", "21 rows"});
-  expectError([&] { parseMsrAction3dSkeleton(good + "0.1 0.2 2.0 1\n", "t.txt"); }, {"line 41", "truncated"});
-  expectError([] { parseMsrAction3dSkeleton("", "e.txt"); }, {"e.txt: ", "empty"});
-  expectError([] { parseMsrAction3dSkeleton(" \n\n", "e.txt"); }, {"empty"});
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(good + "0.1 0.2 2.0 1\n", "t.txt"); }, {"line 41", "truncated"});
+  expectSkeletonError([] { parseMsrAction3dSkeleton("", "e.txt"); }, {"e.txt: ", "empty"});
+  expectSkeletonError([] { parseMsrAction3dSkeleton(" \n\n", "e.txt"); }, {"empty"});
   // screen coordinates (pixels and depth) instead of metres
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 20, "155 64 1950 0"), "s.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 20, "155 64 1950 0"), "s.txt"); },
               {"s.txt: line 20", "Head", "not a position in metres"});
-  expectError([&] { parseMsrAction3dSkeleton(replaceLine(good, 4, "0.1 0.2 -2 1"), "s.txt"); }, {"line 4"});
-  expectError([] { readMsrAction3dSkeleton("/nonexistent/a01_s01_e01_skeleton3D.txt"); },
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(replaceLine(good, 4, "0.1 0.2 -2 1"), "s.txt"); }, {"line 4"});
+  expectSkeletonError([] { readMsrAction3dSkeleton("/nonexistent/a01_s01_e01_skeleton3D.txt"); },
               {"/nonexistent/a01_s01_e01_skeleton3D.txt: ", "no such file"});
-  expectError([] { readMsrAction3dDataset("/nonexistent_folder"); }, {"/nonexistent_folder: "});
-  expectError([] { readMsrAction3dDataset(test::tempDir()); }, {"no aXX_sYY_eZZ_skeleton3D.txt"});
+  expectSkeletonError([] { readMsrAction3dDataset("/nonexistent_folder"); }, {"/nonexistent_folder: "});
+  expectSkeletonError([] { readMsrAction3dDataset(test::tempDir()); }, {"no aXX_sYY_eZZ_skeleton3D.txt"});
   IoOptions bad;
   bad.default_frame_period = 0.0;
-  expectError([&] { parseMsrAction3dSkeleton(good, "f.txt", bad); }, {"default_frame_period"});
+  expectSkeletonError([&] { parseMsrAction3dSkeleton(good, "f.txt", bad); }, {"default_frame_period"});
 }
 
 // ---- UTKinect, generated ------------------------------------------------------------------
@@ -349,29 +349,29 @@ TEST(Utkinect, Errors) {
   const std::string good = utkRow(10) + utkRow(12) + utkRow(14);
   std::string short_row = utkRow(12);
   short_row = short_row.substr(0, short_row.rfind("  2"));  // drop the last z
-  expectError([&] { parseUtkinectJoints(replaceLine(good, 2, short_row), "j.txt"); },
+  expectSkeletonError([&] { parseUtkinectJoints(replaceLine(good, 2, short_row), "j.txt"); },
               {"j.txt: line 2", "60 columns, expected 61"});
   std::string long_row = utkRow(14);
   long_row = long_row.substr(0, long_row.find('\n')) + " 1";
-  expectError([&] { parseUtkinectJoints(replaceLine(good, 3, long_row), "j.txt"); },
+  expectSkeletonError([&] { parseUtkinectJoints(replaceLine(good, 3, long_row), "j.txt"); },
               {"line 3", "62 columns"});
   std::string bad = utkRow(12);
   bad.replace(bad.find("2.002"), 5, "2.0o2");
-  expectError([&] { parseUtkinectJoints(replaceLine(good, 2, bad), "j.txt"); }, {"line 2", "'2.0o2' is not a number"});
+  expectSkeletonError([&] { parseUtkinectJoints(replaceLine(good, 2, bad), "j.txt"); }, {"line 2", "'2.0o2' is not a number"});
   bad = utkRow(12);
   bad.replace(bad.find("2.002"), 5, "NaN");
-  expectError([&] { parseUtkinectJoints(replaceLine(good, 2, bad), "j.txt"); }, {"line 2", "not finite"});
-  expectError([&] { parseUtkinectJoints(utkRow(10) + utkRow(8), "j.txt"); },
+  expectSkeletonError([&] { parseUtkinectJoints(replaceLine(good, 2, bad), "j.txt"); }, {"line 2", "not finite"});
+  expectSkeletonError([&] { parseUtkinectJoints(utkRow(10) + utkRow(8), "j.txt"); },
               {"line 2", "frame number 8 after 10"});
-  expectError([&] { parseUtkinectJoints("-" + utkRow(10), "j.txt"); }, {"line 1", "'-10'", "non-negative integer"});
-  expectError([&] { parseUtkinectJoints("1.5" + utkRow(10).substr(2), "j.txt"); }, {"line 1", "'1.5'"});
-  expectError([&] { parseUtkinectJoints(utkRow(10).substr(0, 40), "j.txt"); }, {"line 1", "columns"});
-  expectError([&] { parseUtkinectJoints(utkRow(10, 200.0), "j.txt"); }, {"line 1", "not a position in metres"});
+  expectSkeletonError([&] { parseUtkinectJoints("-" + utkRow(10), "j.txt"); }, {"line 1", "'-10'", "non-negative integer"});
+  expectSkeletonError([&] { parseUtkinectJoints("1.5" + utkRow(10).substr(2), "j.txt"); }, {"line 1", "'1.5'"});
+  expectSkeletonError([&] { parseUtkinectJoints(utkRow(10).substr(0, 40), "j.txt"); }, {"line 1", "columns"});
+  expectSkeletonError([&] { parseUtkinectJoints(utkRow(10, 200.0), "j.txt"); }, {"line 1", "not a position in metres"});
   // a dropped duplicate is still validated
-  expectError([&] { parseUtkinectJoints(utkRow(10) + utkRow(10, 200.0), "j.txt"); }, {"line 2", "metres"});
-  expectError([] { parseUtkinectJoints("\n", "j.txt"); }, {"j.txt: ", "empty"});
-  expectError([] { readUtkinectJoints("/nonexistent/joints_s01_e01.txt"); }, {"/nonexistent/joints_s01_e01.txt: "});
-  expectError([] { readUtkinectJoints(test::tempDir()); }, {"not a regular file"});
+  expectSkeletonError([&] { parseUtkinectJoints(utkRow(10) + utkRow(10, 200.0), "j.txt"); }, {"line 2", "metres"});
+  expectSkeletonError([] { parseUtkinectJoints("\n", "j.txt"); }, {"j.txt: ", "empty"});
+  expectSkeletonError([] { readUtkinectJoints("/nonexistent/joints_s01_e01.txt"); }, {"/nonexistent/joints_s01_e01.txt: "});
+  expectSkeletonError([] { readUtkinectJoints(test::tempDir()); }, {"not a regular file"});
 }
 
 // ---- UTKinect labels, generated -------------------------------------------------------------
@@ -396,7 +396,7 @@ TEST(UtkinectLabels, ParsesSegmentsAndAbsentActions) {
 
 TEST(UtkinectLabels, Errors) {
   auto bad = [](const std::string& text, std::initializer_list<std::string> parts) {
-    expectError([&] { parseUtkinectLabels(text, "L.txt"); }, parts);
+    expectSkeletonError([&] { parseUtkinectLabels(text, "L.txt"); }, parts);
   };
   bad("walk: 1 2\n", {"L.txt: line 1", "before any sequence"});
   bad("s01_e01\nwalk: 1\n", {"line 2", "expected 'action: start end'"});
@@ -413,7 +413,7 @@ TEST(UtkinectLabels, Errors) {
   bad("s01_e01\n\nsomething else\n", {"line 3", "expected a sequence name"});
   bad("s01e01\n", {"line 1"});
   bad("", {"L.txt: ", "no sequence"});
-  expectError([] { readUtkinectLabels("/nonexistent/actionLabel.txt"); }, {"/nonexistent/actionLabel.txt: "});
+  expectSkeletonError([] { readUtkinectLabels("/nonexistent/actionLabel.txt"); }, {"/nonexistent/actionLabel.txt: "});
 }
 
 // Found while fuzzing: std::regex (since replaced) overflowed the stack on a ~50 KB label or
@@ -423,10 +423,10 @@ TEST(UtkinectLabels, HugeTokensAreRejectedWithoutCrashing) {
   const auto ok = parseUtkinectLabels("s01_e01\n" + huge + ": 1 2\n", "L.txt").at("s01_e01");
   ASSERT_EQ(ok.size(), 1u);
   EXPECT_EQ(ok[0].label.size(), huge.size());
-  expectError([&] { parseUtkinectLabels("s01_e01\n" + huge + "-" + huge + ": 1 2\n", "L.txt"); },
+  expectSkeletonError([&] { parseUtkinectLabels("s01_e01\n" + huge + "-" + huge + ": 1 2\n", "L.txt"); },
               {"line 2", "bad action label"});
-  expectError([&] { parseUtkinectLabels(huge + "\n", "L.txt"); }, {"line 1", "expected a sequence name"});
-  expectError([&] { parseUtkinectLabels("s" + std::string(1 << 20, '1') + "_e01\n", "L.txt"); }, {"line 1"});
+  expectSkeletonError([&] { parseUtkinectLabels(huge + "\n", "L.txt"); }, {"line 1", "expected a sequence name"});
+  expectSkeletonError([&] { parseUtkinectLabels("s" + std::string(1 << 20, '1') + "_e01\n", "L.txt"); }, {"line 1"});
   // long source names are matched without regex too
   EXPECT_FALSE(parseMsrAction3dName(std::string(1 << 20, 'a')));
   EXPECT_EQ(parseUtkinectJoints(utkRow(1), "joints_" + huge + ".txt").subject, -1);
@@ -447,9 +447,9 @@ TEST(Utkinect, DatasetFolderAttachesLabels) {
   EXPECT_EQ(all[1].frames.size(), 2u);
   EXPECT_TRUE(readUtkinectDataset(dir, "")[0].segments.empty());
   std::ofstream(dir + "/other.txt") << "s01_e01\nwalk: 1 3\n";
-  expectError([&] { readUtkinectDataset(dir, "other.txt"); }, {"other.txt: ", "no entry for sequence s01_e02"});
-  expectError([&] { readUtkinectDataset(dir, "missing.txt"); }, {"missing.txt: "});
-  expectError([] { readUtkinectDataset(test::tempDir()); }, {"no joints_sNN_eMM.txt"});
+  expectSkeletonError([&] { readUtkinectDataset(dir, "other.txt"); }, {"other.txt: ", "no entry for sequence s01_e02"});
+  expectSkeletonError([&] { readUtkinectDataset(dir, "missing.txt"); }, {"missing.txt: "});
+  expectSkeletonError([] { readUtkinectDataset(test::tempDir()); }, {"no joints_sNN_eMM.txt"});
 }
 
 // ---- real data: MSR Action3D sample -------------------------------------------------------------

@@ -41,7 +41,6 @@ using namespace rgbd_people::baseline;
 
 namespace {
 
-const char* const kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 const char* const kFive = "pcl-five-people/five_people.pcd";
 const char* const kNegatives = "kinect-negatives";
 // PCL's unit test ground plane (camera frame, PCL's sign: normal pointing down).
@@ -49,7 +48,7 @@ const Eigen::Vector4d kFiveGround(-0.0103586, 0.997011, 0.0765573, -1.26614);
 
 PclPeopleOptions unitTestOptions() {
   PclPeopleOptions o;  // defaults = PCL's unit-test settings
-  o.svm_file = test::sharedData(kSvm);
+  o.svm_file = test::sharedData(rgbd_people::test::kPclSvm);
   return o;
 }
 
@@ -97,7 +96,7 @@ Eigen::Vector4d ransacFloor(const Frame& f, double* inlier_fraction) {
 // PCL's test_people_groundBasedPeopleDetectionApp: exactly 5 people with confidence > -1.5.
 TEST(PclBaseline, FivePeopleAsPclUnitTest) {
   RGBDP_REQUIRE_SHARED(kFive);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const Frame f = readFrame(test::sharedData(kFive));
   ASSERT_EQ(f.color.cols, 640);
   ASSERT_EQ(f.color.rows, 480);
@@ -139,7 +138,7 @@ TEST(PclBaseline, FivePeopleAsPclUnitTest) {
 // The same file read by PCL's own reader, made into a Frame by hand: the same clusters, bit for bit.
 TEST(PclBaseline, SameResultAsPclReader) {
   RGBDP_REQUIRE_SHARED(kFive);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   pcl::PointCloud<pcl::PointXYZRGBA> cloud;
   ASSERT_EQ(pcl::io::loadPCDFile(test::sharedData(kFive), cloud), 0);
   ASSERT_EQ(cloud.width, 640u);
@@ -178,7 +177,7 @@ TEST(PclBaseline, SameResultAsPclReader) {
 // within a centimetre.
 TEST(PclBaseline, DepthPathFindsTheSamePeople) {
   RGBDP_REQUIRE_SHARED(kFive);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const Frame f = readFrame(test::sharedData(kFive));
   Frame d = f;
   d.points = cv::Mat();
@@ -197,7 +196,7 @@ TEST(PclBaseline, DepthPathFindsTheSamePeople) {
 // PCL's own decimation (sampling factor 2: QVGA-like depth with the VGA image) still sees people.
 TEST(PclBaseline, SamplingFactorTwo) {
   RGBDP_REQUIRE_SHARED(kFive);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const Frame f = readFrame(test::sharedData(kFive));
   PclPeopleOptions o = unitTestOptions();
   o.sampling_factor = 2;
@@ -212,7 +211,7 @@ TEST(PclBaseline, SamplingFactorTwo) {
 // No people on the kinect-negatives frames (desk-top objects seen from above, floor by RANSAC).
 TEST(PclBaseline, NoPersonOnNegatives) {
   RGBDP_REQUIRE_SHARED(kNegatives);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   PclPeopleDetector pcl(unitTestOptions());
   // The camera is only 0.7 m above this floor, so at heights 1.3-2.3 m no cluster qualifies at all;
   // with heights down to 0.2 m the laptop and the box become candidates that the HOG must reject.
@@ -246,7 +245,7 @@ TEST(PclBaseline, NoPersonOnNegatives) {
 // people of the scenario's ground truth. Checks the world mapping (sensor_pose) and prints what PCL
 // finds; PCL's recall on simulated people is not asserted (that is the realism test's business).
 TEST(PclBaseline, SimulatedFrames) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   sim::WorldOptions config;
   config.sensor.resolution_scale = 0.5;  // QVGA colour and depth
   // The group walks in during the first ~140 frames; frames 0-19 show the room only (its coat stand
@@ -299,7 +298,7 @@ TEST(PclBaseline, SimulatedFrames) {
 }
 
 TEST(PclBaseline, AllNanFrameGivesNothing) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   Frame f;
   f.source = "all-nan";
   f.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar(40, 80, 120));
@@ -320,7 +319,7 @@ TEST(PclBaseline, AllNanFrameGivesNothing) {
 }
 
 TEST(PclBaseline, BadInputThrowsOneLineErrors) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   PclPeopleDetector pcl(unitTestOptions());
   Frame f;
   f.source = "bad.pcd";
@@ -405,7 +404,7 @@ TEST(PclBaseline, FromDetectorOptions) {
 // PCL's time per VGA frame (compute() only, and the conversion), median of 10 runs.
 TEST(PclBaseline, TimePerFrame) {
   RGBDP_REQUIRE_SHARED(kFive);
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   const Frame f = readFrame(test::sharedData(kFive));
   PclPeopleDetector pcl(unitTestOptions());
   int runs = 10;

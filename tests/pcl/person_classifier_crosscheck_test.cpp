@@ -25,7 +25,6 @@ using namespace rgbd_people;
 
 namespace {
 
-const char* const kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 const char* const kFrame = "pcl-five-people/five_people.pcd";
 
 // PCL's people test: Kinect intrinsics and the given ground plane (camera frame).
@@ -82,7 +81,7 @@ std::vector<cv::Rect2d> windows() {
 }  // namespace
 
 TEST(PclClassifierCrossCheck, ScoresWindowsAndFeaturesEqualPclsOnTheFivePeopleFrame) {
-  RGBDP_REQUIRE_SHARED(kSvm);
+  RGBDP_REQUIRE_SHARED(rgbd_people::test::kPclSvm);
   RGBDP_REQUIRE_SHARED(kFrame);
   const Frame frame = pcdToFrame(readPcdFile(test::sharedData(kFrame)));
   ASSERT_EQ(frame.color.type(), CV_8UC3);
@@ -90,8 +89,8 @@ TEST(PclClassifierCrossCheck, ScoresWindowsAndFeaturesEqualPclsOnTheFivePeopleFr
   pcl::PointCloud<pcl::RGB>::Ptr image = test::toPclImage(frame.color);
 
   pcl::people::PersonClassifier<pcl::RGB> theirs;
-  ASSERT_TRUE(theirs.loadSVMFromFile(test::sharedData(kSvm)));
-  const detect::LinearSvm svm = detect::loadLinearSvm(test::sharedData(kSvm));
+  ASSERT_TRUE(theirs.loadSVMFromFile(test::sharedData(rgbd_people::test::kPclSvm)));
+  const detect::LinearSvm svm = detect::loadLinearSvm(test::sharedData(rgbd_people::test::kPclSvm));
   {
     int wh = 0, ww = 0;
     std::vector<float> weights;

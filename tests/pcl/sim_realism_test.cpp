@@ -44,7 +44,6 @@ using namespace rgbd_people::sim;
 
 namespace {
 
-const char* const kSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 // Default thresholds: the detector's for OpenCV's Dalal-Triggs score (-1.0, chosen on the KTP-like
 // world for 0.01 false positives per frame; OpenCV's own detect() uses 0); PCL's people detector app
 // (pcl_ground_based_rgbd_people_detector --conf) and its unit test keep people with confidence > -1.5.
@@ -80,10 +79,10 @@ double clearance(const Scene& scene, const Eigen::Vector2d& p) {
 class Classifiers {
  public:
   Classifiers() : opencv_(detect::makeOpenCvClassifier()) {
-    if (test::haveSharedData(kSvm)) {
-      ours_ = detect::makePclClassifier(detect::loadLinearSvm(test::sharedData(kSvm)));
+    if (test::haveSharedData(rgbd_people::test::kPclSvm)) {
+      ours_ = detect::makePclClassifier(detect::loadLinearSvm(test::sharedData(rgbd_people::test::kPclSvm)));
       pcl_ = std::make_unique<pcl::people::PersonClassifier<pcl::RGB>>();
-      if (!pcl_->loadSVMFromFile(test::sharedData(kSvm))) pcl_.reset();
+      if (!pcl_->loadSVMFromFile(test::sharedData(rgbd_people::test::kPclSvm))) pcl_.reset();
     }
   }
   bool havePcl() const { return pcl_ != nullptr; }
@@ -356,7 +355,7 @@ TEST(SimRealism, HogClassifiersAcceptPeopleAndRejectObjects) {
   // The classifier the detector uses by default: OpenCV's Dalal-Triggs people detector.
   EXPECT_GE(rate(pos, false), 0.80);
   EXPECT_LE(rate(neg, false), 0.05);
-  if (!cls.havePcl()) GTEST_SKIP() << "../shared/data/" << kSvm << " is absent: PCL's SVM not checked";
+  if (!cls.havePcl()) GTEST_SKIP() << "../shared/data/" << rgbd_people::test::kPclSvm << " is absent: PCL's SVM not checked";
   EXPECT_EQ(cls.pclThreshold(), kPclThreshold);
   std::printf("PCL-HOG scores vs pcl::people::PersonClassifier::evaluate: max difference %.3g\n", cls.maxPclDifference());
   // PCL's SVM at its detector's default confidence -1.5 (at 0 it keeps only about a quarter of the people).

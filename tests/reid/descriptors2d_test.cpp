@@ -72,7 +72,7 @@ std::vector<cv::Point2f> gridPixels() {
 const Intrinsics kBaseK = Intrinsics::kinectV1().scaled(0.5);  // 320 x 240, f = 262.5: r = 13.1 px at 2 m
 constexpr double kZ = 2.0;
 
-Signature run(const std::string& method, const PersonView& v, bool nhf = false) {
+Signature run2d(const std::string& method, const PersonView& v, bool nhf = false) {
   ReidOptions o;
   o.method = method;
   o.no_hands_feet = nhf;
@@ -143,7 +143,7 @@ TEST(Descriptors2d, ScaleThroughTheEq41Radius) {
   const ReidOptions defaults;
   EXPECT_NEAR(jointKeypoints(v2, defaults)[3].radius_px, 2 * jointKeypoints(v1, defaults)[3].radius_px, 1e-3);
   for (const std::string& m : kMethods) {
-    const auto [same, other] = sameVsOther(run(m, v1), run(m, v2));
+    const auto [same, other] = sameVsOther(run2d(m, v1), run2d(m, v2));
     // Measured: SIFT 0.06, ORB 0.17, BRISK 0.02, AKAZE 0.06, BRIEF 0.007, FREAK 0.012.
     EXPECT_LT(same, 0.3 * other) << m << ": same joint " << same << ", other joint " << other;
   }
@@ -165,7 +165,7 @@ TEST(Descriptors2d, RotationByNinetyDegrees) {
   const PersonView a = viewOf(img, kBaseK, skeletonAt(kBaseK, px, kZ));
   const PersonView b = viewOf(turned, K2, skeletonAt(K2, px2, kZ));
   for (const std::string& m : kMethods) {
-    const auto [same, other] = sameVsOther(run(m, a), run(m, b));
+    const auto [same, other] = sameVsOther(run2d(m, a), run2d(m, b));
     if (m == "brisk") {
       EXPECT_LT(same, 0.5 * other) << m << ": " << same << " vs " << other;
     } else {
@@ -198,7 +198,7 @@ TEST(Descriptors2d, UniformPatchGivesZeroBits) {
   const cv::Mat flat(240, 320, CV_8UC3, cv::Scalar(90, 90, 90));
   const PersonView v = viewOf(flat, kBaseK, skeletonAt(kBaseK, gridPixels(), kZ));
   for (const char* m : {"brief", "freak"}) {
-    const Signature s = run(m, v);
+    const Signature s = run2d(m, v);
     EXPECT_EQ(std::count(s.valid.begin(), s.valid.end(), 1), 20) << m;
     EXPECT_EQ(cv::countNonZero(s.rows), 0) << m;
   }
@@ -281,7 +281,7 @@ TEST(Descriptors2d, PatternsAndSupport) {
 TEST(Descriptors2d, Deterministic) {
   const PersonView v = viewOf(texture(320, 240, 6, 2.0), kBaseK, skeletonAt(kBaseK, gridPixels(), kZ));
   for (const std::string& m : kMethods) {
-    const Signature a = run(m, v), b = run(m, v);
+    const Signature a = run2d(m, v), b = run2d(m, v);
     EXPECT_EQ(cv::norm(a.rows, b.rows, cv::NORM_INF), 0) << m;
     EXPECT_EQ(a.valid, b.valid) << m;
   }
@@ -301,7 +301,7 @@ TEST(Descriptors2d, ValidRows) {
   const std::set<int> invalid{int(KinectJoint::Head), int(KinectJoint::ShoulderCenter), int(KinectJoint::ElbowLeft)};
   for (const std::string& m : kMethods) {
     for (bool nhf : {false, true}) {
-      const Signature s = run(m, v, nhf);
+      const Signature s = run2d(m, v, nhf);
       const std::vector<int> used = signatureJoints(JointSet::Kinect20, nhf);
       for (int i = 0; i < 20; ++i) {
         const bool expected = !invalid.count(i) && std::find(used.begin(), used.end(), i) != used.end();
@@ -319,7 +319,7 @@ TEST(Descriptors2d, ValidRows) {
   px15.resize(15);
   const PersonView n = viewOf(texture(320, 240, 8, 2.0), kBaseK, skeletonAt(kBaseK, px15, kZ, JointSet::Nite15));
   for (const std::string& m : kMethods) {
-    const Signature s = run(m, n);
+    const Signature s = run2d(m, n);
     EXPECT_EQ(s.rows.rows, 15) << m;
     EXPECT_EQ(s.set, JointSet::Nite15);
     EXPECT_EQ(std::count(s.valid.begin(), s.valid.end(), 1), 15) << m;
@@ -331,24 +331,24 @@ TEST(Descriptors2d, MalformedViewsThrow) {
   for (const std::string& m : kMethods) {
     PersonView v = good;
     v.frame.color = cv::Mat();
-    EXPECT_THROW(run(m, v), Error) << m;
+    EXPECT_THROW(run2d(m, v), Error) << m;
     v = good;
     v.mask = cv::Mat();
-    EXPECT_THROW(run(m, v), Error) << m;
+    EXPECT_THROW(run2d(m, v), Error) << m;
     v = good;
     v.mask = cv::Mat(100, 100, CV_8U, cv::Scalar(255));
-    EXPECT_THROW(run(m, v), Error) << m;
+    EXPECT_THROW(run2d(m, v), Error) << m;
     v = good;
     v.frame.color_intrinsics = Intrinsics();
-    EXPECT_THROW(run(m, v), Error) << m;
+    EXPECT_THROW(run2d(m, v), Error) << m;
     v = good;
     v.frame.color = cv::Mat(240, 320, CV_8UC1, cv::Scalar(0));
-    EXPECT_THROW(run(m, v), Error) << m;
+    EXPECT_THROW(run2d(m, v), Error) << m;
     // A mask on the depth grid (QQVGA depth, QVGA colour) is accepted.
     v = good;
     v.frame.depth = cv::Mat(120, 160, CV_32F, cv::Scalar(2.0f));
     v.mask = cv::Mat(120, 160, CV_8U, cv::Scalar(255));
-    const Signature s = run(m, v);
+    const Signature s = run2d(m, v);
     EXPECT_EQ(std::count(s.valid.begin(), s.valid.end(), 1), 20) << m;
   }
 }

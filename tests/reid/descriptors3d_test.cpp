@@ -19,15 +19,15 @@ bool have3d() {
   return std::find(names.begin(), names.end(), "pfh") != names.end();
 }
 
-constexpr double kZ = 2.0;
+constexpr double kZ3d = 2.0;
 
 PersonView striped() {
-  return test::cylinderPerson(320, 240, kZ, [](const Eigen::Vector3d& p) { return test::stripedColour(p, kZ); });
+  return test::cylinderPerson(320, 240, kZ3d, [](const Eigen::Vector3d& p) { return test::stripedColour(p, kZ3d); });
 }
 /// The same shape in other colours (the stripes' colours swapped and shifted).
 PersonView recoloured() {
-  return test::cylinderPerson(320, 240, kZ, [](const Eigen::Vector3d& p) {
-    const cv::Vec3b c = test::stripedColour(p, kZ);
+  return test::cylinderPerson(320, 240, kZ3d, [](const Eigen::Vector3d& p) {
+    const cv::Vec3b c = test::stripedColour(p, kZ3d);
     return cv::Vec3b(c[2], c[0], std::uint8_t(255 - c[1]));
   });
 }
@@ -48,7 +48,7 @@ PersonView translated(const PersonView& v, const Eigen::Vector3f& t) {
   return out;
 }
 
-Signature run(const std::string& method, const PersonView& v, bool nhf = true) {
+Signature run3d(const std::string& method, const PersonView& v, bool nhf = true) {
   ReidOptions o;
   o.method = method;
   o.no_hands_feet = nhf;
@@ -59,7 +59,7 @@ Signature run(const std::string& method, const PersonView& v, bool nhf = true) {
 const Signature& stripedSignature(const std::string& method) {
   static std::map<std::string, Signature> cache;
   auto it = cache.find(method);
-  if (it == cache.end()) it = cache.emplace(method, run(method, striped())).first;
+  if (it == cache.end()) it = cache.emplace(method, run3d(method, striped())).first;
   return it->second;
 }
 
@@ -105,7 +105,7 @@ TEST(Descriptors3d, TranslatedPersonGivesTheSameDescriptors) {
   const PersonView w = translated(v, Eigen::Vector3f(0.31f, -0.17f, 0.43f));
   for (const auto& [name, dims] : methods()) {
     const Signature& a = stripedSignature(name);
-    const Signature b = run(name, w);
+    const Signature b = run3d(name, w);
     // SHOT's local reference frame fixes the signs of its axes by counting neighbours on either
     // side; on the cylinder (mirror-symmetric about every plane through its axis) a keypoint on the
     // mid line ties, and float rounding of the moved cloud may flip an axis. PFH/FPFH have no frame.
@@ -131,7 +131,7 @@ TEST(Descriptors3d, ColourChangesOnlyTheColourDescriptors) {
   const PersonView w = recoloured();
   for (const auto& [name, dims] : methods()) {
     const Signature& a = stripedSignature(name);
-    const Signature b = run(name, w);
+    const Signature b = run3d(name, w);
     double diff = 0;
     for (int i = 0; i < 20; ++i) {
       ASSERT_EQ(a.valid[std::size_t(i)], b.valid[std::size_t(i)]) << name;
@@ -150,20 +150,20 @@ TEST(Descriptors3d, JointsFarFromThePersonAndMalformedViews) {
   PersonView v = striped();
   v.skeleton[KinectJoint::Head].position.x() += 1.0;  // 1 m beside the person: no surface within 2R
   v.skeleton[KinectJoint::Spine].position = Eigen::Vector3d(NAN, 0, 2);
-  const Signature s = run("fpfh", v);
+  const Signature s = run3d("fpfh", v);
   EXPECT_EQ(s.valid[std::size_t(KinectJoint::Head)], 0);
   EXPECT_EQ(s.valid[std::size_t(KinectJoint::Spine)], 0);
   EXPECT_EQ(s.valid[std::size_t(KinectJoint::HipCenter)], 1);
   PersonView no_colour = v;
   no_colour.frame.color = cv::Mat();
-  EXPECT_NO_THROW(run("pfh", no_colour));
-  EXPECT_THROW(run("pfhrgb", no_colour), Error);
+  EXPECT_NO_THROW(run3d("pfh", no_colour));
+  EXPECT_THROW(run3d("pfhrgb", no_colour), Error);
   PersonView bad = v;
   bad.mask = cv::Mat(5, 5, CV_8U, cv::Scalar(255));
-  EXPECT_THROW(run("shot", bad), Error);
+  EXPECT_THROW(run3d("shot", bad), Error);
   PersonView empty = v;
   empty.mask.setTo(0);
-  const Signature e = run("shot", empty);
+  const Signature e = run3d("shot", empty);
   EXPECT_EQ(std::count(e.valid.begin(), e.valid.end(), 1), 0);
 }
 

@@ -347,7 +347,7 @@ void expectSame(const Gallery& a, const Gallery& b) {
 }
 
 TEST(GalleryFile, RoundTrip) {
-  const std::string path = test::tempDir() + "/g.gal";
+  const std::string path = rgbd_people::test::tempDir() + "/g.gal";
   const Gallery g = sampleGallery();
   g.save(path);
   expectSame(g, Gallery::load(path));
@@ -368,7 +368,7 @@ TEST(GalleryFile, RoundTrip) {
 }
 
 std::string fileBytes(const Gallery& g) {
-  const std::string path = test::tempDir() + "/bytes.gal";
+  const std::string path = rgbd_people::test::tempDir() + "/bytes.gal";
   g.save(path);
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -413,7 +413,7 @@ TEST(GalleryFile, TruncatedCorruptAndWrongMagicFail) {
     }
   }
   // A missing file names itself.
-  const std::string missing = test::tempDir() + "/none.gal";
+  const std::string missing = rgbd_people::test::tempDir() + "/none.gal";
   try {
     Gallery::load(missing);
     FAIL() << "expected Error";

@@ -63,7 +63,7 @@ TEST(RosLaunch, OneCameraWithNodeletsStartsBothInAManager) {
   const std::string dir = scratchDir("launch-nodelets");
   h::Master master(dir);
   h::Process launch({"/usr/bin/python3", "/usr/bin/roslaunch", "rgbd_people", "one_camera.launch", "camera:=cam", "use_nodelets:=true"},
-                    packageEnv(master.env()), dir + "/roslaunch.log");
+                    withSanitizerRuntime(packageEnv(master.env())), dir + "/roslaunch.log");
   initRos(master.env(), "rgbdp_test_launch_nodelets");
   const bool up = Collector::waitFor([] { return advertised("/detections") && advertised("/tracks") && advertised("/markers"); }, 30.0);
   std::string log;

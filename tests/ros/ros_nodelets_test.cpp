@@ -70,7 +70,8 @@ TEST(RosNodelets, DebiansNodeletToolLoadsThePlugins) {
   h::Master master(dir);
   h::RosEnv env = master.env();
   env.extra["ROS_PACKAGE_PATH"] = std::string(RGBDP_ROS_SHARE_DIR) + ":/usr/share";
-  h::Process manager({"/usr/lib/nodelet/nodelet", "standalone", "rgbd_people/Tracker", "__name:=people_tracker"}, env,
+  h::Process manager({"/usr/lib/nodelet/nodelet", "standalone", "rgbd_people/Tracker", "__name:=people_tracker"},
+                     withSanitizerRuntime(env),
                      dir + "/nodelet.log");
   initRos(env, "rgbdp_test_nodelet_tool");
   ros::NodeHandle nh;

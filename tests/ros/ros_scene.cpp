@@ -2,6 +2,7 @@
 #include "ros_scene.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -118,6 +119,15 @@ bool Collector::waitFor(const std::function<bool()>& pred, double timeout) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return true;
+}
+
+ros_harness::RosEnv withSanitizerRuntime(ros_harness::RosEnv env) {
+#ifdef RGBDP_SANITIZER_PRELOAD
+  env.extra["LD_PRELOAD"] = RGBDP_SANITIZER_PRELOAD;
+  const char* options = std::getenv("ASAN_OPTIONS");
+  env.extra["ASAN_OPTIONS"] = std::string(options && *options ? std::string(options) + ":" : "") + "detect_leaks=0";
+#endif
+  return env;
 }
 
 void initRos(const ros_harness::RosEnv& env, const std::string& name) {

@@ -71,6 +71,13 @@ class Collector {
   std::vector<rgbd_people_msgs::TrackArray> tracks_;
 };
 
+/// `env` for a process that is not built with the sanitizers but loads this build's plugins (Debian's
+/// nodelet manager, and roslaunch's python that starts it). In the Asan build the sanitizer runtimes
+/// must come first in such a process, so they are preloaded (LD_PRELOAD), with leak detection off for
+/// the foreign process (the ROS and python libraries' own allocations); the plugins' memory errors are
+/// still reported. Other builds: `env` unchanged.
+ros_harness::RosEnv withSanitizerRuntime(ros_harness::RosEnv env);
+
 /// This process as a ROS node of the master at `env` (ros::init works once per process; CTest runs
 /// each test in a process of its own).
 void initRos(const ros_harness::RosEnv& env, const std::string& name);

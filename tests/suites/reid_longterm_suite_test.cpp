@@ -15,7 +15,7 @@
 namespace rgbd_people::suites {
 namespace {
 
-Config tinyConfig() {
+Config halfResolution() {
   Config c;
   c.sensor.resolution_scale = 0.5;
   return c;
@@ -28,7 +28,7 @@ TEST(ReidLongTermSuite, FindsPeopleAgainInAnotherRoom) {
   o.frames = 14;
   o.score.folds = 2;
   o.score.jobs = 2;
-  const LongTermSuiteResult r = runLongTermSuite(o, tinyConfig());
+  const LongTermSuiteResult r = runLongTermSuite(o, halfResolution());
   const LongTermResult& res = r.result;
   EXPECT_EQ(res.gallery_subjects, 3u);
   EXPECT_EQ(res.probe_subjects, 3u);
@@ -67,7 +67,7 @@ TEST(ReidLongTermSuite, KinectBackViewsAreNotSelected) {
   o.score.methods = {"skeleton", "face"};
   o.score.folds = 0;
   // Thesis 4.2.7: by the face search near the head joint (the suites draw faces).
-  const LongTermSuiteResult r = runLongTermSuite(o, tinyConfig());
+  const LongTermSuiteResult r = runLongTermSuite(o, halfResolution());
   EXPECT_GT(r.result.rejected.count("no face near the head joint"), 0u);
   EXPECT_EQ(r.result.rejected.count("feet point away from the camera"), 0u);
   EXPECT_LT(r.result.gallery_selected, r.result.gallery_views);
@@ -78,7 +78,7 @@ TEST(ReidLongTermSuite, KinectBackViewsAreNotSelected) {
   EXPECT_EQ(r.result.methods[1].probe_frames, r.result.methods[0].probe_frames);
   EXPECT_EQ(r.result.methods[1].gallery_frames, r.result.methods[0].gallery_frames);
   // Without the face search ("pose"): by the skeleton's front and feet.
-  Config pose = tinyConfig();
+  Config pose = halfResolution();
   pose.reid_frames.kinect_view_check = KinectViewCheck::Pose;
   const LongTermSuiteResult q = runLongTermSuite(o, pose);
   EXPECT_GT(q.result.rejected.count("feet point away from the camera") + q.result.rejected.count("not facing the camera"), 0u);
@@ -141,14 +141,14 @@ TEST(ReidLongTermSuite, FaceMethodsScoreTheFramesWithAFace) {
 TEST(ReidLongTermSuite, BadOptionsThrow) {
   LongTermSuiteOptions o;
   o.suite = "biwi-like";  // same clothes: short-term
-  EXPECT_THROW(runLongTermSuite(o, tinyConfig()), Error);
+  EXPECT_THROW(runLongTermSuite(o, halfResolution()), Error);
   o.suite = "ias-like-a";
   o.score.methods = {"sift"};
-  EXPECT_THROW(runLongTermSuite(o, tinyConfig()), Error);
+  EXPECT_THROW(runLongTermSuite(o, halfResolution()), Error);
   o.score.methods = {"pcm"};
   o.score.skeleton_classifier = "knn";
   EXPECT_THROW(o.score.validate(), Error);
-  EXPECT_THROW(scoreLongTerm({}, {}, LongTermScoreOptions{}, tinyConfig()), Error);
+  EXPECT_THROW(scoreLongTerm({}, {}, LongTermScoreOptions{}, halfResolution()), Error);
 }
 
 }  // namespace

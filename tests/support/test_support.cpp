@@ -2,8 +2,11 @@
 
 #include "rgbd_people/core/error.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -12,6 +15,20 @@ namespace rgbd_people::test {
 std::string sharedData(const std::string& relative) { return std::string(RGBDP_SHARED_DATA) + "/" + relative; }
 
 bool haveSharedData(const std::string& relative) { return fs::exists(sharedData(relative)); }
+
+int lineCount(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+void writeText(const std::string& path, const std::string& text) {
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::string sourcePath(const std::string& relative) { return std::string(RGBDP_SOURCE_DIR) + "/" + relative; }
 

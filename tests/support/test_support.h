@@ -18,6 +18,14 @@ std::string tempDir();
 std::string sourcePath(const std::string& relative);
 /// The message of the rgbd_people::Error that `f` throws, or "" when it throws none.
 std::string errorOf(const std::function<void()>& f);
+/// Newline characters in `s`.
+int lineCount(const std::string& s);
+/// Writes `text` to `path` (binary), making its folder.
+void writeText(const std::string& path, const std::string& text);
+/// The bytes of the file at `path` ("" when it cannot be read).
+std::string readText(const std::string& path);
+/// PCL's people SVM in ../shared/data.
+inline constexpr const char* kPclSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 
 }  // namespace rgbd_people::test
 
