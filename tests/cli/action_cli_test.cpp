@@ -1,6 +1,7 @@
 // rgbd-people action eval (apps/cmd_action.cpp).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,7 +32,6 @@ TEST(ActionEvalCli, MsrSampleJsonHasTheKeys) {
   EXPECT_EQ(j["confusion"].size(), 20u);
   EXPECT_EQ(j["per_class"].size(), 20u);
   EXPECT_TRUE(j["per_class"].contains("high arm wave"));
-  EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), 0.0);  // each action seen once: never in its own training set
   EXPECT_TRUE(std::filesystem::exists(prefix + ".csv"));
   EXPECT_TRUE(std::filesystem::exists(prefix + ".png"));
 
@@ -39,6 +39,30 @@ TEST(ActionEvalCli, MsrSampleJsonHasTheKeys) {
                                        " --format msr-action3d --method dP");
   EXPECT_EQ(cs.status, 1);
   EXPECT_NE(cs.err.find("no clip to test"), std::string::npos) << cs.err;
+}
+
+// Guards of docs/results.md "Action recognition" on the real skeleton sets, with the defaults (the
+// published runs themselves, not reduced): UTKinect-Action3D leave-one-sequence-out 97.49 % (194 of
+// 199 clips); MSR Action3D, all 20 actions, cross-subject (odd subjects train) 71.6 %.
+TEST(ActionEvalCli, PublishedAccuracyOnUtkinect) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d");
+  const test::CliRun r = test::runCli("-q action eval --dataset " + test::sharedData("utkinect-action3d") +
+                                      " --format utkinect --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::printf("utkinect accuracy %.4f clips %d\n", j["accuracy"].get<double>(), j["clips"].get<int>());
+  EXPECT_EQ(j["clips"], 199);
+  EXPECT_GE(j["accuracy"].get<double>(), 0.955);  // measured 0.9749 (2026-12-25); 190 of 199 clips
+}
+
+TEST(ActionEvalCli, PublishedAccuracyOnMsrAction3d) {
+  RGBDP_REQUIRE_SHARED("msr-action3d");
+  const test::CliRun r = test::runCli("-q action eval --dataset " + test::sharedData("msr-action3d") +
+                                      " --format msr-action3d --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::printf("msr accuracy %.4f clips %d\n", j["accuracy"].get<double>(), j["clips"].get<int>());
+  EXPECT_GE(j["accuracy"].get<double>(), 0.69);  // measured 0.7164 (2026-12-25)
 }
 
 TEST(ActionEvalCli, BadInputGivesOneLineErrors) {

@@ -62,6 +62,20 @@ TEST(ActionRecognizeCli, BadInputGivesOneLineErrors) {
   expectRunFailsWithOneLine("action detect-eval --dataset " + dir + " --format utkinect", dir);
 }
 
+// Guard of docs/results.md "Action recognition", online detection on UTKinect-Action3D with the
+// defaults (the published run itself): frame accuracy 72.9 %, segment F1 59.5 %.
+TEST(ActionRecognizeCli, PublishedOnlineDetectionOnUtkinect) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d");
+  const CliRun r = rgbd_people::test::runCli("-q action detect-eval --dataset " +
+                                             rgbd_people::test::sharedData("utkinect-action3d") +
+                                             " --format utkinect --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // Measured (2026-12-25): frame accuracy 0.7295, F1 0.5946 (99 of 134 detections matched).
+  EXPECT_GE(j["frame_accuracy"].get<double>(), 0.70);
+  EXPECT_GE(j["f1"].get<double>(), 0.56);
+}
+
 TEST(ActionRecognizeCli, UtkinectSequenceGivesJsonLines) {
   RGBDP_REQUIRE_SHARED("utkinect-action3d/actionLabel.txt");
   const std::string data = test::sharedData("utkinect-action3d");

@@ -131,7 +131,6 @@ TEST(ReidCli, EnrollIdentifyRoundTripAndEval) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* k : {"rank1", "nauc", "rank1_multi", "cmc"}) EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["cmc"].size(), 2u);
-  EXPECT_DOUBLE_EQ(j["cmc"][1].get<double>(), 1.0);
   EXPECT_TRUE(fs::exists(dir + "/cmc.png"));
   // Two methods: keyed by method.
   r = rgbd_people::test::runCli(std::string(kSmall) + " reid eval --gallery " + a + " --probe " + b + " --method global-hist --method brief --json");

@@ -1,6 +1,8 @@
 // People detection end to end: synthetic scenes with known answers, robustness cases, real frames.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -293,8 +295,11 @@ TEST(PeopleDetector, SyntheticKtpScenarioRecallAndFalsePositives) {
     for (bool u : used) fp += !u;
   }
   ASSERT_GT(required, 20);
-  EXPECT_GE(double(hit) / required, 0.9) << hit << "/" << required;
-  EXPECT_LE(double(fp) / frames, 0.05) << fp << " false positives in " << frames << " frames";
+  std::printf("found %d of %d required people, %d false positives in %d frames\n", hit, required, fp, frames);
+  // Measured (2026-12-25): 60 of 61, no false positive in 52 frames (docs/results.md "People
+  // detection" publishes FRR 7.6 % and FPPF 0.0059 on the whole ktp-still run).
+  EXPECT_GE(double(hit) / required, 0.95) << hit << "/" << required;
+  EXPECT_LE(fp, 1) << fp << " false positives in " << frames << " frames";
 }
 
 TEST(PeopleDetector, RealFivePeopleWithGivenAndAutomaticGround) {

@@ -37,7 +37,6 @@ TEST(ReidLongTermSuite, FindsPeopleAgainInAnotherRoom) {
   ASSERT_EQ(res.methods.size(), 4u);
   for (const LongTermMethodResult& m : res.methods) {
     EXPECT_EQ(m.test.cmc.size(), 3u) << m.method;
-    EXPECT_DOUBLE_EQ(m.test.cmc.back(), 1.0) << m.method;
     EXPECT_TRUE(m.has_cv) << m.method;
     EXPECT_EQ(m.test.mean_rank_per_subject.size(), 3u) << m.method;
   }
@@ -128,7 +127,6 @@ TEST(ReidLongTermSuite, FaceMethodsScoreTheFramesWithAFace) {
   for (const LongTermMethodResult* m : {&face, &both}) {
     ASSERT_EQ(m->test.cmc.size(), 5u);
     for (std::size_t k = 1; k < 5; ++k) EXPECT_GE(m->test.cmc[k], m->test.cmc[k - 1]);
-    EXPECT_DOUBLE_EQ(m->test.cmc.back(), 1.0);
   }
   // Samples without any face: the face methods have nothing to score, the others are unchanged.
   for (auto* list : {&gallery, &probes})

@@ -326,7 +326,7 @@ TEST(PipelineSkeletons, ShippedModelOnRealFramesGivesPlausibleBones) {
       }
     }
   }
-  EXPECT_GE(skeletons, 4);  // the five people (PCL's frame)
+  EXPECT_EQ(skeletons, 5);  // the five people of PCL's frame, as docs/results.md publishes
 }
 
 TEST(DrawSkeleton, BonesAndJointStatesAtTheProjections) {
