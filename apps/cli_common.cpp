@@ -87,6 +87,9 @@ SourceOptions SourceFlags::options(const Global& global) const {
     if (v.size() == 6) k.width = static_cast<int>(v[4]), k.height = static_cast<int>(v[5]);
     k.validate("--intrinsics " + intrinsics);
     o.intrinsics = k;
+    // Four numbers are the images' own intrinsics at whatever size they have: never rescaled as if
+    // calibrated at the Kinect's 640x480 (issue 21). Six numbers name the calibrated size.
+    o.intrinsics_any_size = v.size() == 4;
   }
   return o;
 }

@@ -149,20 +149,14 @@ Frame decodeDisparityPgm(const std::uint8_t* data, std::size_t size, const std::
                          const SourceOptions& options, PgmByteOrder order,
                          const std::optional<Intrinsics>& default_intrinsics) {
   const PgmImage image = parsePgm(data, size, source, order);
-  Intrinsics camera;
-  if (options.intrinsics) {
-    camera = *options.intrinsics;
-    camera.validate("intrinsics option");
-  } else if (default_intrinsics) {
-    camera = *default_intrinsics;
-  } else {
-    camera = kinectIntrinsics(options.io);
-  }
+  const Intrinsics camera = options.intrinsics   ? *options.intrinsics
+                            : default_intrinsics ? *default_intrinsics
+                                                 : kinectIntrinsics(options.io);
   Frame frame;
   frame.index = 0;
   frame.source = source;
   frame.depth = disparityToDepth(image.samples, options.io);
-  frame.depth_intrinsics = fitIntrinsics(camera, image.width, image.height, source);
+  frame.depth_intrinsics = sourceIntrinsics(options, camera, image.width, image.height, source);
   if (options.rotate90) {
     cv::Mat rotated;
     cv::rotate(frame.depth, rotated, cv::ROTATE_90_CLOCKWISE);

@@ -165,20 +165,13 @@ Intrinsics kinectDefaults(const IoOptions& io) { return kinectIntrinsics(io); }
 Frame decodePair(const std::string& depth_bytes, const std::string& depth_source, const std::string& color_bytes,
                  const std::string& color_source, const SourceOptions& options,
                  const std::optional<Intrinsics>& camera) {
-  Intrinsics base;
-  if (options.intrinsics) {
-    base = *options.intrinsics;
-    base.validate("intrinsics option");
-  } else if (camera) {
-    base = *camera;
-  } else {
-    base = kinectDefaults(options.io);
-  }
+  // The fallback when no intrinsics are given (sourceIntrinsics uses options.intrinsics first).
+  const Intrinsics base = options.intrinsics ? *options.intrinsics : camera ? *camera : kinectDefaults(options.io);
 
   Frame frame;
   frame.source = depth_source;
   frame.depth = depthImageToMetres(decodeBytes(depth_bytes, depth_source), options.io.depth_scale, depth_source);
-  frame.depth_intrinsics = fitIntrinsics(base, frame.depth.cols, frame.depth.rows, depth_source);
+  frame.depth_intrinsics = sourceIntrinsics(options, base, frame.depth.cols, frame.depth.rows, depth_source);
   if (!color_bytes.empty()) {
     frame.color = colorImageToBgr(decodeBytes(color_bytes, color_source), color_source);
     const long long cw = frame.color.cols, ch = frame.color.rows, dw = frame.depth.cols, dh = frame.depth.rows;
@@ -307,6 +300,15 @@ Intrinsics fitIntrinsics(const Intrinsics& k, int width, int height, const std::
     throw Error(source, "image is " + std::to_string(width) + "x" + std::to_string(height) + " but the intrinsics are for " +
                             std::to_string(k.width) + "x" + std::to_string(k.height) + " (different aspect ratio)");
   return k.resized(width, height);
+}
+
+Intrinsics sourceIntrinsics(const SourceOptions& options, const Intrinsics& fallback, int width, int height,
+                            const std::string& source) {
+  if (!options.intrinsics) return fitIntrinsics(fallback, width, height, source);
+  Intrinsics k = *options.intrinsics;
+  if (options.intrinsics_any_size) k.width = width, k.height = height;
+  k.validate("intrinsics option");
+  return fitIntrinsics(k, width, height, source);
 }
 
 std::optional<Intrinsics> findIntrinsics(const std::string& folder, const SourceOptions& options) {

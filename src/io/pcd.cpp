@@ -620,6 +620,7 @@ void pcdToFrameInto(const PcdCloud& cloud, const SourceOptions& options, std::in
   Intrinsics k;
   if (options.intrinsics) {
     k = *options.intrinsics;
+    if (options.intrinsics_any_size) k.width = cloud.width, k.height = cloud.height;
     k.validate(src);
     if (k.width != cloud.width || k.height != cloud.height) k = k.resized(cloud.width, cloud.height);
   } else {

@@ -360,6 +360,17 @@ struct RecordingWriter::Impl {
   bool any_truth = false;
 };
 
+namespace {
+// A recording replaces an earlier recording or an empty folder, never a folder with other things in it.
+void refuseToReplaceNonRecording(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) return;
+  if (!fs::is_directory(folder, ec)) throw Error(folder, "exists and is not a folder: not replaced");
+  if (fs::is_regular_file(fs::path(folder) / "recording.yaml", ec) || fs::is_empty(folder, ec)) return;
+  throw Error(folder, "exists and is not a recording (no recording.yaml): not replaced; remove it or choose another folder");
+}
+}  // namespace
+
 RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info) : impl_(std::make_unique<Impl>()) {
   if (folder.empty()) throw Error("recording", "empty output folder");
   while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
@@ -367,6 +378,7 @@ RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info) : impl_
   if (info.color_intrinsics.width != 0) info.color_intrinsics.validate(folder + " (colour intrinsics)");
   if (!std::isfinite(info.depth_scale) || info.depth_scale <= 0) throw Error(folder, "depth_scale must be positive");
   if (info.color_format != "png" && info.color_format != "jpg") throw Error(folder, "color_format must be png or jpg");
+  refuseToReplaceNonRecording(folder);
   impl_->folder = folder;
   impl_->temp = folder + ".tmp-" + std::to_string(::getpid());
   impl_->info = std::move(info);
@@ -490,6 +502,7 @@ void RecordingWriter::commit() {
   // Move into place: an existing recording is set aside first and removed only once the new one is in.
   std::error_code ec;
   const std::string old = m.folder + ".old-" + std::to_string(::getpid());
+  refuseToReplaceNonRecording(m.folder);  // again: something may have appeared meanwhile
   const bool had_old = fs::exists(m.folder, ec);
   if (had_old) {
     fs::rename(m.folder, old, ec);

@@ -127,6 +127,63 @@ TEST(Cli, InfoOnRealKinectFrames) {
   EXPECT_NEAR(j["time_span"]["duration"].get<double>(), 0.518, 0.01);  // stamps from the file names
 }
 
+// `--intrinsics fx,fy,cx,cy` are the images' own (issue 21: they were rescaled as if calibrated at
+// 640x480, halving fx on a 320x240 clip); with a size, they are scaled to the images.
+TEST(Cli, IntrinsicsWithoutASizeAreTheImagesOwn) {
+  RGBDP_REQUIRE_SHARED("utd-mhad-depth-dev/a10_s1_t1");
+  const std::string clip = test::sharedData("utd-mhad-depth-dev/a10_s1_t1");
+  for (const std::string& given : {std::string("285.63,285.63,159.5,119.5"), std::string("571.26,571.26,319.5,239.5,640,480")}) {
+    const CliRun r = rgbd_people::test::runCli("info --json --intrinsics " + given + " " + clip);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["depth_resolution"], "320x240") << given;
+    EXPECT_NEAR(j["depth_intrinsics"]["fx"].get<double>(), 285.63, 1e-9) << given;
+    EXPECT_NEAR(j["depth_intrinsics"]["cx"].get<double>(), 159.5, 1e-9) << given;
+    EXPECT_NEAR(j["depth_intrinsics"]["cy"].get<double>(), 119.5, 1e-9) << given;
+  }
+}
+
+// -o of simulate and convert replaces an earlier recording or an empty folder, never a folder with
+// other files (issue 21: a notes.txt in it was deleted, exit 0).
+TEST(Cli, OutputFolderThatIsNotARecordingIsKept) {
+  const std::string dir = test::tempDir();
+  rgbd_people::test::writeText(dir + "/mine/notes.txt", "keep me");
+  const std::string args = "-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --frames 2 -o " + dir + "/mine";
+  rgbd_people::test::expectOneLineError(rgbd_people::test::runCli(args), args, "is not a recording");
+  EXPECT_EQ(rgbd_people::test::readText(dir + "/mine/notes.txt"), "keep me");
+  if (test::haveSharedData("kinect-negatives/tiff")) {
+    const std::string c = "-q convert " + test::sharedData("kinect-negatives/tiff") + " -o " + dir + "/mine";
+    rgbd_people::test::expectOneLineError(rgbd_people::test::runCli(c), c, "is not a recording");
+    EXPECT_EQ(rgbd_people::test::readText(dir + "/mine/notes.txt"), "keep me");
+  }
+  // An earlier recording is replaced.
+  const std::string again = "-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --frames 2 -o " + dir + "/rec";
+  ASSERT_EQ(rgbd_people::test::runCli(again).status, 0);
+  const CliRun r = rgbd_people::test::runCli(again);
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// Command-line mistakes: one line naming the command, a suggestion, exit status 2 (issue 21).
+TEST(Cli, CommandLineMistakesGiveOneLineWithASuggestion) {
+  auto expectUsage = [](const std::string& args, const std::string& needle) {
+    const CliRun r = rgbd_people::test::runCli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(rgbd_people::test::lineCount(r.err), 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("rgbd-people: error: ", 0), 0u) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+  };
+  expectUsage("trak x.pcd", "unknown command 'trak' (did you mean 'track'?)");
+  expectUsage("eval mott", "unknown command 'mott' (did you mean 'mot'?)");
+  expectUsage("-q --set a.b=1 simulat", "did you mean 'simulate'?");
+  expectUsage("track --bogus x", "unknown option --bogus");
+  expectUsage("detect --max-frame 3 x.pcd", "unknown option --max-frame (did you mean --max-frames?)");
+  expectUsage("detect --max-frames abc x.pcd", "--max-frames");
+  expectUsage("", "rgbd-people --help");
+  const CliRun help = rgbd_people::test::runCli("track --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("Usage"), std::string::npos);
+}
+
 TEST(Cli, InfoOnSkeletonFiles) {
   RGBDP_REQUIRE_SHARED("utkinect-action3d");
   const CliRun r = rgbd_people::test::runCli("info --json " + test::sharedData("utkinect-action3d/joints_s01_e01.txt"));

@@ -47,6 +47,11 @@ bool naturalLess(const std::string& a, const std::string& b);
 /// `k` fitted to an image of width x height: unchanged when the size matches, resized when the
 /// aspect ratio is the same, else Error(source, ...).
 Intrinsics fitIntrinsics(const Intrinsics& k, int width, int height, const std::string& source);
+/// The intrinsics of a width x height image read with `options`: options.intrinsics (fitted with
+/// fitIntrinsics, or taken at the image's size when options.intrinsics_any_size), else `fallback`
+/// fitted. Throws Error(source, ...) as fitIntrinsics.
+Intrinsics sourceIntrinsics(const SourceOptions& options, const Intrinsics& fallback, int width, int height,
+                            const std::string& source);
 
 /// The camera intrinsics a folder source uses before fitting to the image size:
 /// options.intrinsics > options.intrinsics_file > <folder>/intrinsics.yaml > <folder>/camera.yaml;

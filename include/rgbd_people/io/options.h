@@ -138,6 +138,10 @@ struct RosOptions {
 struct SourceOptions {
   IoOptions io;                      ///< defaults (Kinect intrinsics, depth scale, disparity model)
   std::optional<Intrinsics> intrinsics;  ///< overrides the file's / the default intrinsics
+  /// `intrinsics` were given without an image size (the CLI's `--intrinsics fx,fy,cx,cy`): they are
+  /// the images' own at whatever size the images have, never rescaled (their width and height are
+  /// replaced by each image's).
+  bool intrinsics_any_size = false;
   std::string intrinsics_file;       ///< YAML intrinsics file for image pairs (see docs/formats-images.md)
   std::string associations_file;     ///< TUM RGB-D associations file for image pairs
   bool rotate90 = false;             ///< disparity PGM: undo the Freiburg sensors' 90 degree mounting
