@@ -137,6 +137,11 @@ target_link_libraries(rgbd_people INTERFACE rgbd_people_core rgbd_people_io rgbd
   rgbd_people_config rgbd_people_pipeline)
 
 add_library(rgbd_people::rgbd_people ALIAS rgbd_people)
+# A sanitizer build's libraries need the sanitizer runtimes in every program that links them (the
+# installed package included: its users then link with -fsanitize too).
+if(CMAKE_BUILD_TYPE STREQUAL "Asan")
+  target_link_options(rgbd_people INTERFACE -fsanitize=address,undefined)
+endif()
 
 # Evaluation suites on the synthetic world (benchmark harnesses: replay, reports, plots), linked by
 # the CLI, the benchmarks and the tests; not part of the rgbd_people target.

@@ -25,12 +25,14 @@ void addConvert(CLI::App& app, Global& global) {
   CLI::App* cmd = app.add_subcommand("convert", "convert PCD, image pairs or disparity PGM input to a recording folder");
   struct Args {
     std::string input, output, color_format = "png";
+    bool force = false;
     std::size_t max_frames = static_cast<std::size_t>(-1);
     SourceFlags flags;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("input", a->input, "file or folder")->required();
   cmd->add_option("-o,--output", a->output, "recording folder to write (replaced only when complete)")->required();
+  cmd->add_flag("--force", a->force, "replace --output even when it is a folder with other things than a recording");
   cmd->add_option("--color-format", a->color_format, "png (lossless) or jpg")->check(CLI::IsMember({"png", "jpg"}));
   cmd->add_option("--max-frames", a->max_frames, "convert at most this many frames");
   a->flags.add(*cmd);
@@ -48,7 +50,7 @@ void addConvert(CLI::App& app, Global& global) {
     if (f.hasDepth()) info.depth_intrinsics = f.depth_intrinsics;
     else throw Error(a->input, "has no depth: a recording needs depth frames");
     if (f.hasColor()) info.color_intrinsics = f.color_intrinsics;
-    RecordingWriter writer(a->output, info);
+    RecordingWriter writer(a->output, info, a->force);
     const std::size_t total = std::min(source->frameCount().value_or(a->max_frames), a->max_frames);
     Progress progress("converting", total, !global.quiet);
     std::size_t n = 0;

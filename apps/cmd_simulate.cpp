@@ -25,7 +25,7 @@ void addSimulate(CLI::App& app, Global& global) {
     std::uint64_t seed = 1;
     std::size_t frames = 0;
     int people = 0;
-    bool list = false, print = false;
+    bool list = false, print = false, force = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--scenario", a->scenario, "built-in scenario name (see --list) or scenario file (.yaml)");
@@ -40,6 +40,7 @@ void addSimulate(CLI::App& app, Global& global) {
   cmd->add_option("--topics", a->topics, "bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f");
   cmd->add_flag("--list", a->list, "list the built-in scenarios and exit");
   cmd->add_flag("--print", a->print, "print the scenario as a scenario file (YAML) and exit");
+  cmd->add_flag("--force", a->force, "replace --output even when it is a folder with other things than a recording");
   cmd->callback([&global, a] {
     if (a->list) {
       for (const auto& [name, description] : sim::builtinScenarios())
@@ -73,7 +74,8 @@ void addSimulate(CLI::App& app, Global& global) {
       throw Error(a->output, "ROS bag support is not built (install ROS 1 with scripts/setup.sh and rebuild; docs/ros.md)");
 #endif
     } else {
-      sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); });
+      sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); },
+                               a->force);
     }
     spdlog::info("wrote {} frames of scenario {} (seed {}, {} people) to {}", world.frameCount(), scenario.name,
                  a->seed, world.people().size(), a->output);

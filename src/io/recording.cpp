@@ -358,6 +358,7 @@ struct RecordingWriter::Impl {
   std::ostringstream frames, truth, actions;
   bool committed = false;
   bool any_truth = false;
+  bool replace_other = false;  ///< --force: replace whatever is at `folder`
 };
 
 namespace {
@@ -371,14 +372,16 @@ void refuseToReplaceNonRecording(const std::string& folder) {
 }
 }  // namespace
 
-RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info) : impl_(std::make_unique<Impl>()) {
+RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info, bool replace_other)
+    : impl_(std::make_unique<Impl>()) {
   if (folder.empty()) throw Error("recording", "empty output folder");
   while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
   info.depth_intrinsics.validate(folder + " (depth intrinsics)");
   if (info.color_intrinsics.width != 0) info.color_intrinsics.validate(folder + " (colour intrinsics)");
   if (!std::isfinite(info.depth_scale) || info.depth_scale <= 0) throw Error(folder, "depth_scale must be positive");
   if (info.color_format != "png" && info.color_format != "jpg") throw Error(folder, "color_format must be png or jpg");
-  refuseToReplaceNonRecording(folder);
+  if (!replace_other) refuseToReplaceNonRecording(folder);
+  impl_->replace_other = replace_other;
   impl_->folder = folder;
   impl_->temp = folder + ".tmp-" + std::to_string(::getpid());
   impl_->info = std::move(info);
@@ -502,7 +505,7 @@ void RecordingWriter::commit() {
   // Move into place: an existing recording is set aside first and removed only once the new one is in.
   std::error_code ec;
   const std::string old = m.folder + ".old-" + std::to_string(::getpid());
-  refuseToReplaceNonRecording(m.folder);  // again: something may have appeared meanwhile
+  if (!m.replace_other) refuseToReplaceNonRecording(m.folder);  // again: something may have appeared meanwhile
   const bool had_old = fs::exists(m.folder, ec);
   if (had_old) {
     fs::rename(m.folder, old, ec);

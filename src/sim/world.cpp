@@ -456,9 +456,9 @@ void WorldSource::seek(std::size_t index) {
 }
 
 void writeWorldRecording(World& world, const std::string& folder,
-                         const std::function<void(std::size_t, std::size_t)>& progress) {
+                         const std::function<void(std::size_t, std::size_t)>& progress, bool replace_other) {
   world.rewind();
-  RecordingWriter writer(folder, world.recordingInfo());
+  RecordingWriter writer(folder, world.recordingInfo(), replace_other);
   WorldFrame f;
   const std::size_t total = world.frameCount();
   while (world.next(f)) {

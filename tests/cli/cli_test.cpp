@@ -144,7 +144,7 @@ TEST(Cli, IntrinsicsWithoutASizeAreTheImagesOwn) {
 }
 
 // -o of simulate and convert replaces an earlier recording or an empty folder, never a folder with
-// other files (issue 21: a notes.txt in it was deleted, exit 0).
+// other files unless --force (issue 21: a notes.txt in it was deleted, exit 0).
 TEST(Cli, OutputFolderThatIsNotARecordingIsKept) {
   const std::string dir = test::tempDir();
   rgbd_people::test::writeText(dir + "/mine/notes.txt", "keep me");
@@ -156,6 +156,11 @@ TEST(Cli, OutputFolderThatIsNotARecordingIsKept) {
     rgbd_people::test::expectOneLineError(rgbd_people::test::runCli(c), c, "is not a recording");
     EXPECT_EQ(rgbd_people::test::readText(dir + "/mine/notes.txt"), "keep me");
   }
+  // --force replaces it.
+  const CliRun forced = rgbd_people::test::runCli(args + " --force");
+  EXPECT_EQ(forced.status, 0) << forced.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/mine/notes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mine/recording.yaml"));
   // An earlier recording is replaced.
   const std::string again = "-q --set sensor.resolution_scale=0.25 simulate --scenario ktp-random-walk-still --frames 2 -o " + dir + "/rec";
   ASSERT_EQ(rgbd_people::test::runCli(again).status, 0);

@@ -55,10 +55,12 @@ Skeleton skeletonFromJson(const std::string& json, const std::string& source);
 
 /// Writes a recording folder. Everything goes to `<folder>.tmp-<pid>` and is moved into place by
 /// `commit()`; a writer destroyed without commit removes its temporary folder and leaves an
-/// existing recording at `folder` untouched.
+/// existing recording at `folder` untouched. An existing `folder` that is neither a recording nor
+/// empty is refused (Error "exists and is not a recording"), unless `replace_other` (the CLI's
+/// `--force`).
 class RecordingWriter {
  public:
-  RecordingWriter(std::string folder, RecordingInfo info);
+  RecordingWriter(std::string folder, RecordingInfo info, bool replace_other = false);
   ~RecordingWriter();
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;

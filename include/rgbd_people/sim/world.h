@@ -147,7 +147,9 @@ class WorldSource : public FrameSource {
 /// Writes `frames` of a world (all when 0) as a recording folder with ground truth, person masks,
 /// part labels and actions. `progress(done, total)` is called after each frame (may be empty); it may
 /// throw to stop, and then nothing is left at `folder` (an existing recording there is kept).
+/// `replace_other`: see RecordingWriter.
 void writeWorldRecording(World& world, const std::string& folder,
-                         const std::function<void(std::size_t, std::size_t)>& progress = {});
+                         const std::function<void(std::size_t, std::size_t)>& progress = {},
+                         bool replace_other = false);
 
 }  // namespace rgbd_people::sim
