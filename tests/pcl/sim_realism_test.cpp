@@ -353,12 +353,12 @@ TEST(SimRealism, HogClassifiersAcceptPeopleAndRejectObjects) {
   EXPECT_EQ(cls.openCvThreshold(), kOpenCvThreshold);
 
   // The classifier the detector uses by default: OpenCV's Dalal-Triggs people detector.
-  EXPECT_GE(rate(pos, false), 0.80);
+  EXPECT_GE(rate(pos, false), 0.93);  // measured 96.0 % (docs/results.md "Realism check")
   EXPECT_LE(rate(neg, false), 0.05);
   if (!cls.havePcl()) GTEST_SKIP() << "../shared/data/" << rgbd_people::test::kPclSvm << " is absent: PCL's SVM not checked";
   EXPECT_EQ(cls.pclThreshold(), kPclThreshold);
   std::printf("PCL-HOG scores vs pcl::people::PersonClassifier::evaluate: max difference %.3g\n", cls.maxPclDifference());
   // PCL's SVM at its detector's default confidence -1.5 (at 0 it keeps only about a quarter of the people).
-  EXPECT_GE(rate(pos, true), 0.80);
+  EXPECT_GE(rate(pos, true), 0.80);  // measured 82.7 %
   EXPECT_LE(rate(neg, true), 0.05);
 }

@@ -88,8 +88,9 @@ TEST(LongTermFace, FoundNearTheHeadJointInFrontalViewsOnly) {
   std::cout << "faces found: frontal " << found << " of " << frontal << ", turned by 20 degrees " << turned_found
             << ", side views (86 degrees) " << side_found << ", back views " << back_found
             << ", heads without a face " << plain_found << " (of " << frontal << " each)\n";
-  EXPECT_GE(found, frontal * 9 / 10);
-  EXPECT_GE(turned_found, frontal * 3 / 4);
+  // Measured (docs/results.md "Faces"): 24 of 24 frontal, 22 turned by 20 degrees.
+  EXPECT_GE(found, frontal - 1);
+  EXPECT_GE(turned_found, frontal * 5 / 6);
   EXPECT_EQ(back_found, 0);
   EXPECT_EQ(plain_found, 0);
 }
@@ -182,9 +183,12 @@ TEST(LongTermFace, DescriptorTellsPeopleApartAcrossClothes) {
   std::cout << gallery.size() << " gallery and " << probes.size() << " probe faces (" << missed
             << " not found): rank-1 one-vs-all SVM " << svm_rank1 << ", nearest neighbour " << nn_rank1 << " (chance "
             << 1.0 / people << ")\n";
-  EXPECT_GT(svm_rank1, 0.35);
+  // Measured (docs/results.md, published): SVM 55.2 %, nearest neighbour 41.4 %, skeleton 62.1 %,
+  // face + skeleton 72.4 % of 29 probes: the bounds allow one or two probes fewer.
+  EXPECT_GE(svm_rank1, 0.50);
   EXPECT_GT(both_rank1, skel_rank1);  // the thesis's conclusion: face + skeleton beats the skeleton
-  EXPECT_GT(nn_rank1, 0.35);
+  EXPECT_GE(both_rank1, 0.65);
+  EXPECT_GE(nn_rank1, 0.37);
   EXPECT_THROW(faceDescriptor(cv::Mat(480, 640, CV_8UC3), cv::Rect(630, 10, 40, 40)), Error);
   EXPECT_THROW(faceDescriptor(cv::Mat(480, 640, CV_8UC1), cv::Rect(10, 10, 40, 40)), Error);
   EXPECT_THROW(svm.distances(std::vector<double>(5, 0.0)), Error);
