@@ -40,10 +40,6 @@ bool sameDepth(const cv::Mat& a, const cv::Mat& b) {
   return true;
 }
 
-bool sameBagBytes(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
-}
-
 struct WorldFrames {
   std::vector<Frame> frames;
   std::vector<FrameTruth> truth;
@@ -112,7 +108,7 @@ TEST(RosBag, WorldFramesRoundTripIdentical) {
     EXPECT_NEAR(f.stamp, e.stamp, 1e-9);
     EXPECT_EQ(f.frame_id, e.frame_id);
     EXPECT_TRUE(sameDepth(f.depth, e.depth)) << i;
-    EXPECT_TRUE(sameBagBytes(f.color, e.color)) << i;
+    EXPECT_TRUE(rgbd_people::test::sameBytes(f.color, e.color)) << i;
     EXPECT_EQ(f.depth_intrinsics, e.depth_intrinsics);
     EXPECT_EQ(f.color_intrinsics, e.color_intrinsics);
     ASSERT_TRUE(f.sensor_pose && f.odometry) << i;
@@ -166,7 +162,7 @@ TEST(RosBag, CloudTopicRoundTrip) {
   EXPECT_TRUE(sameDepth(f.depth, w.frames[0].depth));
   cv::Mat small;
   cv::resize(w.frames[0].color, small, f.depth.size(), 0, 0, cv::INTER_AREA);
-  EXPECT_TRUE(sameBagBytes(f.color, small));
+  EXPECT_TRUE(rgbd_people::test::sameBytes(f.color, small));
   EXPECT_NEAR(f.depth_intrinsics.fx, w.frames[0].depth_intrinsics.fx, 0.05);
   EXPECT_NEAR(f.depth_intrinsics.cy, w.frames[0].depth_intrinsics.cy, 0.05);
   EXPECT_TRUE(f.sensor_pose.has_value());

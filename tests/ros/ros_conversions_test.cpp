@@ -58,10 +58,6 @@ bool sameFloats(const cv::Mat& a, const cv::Mat& b) {
   return true;
 }
 
-bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
-}
-
 sensor_msgs::Image image(const std::string& encoding, int w, int h, int bpp, int pad = 0) {
   sensor_msgs::Image m;
   m.encoding = encoding;
@@ -86,7 +82,7 @@ TEST(RosConversions, DepthAndColourRoundTripBitExact) {
 
   const Frame back = frameFromImages(dmsg, info, &cmsg, &info);
   EXPECT_TRUE(sameFloats(back.depth, f.depth));
-  EXPECT_TRUE(sameBytes(back.color, f.color));
+  EXPECT_TRUE(rgbd_people::test::sameBytes(back.color, f.color));
   EXPECT_EQ(back.depth_intrinsics, f.depth_intrinsics);
   EXPECT_EQ(back.color_intrinsics, f.color_intrinsics);
   EXPECT_NEAR(back.stamp, f.stamp, 1e-9);
@@ -227,7 +223,7 @@ TEST(RosConversions, CloudRoundTripKeepsPointsColourAndEstimatesIntrinsics) {
   const Frame back = frameFromCloud(cloud, "/camera/depth_registered/points");
   EXPECT_TRUE(sameFloats(back.points, depthToPoints(f.depth, f.depth_intrinsics)));
   EXPECT_TRUE(sameFloats(back.depth, f.depth));
-  EXPECT_TRUE(sameBytes(back.color, f.color));
+  EXPECT_TRUE(rgbd_people::test::sameBytes(back.color, f.color));
   EXPECT_NEAR(back.depth_intrinsics.fx, f.depth_intrinsics.fx, 1e-3);
   EXPECT_NEAR(back.depth_intrinsics.fy, f.depth_intrinsics.fy, 1e-3);
   EXPECT_NEAR(back.depth_intrinsics.cx, f.depth_intrinsics.cx, 1e-3);
@@ -240,7 +236,7 @@ TEST(RosConversions, CloudRoundTripKeepsPointsColourAndEstimatesIntrinsics) {
   Frame hi = f;
   cv::resize(f.color, hi.color, cv::Size(160, 120), 0, 0, cv::INTER_NEAREST);
   hi.color_intrinsics = f.depth_intrinsics.resized(160, 120);
-  EXPECT_TRUE(sameBytes(frameFromCloud(cloudFromFrame(hi, headerOf(hi)), "/p").color, f.color));
+  EXPECT_TRUE(rgbd_people::test::sameBytes(frameFromCloud(cloudFromFrame(hi, headerOf(hi)), "/p").color, f.color));
   sensor_msgs::PointCloud2 xyz = cloud;
   xyz.fields.pop_back();
   EXPECT_FALSE(frameFromCloud(xyz, "/p").hasColor());

@@ -2,6 +2,8 @@
 
 #include "rgbd_people/core/error.h"
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +30,10 @@ std::string readText(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
 }
 
 std::string sourcePath(const std::string& relative) { return std::string(RGBDP_SOURCE_DIR) + "/" + relative; }

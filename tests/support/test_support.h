@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include <opencv2/core/mat.hpp>
+
 namespace rgbd_people::test {
 
 /// Absolute path of ../shared/data/<relative>.
@@ -24,6 +26,8 @@ int lineCount(const std::string& s);
 void writeText(const std::string& path, const std::string& text);
 /// The bytes of the file at `path` ("" when it cannot be read).
 std::string readText(const std::string& path);
+/// Same size, type and bytes.
+bool sameBytes(const cv::Mat& a, const cv::Mat& b);
 /// PCL's people SVM in ../shared/data.
 inline constexpr const char* kPclSvm = "pcl-people-svm/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 
