@@ -90,6 +90,8 @@ void DetectorCore::process(Frame& frame) {
     return;
   }
   ++stats_.frames;
+  if (const std::string w = ground_report_.add(r.ground, frame.index); !w.empty())
+    ROS_WARN_STREAM("rgbd_people detector: " << w << " (ROS: the ~ground/camera_height parameter)");
   stats_.detections += r.frame.detections.size();
   stats_.detect_ms_total += r.profile.total_ms;
   const std::string sensor = sensor_id_.empty() ? frame.frame_id : sensor_id_;

@@ -62,11 +62,43 @@ void GroundOptions::validate() const {
   need(finite(track_band) && track_band >= inlier_distance, "track_band", "must be at least inlier_distance");
   need(finite(max_change_deg) && max_change_deg > 0 && max_change_deg <= 90, "max_change_deg", "must lie in (0, 90]");
   need(finite(max_change_height) && max_change_height > 0, "max_change_height", "must be positive");
+  need(finite(camera_height) && camera_height >= 0 && camera_height <= 10, "camera_height",
+       "must lie in [0, 10] m (0: not given)");
+  need(mode != GroundMode::Mount || camera_height > 0, "camera_height",
+       "mode mount needs the camera height above the floor (--camera-height H)");
+  need(finite(camera_pitch_deg) && std::abs(camera_pitch_deg) < 90, "camera_pitch_deg", "must lie in (-90, 90)");
+  need(finite(camera_roll_deg) && std::abs(camera_roll_deg) < 90, "camera_roll_deg", "must lie in (-90, 90)");
 }
 
 }  // namespace rgbd_people
 
 namespace rgbd_people::detect {
+
+std::string GroundReport::add(const GroundResult& ground, std::int64_t frame) {
+  ++frames_;
+  ++counts_[toString(ground.status)];
+  if (ground.status != GroundStatus::NotFound) return "";
+  if (++without_ > 1) return "";
+  return "frame " + std::to_string(frame) + ": no ground plane (" + ground.reason +
+         "); nothing is detected without one: give the camera's height above the floor (--camera-height H "
+         "[--camera-pitch DEG], config ground.camera_height) or the floor plane (--ground a,b,c,d); "
+         "docs/detection-ground.md";
+}
+
+std::string GroundReport::summary() const {
+  std::string out;
+  for (const auto& [name, n] : counts_) out += (out.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  return out;
+}
+
+GroundPlane mountPlane(const GroundOptions& o) {
+  if (!o.hasMount()) throw Error("ground", "camera_height: no mount given");
+  const double pitch = o.camera_pitch_deg * M_PI / 180.0, roll = o.camera_roll_deg * M_PI / 180.0;
+  // World up in the camera optical frame (x right, y down, z forward): level, (0, -1, 0); pitched up
+  // by p, the optical axis rises (up . z = sin p); rolled clockwise by r, the right side goes down.
+  const Eigen::Vector3d up(-std::sin(roll) * std::cos(pitch), -std::cos(roll) * std::cos(pitch), std::sin(pitch));
+  return GroundPlane(up.x(), up.y(), up.z(), o.camera_height, "ground");
+}
 
 namespace {
 
@@ -182,6 +214,7 @@ const char* toString(GroundStatus s) {
     case GroundStatus::Initialised: return "initialised";
     case GroundStatus::Tracked: return "tracked";
     case GroundStatus::Kept: return "kept";
+    case GroundStatus::Mount: return "mount";
     case GroundStatus::NotFound: return "not_found";
   }
   return "unknown";
@@ -210,6 +243,7 @@ GroundEstimator::GroundEstimator(const GroundOptions& options) : options_(option
   options_.validate();
   if (options_.mode == GroundMode::Fixed) given_ = planeOf(*options_.coefficients);
   if (options_.mode == GroundMode::Points) given_ = planeOf(*options_.points);
+  if (options_.hasMount()) mount_ = mountPlane(options_);
 }
 
 void GroundEstimator::reset() {
@@ -416,8 +450,10 @@ bool track(const Context& c, const std::vector<Eigen::Vector3f>& pts, const Plan
 
 GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points) {
   GroundResult r;
-  Context c{options_, Eigen::Vector3d(options_.up_x, options_.up_y, options_.up_z).normalized(),
-            std::cos(options_.max_tilt_deg * kDegToRad), 0, 0};
+  // A given mount says where up is; otherwise the configured expected up direction.
+  const Eigen::Vector3d up =
+      mount_ ? mount_->normal() : Eigen::Vector3d(options_.up_x, options_.up_y, options_.up_z).normalized();
+  Context c{options_, up, std::cos(options_.max_tilt_deg * kDegToRad), 0, 0};
   for (const auto& p : points) c.finite += p.allFinite();
   c.min_support = std::max(options_.min_inliers, int(std::ceil(options_.min_inlier_fraction * double(c.finite))));
 
@@ -442,6 +478,17 @@ GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points)
     r.rms = f.rms;
     return r;
   }
+  auto mountResult = [&](const std::string& why) {
+    const Fit f = supportOf(*mount_);
+    r = GroundResult{};
+    r.status = GroundStatus::Mount;
+    r.plane = *mount_;
+    r.inliers = f.inliers;
+    r.rms = f.rms;
+    r.reason = why;
+    return r;
+  };
+  if (options_.mode == GroundMode::Mount) return mountResult("");
   if (options_.mode == GroundMode::Locked && plane_) {
     const Fit f = supportOf(*plane_);
     r.status = GroundStatus::Kept;
@@ -460,6 +507,16 @@ GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points)
   auto init = [&](const std::string& prefix) -> GroundResult {
     plane_.reset();
     kept_frames_ = 0;
+    if (mount_) {  // the mount is the prior: refine it where floor points are visible, else use it
+      Fit f;
+      std::string why;
+      if (!track(c, points, fromGroundPlane(*mount_, c.up), f, why))
+        return mountResult(prefix + "no floor near the mount's plane (" + why.substr(why.find(':') + 2) + ")");
+      fill(f, GroundStatus::Initialised);
+      r.reason = prefix + "refined from the mount";
+      plane_ = r.plane;
+      return r;
+    }
     if (points.empty()) return notFound(prefix + "empty cloud");
     if (c.finite == 0) return notFound(prefix + "no finite point (all NaN)");
     if (c.finite < std::size_t(c.min_support))

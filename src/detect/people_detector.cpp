@@ -431,6 +431,7 @@ DetectionResult PeopleDetector::detect(const Frame& frame) {
 
   auto t0 = Clock::now();
   result.ground = im.ground.update(im.cloud);
+  result.frame.ground = toString(result.ground.status);
   if (!result.ground.plane) {
     prof.ground_ms = msSince(t0);
     prof.total_ms = msSince(t_start);

@@ -205,11 +205,12 @@ constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 
 DetectionFrame readDetectionFrame(const Json& j, const LineReader& r) {
-  r.expectObject(j, "", {"frame", "stamp", "sensor", "detections"});
+  r.expectObject(j, "", {"frame", "stamp", "sensor", "ground", "detections"});
   DetectionFrame f;
   f.frame = r.integer(j, "", "frame", kI64Min, kI64Max);
   f.stamp = r.number(j, "", "stamp");
   if (j.contains("sensor")) f.sensor_id = r.string(j["sensor"], "sensor");
+  if (j.contains("ground")) f.ground = r.string(j["ground"], "ground");
   const Json& dets = r.array(j, "", "detections");
   f.detections.reserve(dets.size());
   for (std::size_t i = 0; i < dets.size(); ++i) {
@@ -320,6 +321,7 @@ std::string toJsonLine(const DetectionFrame& frame) {
   j["frame"] = frame.frame;
   j["stamp"] = number(frame.stamp);
   if (!frame.sensor_id.empty()) j["sensor"] = frame.sensor_id;
+  if (!frame.ground.empty()) j["ground"] = frame.ground;
   Json dets = Json::array();
   for (const Detection& d : frame.detections) {
     Json o;

@@ -3,6 +3,8 @@
 #include "rgbd_people/pipeline/tracking_pipeline.h"
 
 #include <chrono>
+#include <set>
+#include <string>
 #include <cmath>
 
 #include "rgbd_people/core/error.h"
@@ -59,6 +61,7 @@ struct TrackingPipeline::Impl {
   detect::PeopleDetector detector;
   PeopleTracker tracker;
   std::optional<Pose> anchor;  // T_world_odom for the odometry frame
+  std::set<std::string> unplaced_reported;  ///< problems already reported with "tracks only predicted"
   bool anchored = false;
   TrackerOptions resolved;     // world_frame "auto" resolved at the first frame, then kept
   std::function<void(const std::string&)> log;
@@ -126,7 +129,12 @@ void TrackingPipeline::trackFrame(const Frame& frame, PipelineResult& r, double 
     if (im.anchor) pose = Pose(*im.anchor * *pose);
   }
   if (!pose) {
-    if (im.log) im.log(frame.source + ": " + problem + "; tracks only predicted");
+    // Said once per kind of problem: a run without ground would repeat it every frame
+    // (detect::GroundReport, used by the commands, has already named the fix).
+    // A frame without ground is the detector's to report (r.detection.ground; detect::GroundReport
+    // in the commands and the ROS detector): not said twice.
+    if (im.log && r.detection.ground.plane && im.unplaced_reported.insert(problem).second)
+      im.log(frame.source + ": " + problem + "; tracks only predicted (not repeated for later frames)");
     // No detections can be placed: the tracker sees an empty frame (tracks age and time out).
     TrackerInput empty;
     empty.detections.frame = frame.index;

@@ -99,7 +99,7 @@ TEST(Parameters, EnumerationsAndNumberListsByName) {
   EXPECT_EQ(d.ground.coefficients, c.ground.coefficients);
   EXPECT_EQ(d.tracker.world_frame, WorldFrameMode::SensorPose);
   EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.mode=magic"); }),
-            "--set ground.mode=magic: 'magic': must be auto, locked, fixed or points");
+            "--set ground.mode=magic: 'magic': must be auto, locked, fixed, points or mount");
   EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.coefficients=1,2,3"); }),
             "--set ground.coefficients=1,2,3: '1,2,3': expected 4 numbers, got 3");
   EXPECT_EQ(test::errorOf([&] { setParameter(c, "ground.coefficients", "1,x,3,4"); }),

@@ -579,5 +579,106 @@ TEST(GroundEstimatorReal, KinectNegativesFindTheFloor) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// The camera's mount (issue 27: ground without a visible floor)
+
+GroundOptions mount(double height, double pitch_up_deg, double roll_deg = 0.0) {
+  GroundOptions o;
+  o.camera_height = height;
+  o.camera_pitch_deg = pitch_up_deg;
+  o.camera_roll_deg = roll_deg;
+  return o;
+}
+
+// A hall whose shiny floor returns no depth, and nothing else near the floor either (the lowest
+// 0.4 m return nothing, as the service robot's bag of issue 27): walls, shelves, people's bodies.
+SceneBuilder floorlessRoom(unsigned seed) {
+  SceneBuilder s(seed);
+  s.rect({3.5, -2.5, 1.5}, {7, 0, 0}, {0, 0, 2.2}, 1500);
+  s.rect({3.5, 2.5, 1.5}, {7, 0, 0}, {0, 0, 2.2}, 1500);
+  s.rect({7.0, 0, 1.5}, {0, 5, 0}, {0, 0, 2.2}, 1500);
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{2.5, 0.4}, {3.5, -0.8}}) {
+    s.rect({x - 0.15, y, 1.1}, {0, 0.5, 0}, {0, 0, 1.4}, 1500);  // from 0.4 m up to 1.8 m
+    s.rect({x, y - 0.25, 1.1}, {0.3, 0, 0}, {0, 0, 1.4}, 1500);
+  }
+  return s;
+}
+
+TEST(GroundMount, PlaneOfHeightPitchAndRoll) {
+  // cameraPose pitches down by its angle; the mount's pitch is positive looking up.
+  for (const auto& [pitch_down, roll] : std::vector<std::pair<double, double>>{{0, 0}, {20, 0}, {-10, 0}, {15, 8}, {0, -12}}) {
+    const GroundPlane truth = planeInCamera(cameraPose(1.2, pitch_down, roll));
+    const GroundPlane m = mountPlane(mount(1.2, -pitch_down, roll));
+    EXPECT_LT(angleDeg(m, truth), 1e-6) << "pitch " << pitch_down << " roll " << roll;
+    EXPECT_NEAR(m.offset(), 1.2, 1e-9);
+  }
+  EXPECT_THROW(mountPlane(GroundOptions()), Error);  // no height given
+}
+
+TEST(GroundMount, UsedWhenNoFloorIsVisible) {
+  const Pose T = cameraPose(1.3, 10.0);
+  const Cloud cloud = floorlessRoom(3).view(T);
+  ASSERT_GT(cloud.size(), 500u);
+  GroundEstimator g(mount(1.3, -10.0));
+  for (int frame = 0; frame < 3; ++frame) {
+    const GroundResult r = g.update(cloud);
+    EXPECT_EQ(r.status, GroundStatus::Mount) << r.reason;
+    EXPECT_PLANE_NEAR(r, planeInCamera(T), 1e-3, 1e-9);
+    EXPECT_NE(r.reason.find("no floor near the mount"), std::string::npos) << r.reason;
+    EXPECT_FALSE(g.plane());  // not tracked: refined as soon as floor points appear
+  }
+}
+
+TEST(GroundMount, RefinedWhereTheFloorIsVisible) {
+  // The user's mount is 6 cm and 3 degrees off; the visible floor corrects it.
+  const Pose T = cameraPose(1.25, 12.0, 2.0);
+  SceneBuilder s = room(5);
+  GroundEstimator g(mount(1.19, -9.0, 2.0));
+  const GroundResult r = g.update(s.view(T, 0.02));
+  EXPECT_EQ(r.status, GroundStatus::Initialised) << r.reason;
+  EXPECT_EQ(r.reason, "refined from the mount");
+  EXPECT_PLANE_NEAR(r, planeInCamera(T), 1.0, 0.02);
+  EXPECT_EQ(g.update(s.view(T, 0.02)).status, GroundStatus::Tracked);
+  // Mode mount: the mount plane always, floor or not.
+  GroundOptions fixed = mount(1.19, -9.0, 2.0);
+  fixed.mode = GroundMode::Mount;
+  const GroundResult m = GroundEstimator(fixed).update(s.view(T));
+  EXPECT_EQ(m.status, GroundStatus::Mount);
+  EXPECT_NEAR(m.plane->offset(), 1.19, 1e-9);
+  EXPECT_GT(m.inliers, 0);  // its support is still counted
+}
+
+TEST(GroundMount, OptionsAreChecked) {
+  GroundOptions o;
+  o.mode = GroundMode::Mount;
+  EXPECT_NE(test::errorOf([&] { o.validate(); }).find("--camera-height"), std::string::npos);
+  for (const auto& [key, set] : std::vector<std::pair<std::string, std::function<void(GroundOptions&)>>>{
+           {"camera_height", [](GroundOptions& g) { g.camera_height = -1; }},
+           {"camera_height", [](GroundOptions& g) { g.camera_height = std::numeric_limits<double>::quiet_NaN(); }},
+           {"camera_pitch_deg", [](GroundOptions& g) { g.camera_pitch_deg = 95; }},
+           {"camera_roll_deg", [](GroundOptions& g) { g.camera_roll_deg = -90; }}}) {
+    GroundOptions bad;
+    set(bad);
+    EXPECT_NE(test::errorOf([&] { bad.validate(); }).find("ground: " + key), std::string::npos) << key;
+  }
+}
+
+TEST(GroundReport, WarnsOnceAndCountsFramesWithoutGround) {
+  GroundReport report;
+  GroundResult found;
+  found.status = GroundStatus::Tracked;
+  GroundResult none;
+  none.reason = "empty cloud";
+  EXPECT_EQ(report.add(found, 0), "");
+  const std::string w = report.add(none, 1);
+  EXPECT_EQ(w.rfind("frame 1: no ground plane (empty cloud)", 0), 0u) << w;
+  EXPECT_NE(w.find("--camera-height"), std::string::npos) << w;
+  EXPECT_NE(w.find("--ground"), std::string::npos) << w;
+  EXPECT_EQ(report.add(none, 2), "");  // once per run
+  EXPECT_EQ(report.frames(), 3u);
+  EXPECT_EQ(report.framesWithoutGround(), 2u);
+  EXPECT_EQ(report.summary(), "not_found 2, tracked 1");
+}
+
 }  // namespace
 }  // namespace rgbd_people::detect

@@ -338,3 +338,18 @@ TEST(Jsonl, WriterMisuseThrows) {
   w.commit();
   EXPECT_TRUE(readTracksJsonl(path).empty());
 }
+
+TEST(Jsonl, DetectionFramesCarryTheirGroundState) {
+  DetectionFrame f;
+  f.frame = 4;
+  f.stamp = 0.5;
+  f.ground = "mount";
+  const std::string line = toJsonLine(f);
+  EXPECT_NE(line.find("\"ground\":\"mount\""), std::string::npos) << line;
+  const std::vector<DetectionFrame> back = parseDetectionsJsonl(line + "\n", "g.jsonl");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].ground, "mount");
+  f.ground.clear();  // unknown: not written
+  EXPECT_EQ(toJsonLine(f).find("ground"), std::string::npos);
+  EXPECT_THROW(parseDetectionsJsonl("{\"frame\":0,\"stamp\":0,\"ground\":3,\"detections\":[]}\n", "g.jsonl"), Error);
+}

@@ -297,13 +297,14 @@ TEST(TrackingPipeline, EmptyFirstFrameHasNoGroundAndIsLogged) {
   EXPECT_FALSE(r.world_known);
   EXPECT_TRUE(r.tracks.tracks.empty());
   EXPECT_TRUE(r.detection.frame.detections.empty());
-  ASSERT_EQ(log.size(), 2u) << joined(log);
+  // The missing ground is in r.detection.ground (the commands' GroundReport says it), not logged twice.
+  ASSERT_EQ(log.size(), 1u) << joined(log);
   EXPECT_EQ(log[0], "bag/frame_000000: no valid depth in this frame (empty frame)");
-  EXPECT_EQ(log[1], "bag/frame_000000: no ground plane in this frame; tracks only predicted");
+  EXPECT_EQ(r.detection.ground.status, detect::GroundStatus::NotFound);
   // The stream goes on normally afterwards.
   for (std::size_t k = 1; k < frames.size(); ++k) pipeline.process(frames[k]);
   EXPECT_EQ(pipeline.tracker().stats().tracks_created, 1u);
-  EXPECT_EQ(log.size(), 2u) << joined(log);
+  EXPECT_EQ(log.size(), 1u) << joined(log);
 }
 
 TEST(TrackingPipeline, BadInputIsLoggedAndTracksSurvive) {
@@ -349,7 +350,7 @@ TEST(TrackingPipeline, BadInputIsLoggedAndTracksSurvive) {
     EXPECT_EQ(onlyValidatedId(r.tracks), id);
     EXPECT_EQ(r.tracks.frame, f.index);
     ASSERT_EQ(log.size(), 1u) << joined(log);
-    EXPECT_EQ(log[0], "bag/frame_000010: the frame has no sensor pose (tracker.world_frame is sensor_pose); tracks only predicted");
+    EXPECT_EQ(log[0], "bag/frame_000010: the frame has no sensor pose (tracker.world_frame is sensor_pose); tracks only predicted (not repeated for later frames)");
     log.clear();
   }
   pipeline.process(frames[k++]);

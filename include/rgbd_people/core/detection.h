@@ -29,6 +29,9 @@ struct DetectionFrame {
   std::int64_t frame = -1;  ///< frame index
   double stamp = 0.0;       ///< frame time stamp, seconds
   std::string sensor_id;
+  /// How the frame's ground plane was obtained (detect::toString(GroundStatus): given, initialised,
+  /// tracked, kept, mount, not_found); empty when unknown. JSON Lines key "ground".
+  std::string ground;
   std::vector<Detection> detections;
 };
 

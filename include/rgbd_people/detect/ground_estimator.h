@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ enum class GroundStatus {
   Initialised,  ///< found from scratch (RANSAC + least squares) in this frame
   Tracked,      ///< refitted from the previous frame's plane
   Kept,         ///< mode locked, or tracking failed this frame and the previous plane is reused
+  Mount,        ///< the plane of the camera's mount (mode mount, or auto with no floor visible)
   NotFound      ///< no plane satisfies the constraints: the frame has no ground (never a guess)
 };
 const char* toString(GroundStatus s);
@@ -37,6 +39,27 @@ struct GroundResult {
 /// are degenerate (collinear).
 GroundPlane fitPlane(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
                      const Eigen::Vector3d& up);
+
+/// The floor plane of the camera's mount (GroundOptions::camera_height, camera_pitch_deg,
+/// camera_roll_deg) in the camera optical frame. Throws Error("ground", ...) when no mount is given.
+GroundPlane mountPlane(const GroundOptions& options);
+
+/// A run's account of its ground: frames per status, and one warning line, on the first frame
+/// without ground, that names the fix. The CLI commands that detect and the ROS detector node share it.
+class GroundReport {
+ public:
+  /// Counts the frame's status; returns the warning on the first frame with status NotFound
+  /// ("frame N: no ground plane (<reason>); nothing is detected without one: give ..."), else "".
+  std::string add(const GroundResult& ground, std::int64_t frame);
+  std::size_t frames() const { return frames_; }
+  std::size_t framesWithoutGround() const { return without_; }
+  /// "initialised 1, tracked 46, not_found 2" (statuses by name).
+  std::string summary() const;
+
+ private:
+  std::map<std::string, std::size_t> counts_;
+  std::size_t frames_ = 0, without_ = 0;
+};
 
 /// Estimates and tracks the ground plane over a sequence of frames. Deterministic (seeded RANSAC).
 class GroundEstimator {
@@ -60,6 +83,7 @@ class GroundEstimator {
   GroundOptions options_;
   std::optional<GroundPlane> plane_;
   std::optional<GroundPlane> given_;
+  std::optional<GroundPlane> mount_;  ///< GroundOptions::hasMount(): the mount's plane
   std::uint64_t rng_state_ = 0x2545F4914F6CDD1Dull;
   int kept_frames_ = 0;  ///< consecutive tracking failures so far
 };

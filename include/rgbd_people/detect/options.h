@@ -19,11 +19,13 @@ enum class GroundMode {
   Locked,  ///< "locked": estimate once, then keep it
   Fixed,   ///< "fixed": the plane of GroundOptions::coefficients
   Points,  ///< "points": the plane through GroundOptions::points (thesis 3.8: the user clicks them)
+  Mount,   ///< "mount": the plane of the camera's mount (camera_height, camera_pitch_deg, camera_roll_deg)
 };
 template <>
 struct EnumNames<GroundMode> {
   static constexpr std::pair<GroundMode, const char*> values[] = {
-      {GroundMode::Auto, "auto"}, {GroundMode::Locked, "locked"}, {GroundMode::Fixed, "fixed"}, {GroundMode::Points, "points"}};
+      {GroundMode::Auto, "auto"}, {GroundMode::Locked, "locked"}, {GroundMode::Fixed, "fixed"}, {GroundMode::Points, "points"},
+      {GroundMode::Mount, "mount"}};
 };
 
 /// The height map of the sub-clustering (DetectorOptions::height_map; thesis 3.3.2).
@@ -63,8 +65,17 @@ struct EnumNames<UseImage> {
 /// Ground plane estimation and tracking (thesis 3.3.1: RANSAC + least squares on the voxelized cloud,
 /// updated every frame from the previous estimate). Planes are in the camera optical frame.
 struct GroundOptions {
-  /// auto (estimate + track), locked (estimate once), fixed (`coefficients`), points (`points`).
+  /// auto (estimate + track), locked (estimate once), fixed (`coefficients`), points (`points`),
+  /// mount (`camera_height`, `camera_pitch_deg`, `camera_roll_deg`).
   GroundMode mode = GroundMode::Auto;
+  /// The camera's mount, what every robot knows (issue 27): its height above the floor, m (0: not
+  /// given), and its pitch (positive: looking up) and roll (positive: turned clockwise as seen from
+  /// behind the camera), degrees. In mode auto a given mount is the prior: the floor is refined from
+  /// it when floor points are visible, and the mount plane itself is used when they are not
+  /// (docs/detection-ground.md); mode mount always uses the mount plane.
+  double camera_height = 0.0;
+  double camera_pitch_deg = 0.0;
+  double camera_roll_deg = 0.0;
   /// a,b,c,d of a fixed plane a x + b y + c z + d = 0 (camera frame; any sign convention and scale,
   /// PCL's included), for mode fixed; text "a,b,c,d".
   NumberList<4> coefficients;
@@ -97,6 +108,9 @@ struct GroundOptions {
     v("mode", mode, "-", "auto (estimate + track) | locked (estimate once) | fixed | points", "thesis 3.3.1 / 3.8");
     v("coefficients", coefficients, "-", "a,b,c,d of a fixed ground plane (camera frame), mode fixed", "PCL people app convention");
     v("points", points, "m", "three floor points x1,y1,z1,...,z3 (camera frame), mode points", "thesis 3.8 (ground initialisation)");
+    v("camera_height", camera_height, "m", "camera height above the floor (0: not given); the prior in mode auto, the plane in mode mount", "project choice (issue 27: what the robot knows)");
+    v("camera_pitch_deg", camera_pitch_deg, "deg", "camera pitch of the mount, positive looking up", "project choice (issue 27)");
+    v("camera_roll_deg", camera_roll_deg, "deg", "camera roll of the mount, positive turned clockwise seen from behind", "project choice (issue 27)");
     v("ransac_iterations", ransac_iterations, "-", "RANSAC hypotheses per initialisation", "project choice (thesis 3.3.1: RANSAC)");
     v("inlier_distance", inlier_distance, "m", "largest point-plane distance of a floor point", "project choice");
     v("up_x", up_x, "-", "expected up direction in the camera frame, x", "optical frame convention");
@@ -112,8 +126,10 @@ struct GroundOptions {
     v("max_change_height", max_change_height, "m", "largest camera-height change between frames while tracking", "project choice");
   }
   /// Throws Error("ground", "<key>: ...") for a value out of range, a missing plane or points of the
-  /// fixed / points modes, or ones that give no plane.
+  /// fixed / points modes, or ones that give no plane, a mode mount without camera_height.
   void validate() const;
+  /// True when a mount is given (camera_height > 0).
+  bool hasMount() const { return camera_height > 0; }
 };
 
 /// People detection (thesis 3.3-3.4, Table 3.8; PCL's GroundBasedPeopleDetectionApp defaults where the

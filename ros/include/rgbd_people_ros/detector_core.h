@@ -67,6 +67,7 @@ class DetectorCore {
   ros::NodeHandle nh_, pnh_;
   std::string sensor_id_;
   std::unique_ptr<detect::PeopleDetector> detector_;
+  detect::GroundReport ground_report_;  ///< one warning on the first frame without ground
   std::unique_ptr<pose::SkeletonEstimator> skeletons_;  ///< null: ~skeletons off
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, color_sub_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> depth_info_sub_, color_info_sub_;
