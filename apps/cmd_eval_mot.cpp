@@ -16,6 +16,7 @@
 #include "rgbd_people/eval/hota.h"
 #include "rgbd_people/eval/mot_eval.h"
 #include "rgbd_people/io/mot.h"
+#include "rgbd_people/io/recording.h"
 #include "json_number.h"
 
 namespace fs = std::filesystem;
@@ -114,12 +115,17 @@ void addEvalMot(CLI::App& eval, Global& global) {
     std::vector<std::string> gt, pred;
     bool three_d = false, devkit = false, json = false;
     std::string mt_rule;  // empty: devkit with --devkit-preprocess, else motmetrics
-    double max_distance = 0.3, min_iou = 0.5;
+    double max_distance = 0.3, min_iou = 0.5, min_visible = 0.5;
     int reentry_frames = 30;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--gt", a->gt, "ground truth (MOTChallenge gt.txt, 9 or 10 columns); repeat for several sequences")
+  cmd->add_option("--gt", a->gt,
+                  "ground truth: MOTChallenge gt.txt (9 or 10 columns) or a recording folder with ground truth "
+                  "(rgbd-people simulate); repeat for several sequences")
       ->required();
+  cmd->add_option("--min-visible", a->min_visible,
+                  "recording --gt: people less visible than this are don't care (as in eval tracking)")
+      ->capture_default_str();
   cmd->add_option("--pred", a->pred, "tracker output (MOTChallenge, 10 columns); one per --gt, in the same order")
       ->required();
   cmd->add_flag("--3d", a->three_d, "match the world x, y columns (ground-plane distance) instead of the boxes");
@@ -167,22 +173,33 @@ void addEvalMot(CLI::App& eval, Global& global) {
       Sequence s;
       s.gt = a->gt[i];
       s.pred = a->pred[i];
-      s.name = sequenceName(s.gt);
+      std::error_code ec;
+      const bool recording = fs::is_directory(s.gt, ec);
+      if (recording && !isRecording(s.gt))
+        throw Error(s.gt, "is a folder but not a recording (no recording.yaml): give a MOTChallenge gt.txt or a recording "
+                          "folder with ground truth");
+      if (recording && a->devkit) throw Error(s.gt, "--devkit-preprocess is for MOT16/17 gt.txt files, not recordings");
+      s.name = recording ? fs::path(s.gt).lexically_normal().filename().string() : sequenceName(s.gt);
+      if (s.name.empty()) s.name = fs::path(s.gt).lexically_normal().parent_path().filename().string();
       if (!used.insert(s.name).second) {
         s.name += "_" + std::to_string(i + 1);
         used.insert(s.name);
       }
-      const MotFile gt = readMotFile(s.gt);
       const MotFile pred = readMotFile(s.pred);
-      if (a->three_d) {
-        requireWorld(gt, s.gt);
-        requireWorld(pred, s.pred);
-      }
+      if (a->three_d) requireWorld(pred, s.pred);
       std::vector<eval::MotFrame> frames;
-      try {
-        frames = eval::motFramesFromRows(gt.rows, pred.rows, a->devkit);
-      } catch (const Error& e) {
-        throw Error(s.gt, e.problem());
+      if (recording) {
+        const std::vector<FrameTruth> truth = readRecordingTruth(s.gt);
+        if (truth.empty()) throw Error(s.gt, "the recording has no ground truth (groundtruth.jsonl)");
+        frames = eval::motFramesFromTruth(truth, pred.rows, a->min_visible, s.pred);
+      } else {
+        const MotFile gt = readMotFile(s.gt);
+        if (a->three_d) requireWorld(gt, s.gt);
+        try {
+          frames = eval::motFramesFromRows(gt.rows, pred.rows, a->devkit);
+        } catch (const Error& e) {
+          throw Error(s.gt, e.problem());
+        }
       }
       const eval::MotAccumulator acc = eval::accumulate(frames, options, s.gt + " vs " + s.pred);
       s.metrics = eval::computeMetrics(acc, rule);

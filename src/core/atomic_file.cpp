@@ -69,6 +69,57 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+AtomicFolder::AtomicFolder(std::string folder, std::string marker, std::string what, bool replace_other)
+    : folder_(std::move(folder)), marker_(std::move(marker)), what_(std::move(what)), replace_other_(replace_other) {
+  if (folder_.empty()) throw Error("output", "empty output folder");
+  while (folder_.size() > 1 && folder_.back() == '/') folder_.pop_back();
+  if (!replace_other_) refuseOther();
+  temp_ = folder_ + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(temp_, ec);
+  fs::create_directories(temp_, ec);
+  if (ec) throw Error(folder_, "cannot create the folder: " + ec.message());
+}
+
+AtomicFolder::~AtomicFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(temp_, ec);
+}
+
+void AtomicFolder::refuseOther() const {
+  std::error_code ec;
+  if (!fs::exists(folder_, ec)) return;
+  if (!fs::is_directory(folder_, ec)) throw Error(folder_, "exists and is not a folder: not replaced");
+  if (fs::is_regular_file(fs::path(folder_) / marker_, ec) || fs::is_empty(folder_, ec)) return;
+  throw Error(folder_, "exists and is not " + what_ + " (no " + marker_ +
+                           "): not replaced; remove it, choose another folder or use --force");
+}
+
+void AtomicFolder::commit() {
+  if (committed_) return;
+  std::error_code ec;
+  const fs::path marker = fs::path(temp_) / marker_;
+  if (!fs::exists(marker, ec)) writeFileAtomic(marker.string(), "");
+  if (!replace_other_) refuseOther();  // again: something may have appeared meanwhile
+  // An existing folder is set aside first and removed only once the new one is in place.
+  const std::string old = folder_ + ".old-" + std::to_string(::getpid());
+  const bool had_old = fs::exists(folder_, ec);
+  if (had_old) {
+    fs::remove_all(old, ec);
+    fs::rename(folder_, old, ec);
+    if (ec) throw Error(folder_, "cannot replace the existing folder: " + ec.message());
+  }
+  fs::rename(temp_, folder_, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (had_old) fs::rename(old, folder_, ignored);
+    throw Error(folder_, "cannot move the finished folder into place: " + ec.message());
+  }
+  if (had_old) fs::remove_all(old, ec);
+  committed_ = true;
+}
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
   AtomicFile f(path);
   f.stream().write(content.data(), static_cast<std::streamsize>(content.size()));

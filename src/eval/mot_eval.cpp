@@ -464,8 +464,13 @@ std::vector<MotFrame> motFramesFromRows(const std::vector<MotRow>& gt, const std
   return out;
 }
 
-std::vector<MotFrame> motFramesFromTracks(const std::vector<TrackFrame>& tracks, const std::vector<FrameTruth>& truth,
-                                          double min_visible) {
+namespace {
+
+/// Truth frames (don't care below min_visible) joined with hypotheses per frame index; hypotheses of a
+/// frame without truth are an Error naming `what`.
+std::vector<MotFrame> joinWithTruth(const std::vector<FrameTruth>& truth,
+                                    const std::map<std::int64_t, std::vector<MotObject>>& hypotheses,
+                                    double min_visible, const std::string& what) {
   require(std::isfinite(min_visible) && min_visible >= 0 && min_visible <= 1, "mot frames",
           "min_visible must be in [0, 1], got " + number(min_visible));
   std::map<std::int64_t, const FrameTruth*> by_index;
@@ -474,13 +479,8 @@ std::vector<MotFrame> motFramesFromTracks(const std::vector<TrackFrame>& tracks,
     if (!by_index.emplace(t.index, &t).second)
       throw Error("ground truth", "frame " + std::to_string(t.index) + " appears twice");
   }
-  std::map<std::int64_t, const TrackFrame*> track_by_index;
-  for (const TrackFrame& f : tracks) {
-    if (!by_index.count(f.frame))
-      throw Error("tracks", "frame " + std::to_string(f.frame) + " has no ground truth");
-    if (!track_by_index.emplace(f.frame, &f).second)
-      throw Error("tracks", "frame " + std::to_string(f.frame) + " appears twice");
-  }
+  for (const auto& [index, h] : hypotheses)
+    if (!by_index.count(index)) throw Error(what, "frame " + std::to_string(index) + " has no ground truth");
   std::vector<MotFrame> out;
   for (const auto& [index, t] : by_index) {
     MotFrame mf;
@@ -496,20 +496,47 @@ std::vector<MotFrame> motFramesFromTracks(const std::vector<TrackFrame>& tracks,
       o.dont_care = p.visible_fraction < min_visible;
       mf.truth.push_back(o);
     }
-    const auto it = track_by_index.find(index);
-    if (it != track_by_index.end())
-      for (const Track& tr : it->second->tracks) {
-        if (tr.state != TrackState::Validated && tr.state != TrackState::Occluded) continue;
-        if (!(tr.box.width > 0 && tr.box.height > 0)) continue;
-        MotObject o;
-        o.id = tr.id;
-        o.box = tr.box;
-        o.ground = tr.world_xyz.head<2>();
-        mf.hypotheses.push_back(o);
-      }
+    const auto it = hypotheses.find(index);
+    if (it != hypotheses.end()) mf.hypotheses = it->second;
     out.push_back(std::move(mf));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<MotFrame> motFramesFromTracks(const std::vector<TrackFrame>& tracks, const std::vector<FrameTruth>& truth,
+                                          double min_visible) {
+  std::map<std::int64_t, std::vector<MotObject>> hyps;
+  for (const TrackFrame& f : tracks) {
+    if (hyps.count(f.frame)) throw Error("tracks", "frame " + std::to_string(f.frame) + " appears twice");
+    std::vector<MotObject>& h = hyps[f.frame];
+    for (const Track& tr : f.tracks) {
+      if (tr.state != TrackState::Validated && tr.state != TrackState::Occluded) continue;
+      if (!(tr.box.width > 0 && tr.box.height > 0)) continue;
+      MotObject o;
+      o.id = tr.id;
+      o.box = tr.box;
+      o.ground = tr.world_xyz.head<2>();
+      h.push_back(o);
+    }
+  }
+  return joinWithTruth(truth, hyps, min_visible, "tracks");
+}
+
+std::vector<MotFrame> motFramesFromTruth(const std::vector<FrameTruth>& truth, const std::vector<MotRow>& pred,
+                                         double min_visible, const std::string& pred_source) {
+  std::map<std::int64_t, std::vector<MotObject>> hyps;
+  for (const MotRow& r : pred) {
+    if (r.ground_truth)
+      throw Error(pred_source, "frame " + std::to_string(r.frame) + ": a 9-column ground-truth row, expected tracker output");
+    MotObject o;
+    o.id = r.id;
+    o.box = r.box;
+    o.ground = r.xyz.head<2>();
+    hyps[r.frameIndex()].push_back(o);
+  }
+  return joinWithTruth(truth, hyps, min_visible, pred_source);
 }
 
 std::vector<DetectionFrame> tracksAsDetections(const std::vector<TrackFrame>& tracks) {

@@ -13,6 +13,7 @@
 
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/core/atomic_file.h"
+#include "rgbd_people/io/mot.h"
 #include "text_lines.h"
 
 namespace fs = std::filesystem;
@@ -356,21 +357,13 @@ struct RecordingWriter::Impl {
   std::string temp;
   RecordingInfo info;
   std::ostringstream frames, truth, actions;
+  std::ostringstream mot_gt;  ///< gt/gt.txt: the truth in MOTChallenge's 9-column form
   bool committed = false;
   bool any_truth = false;
-  bool replace_other = false;  ///< --force: replace whatever is at `folder`
+  /// A recording replaces an earlier recording or an empty folder, never a folder with other things
+  /// in it (unless --force: replace_other).
+  std::unique_ptr<AtomicFolder> out;
 };
-
-namespace {
-// A recording replaces an earlier recording or an empty folder, never a folder with other things in it.
-void refuseToReplaceNonRecording(const std::string& folder) {
-  std::error_code ec;
-  if (!fs::exists(folder, ec)) return;
-  if (!fs::is_directory(folder, ec)) throw Error(folder, "exists and is not a folder: not replaced");
-  if (fs::is_regular_file(fs::path(folder) / "recording.yaml", ec) || fs::is_empty(folder, ec)) return;
-  throw Error(folder, "exists and is not a recording (no recording.yaml): not replaced; remove it or choose another folder");
-}
-}  // namespace
 
 RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info, bool replace_other)
     : impl_(std::make_unique<Impl>()) {
@@ -380,24 +373,17 @@ RecordingWriter::RecordingWriter(std::string folder, RecordingInfo info, bool re
   if (info.color_intrinsics.width != 0) info.color_intrinsics.validate(folder + " (colour intrinsics)");
   if (!std::isfinite(info.depth_scale) || info.depth_scale <= 0) throw Error(folder, "depth_scale must be positive");
   if (info.color_format != "png" && info.color_format != "jpg") throw Error(folder, "color_format must be png or jpg");
-  if (!replace_other) refuseToReplaceNonRecording(folder);
-  impl_->replace_other = replace_other;
+  impl_->out = std::make_unique<AtomicFolder>(folder, "recording.yaml", "a recording", replace_other);
   impl_->folder = folder;
-  impl_->temp = folder + ".tmp-" + std::to_string(::getpid());
+  impl_->temp = impl_->out->tempPath();
   impl_->info = std::move(info);
   std::error_code ec;
-  fs::remove_all(impl_->temp, ec);
   fs::create_directories(fs::path(impl_->temp) / "depth", ec);
   if (!ec && impl_->info.color_intrinsics.width != 0) fs::create_directories(fs::path(impl_->temp) / "color", ec);
   if (ec) throw Error(folder, "cannot create the recording folder: " + ec.message());
 }
 
-RecordingWriter::~RecordingWriter() {
-  if (impl_ && !impl_->committed) {
-    std::error_code ec;
-    fs::remove_all(impl_->temp, ec);
-  }
-}
+RecordingWriter::~RecordingWriter() = default;  // AtomicFolder removes an uncommitted temporary folder
 
 void RecordingWriter::write(const Frame& frame, const FrameTruth* truth, const cv::Mat* person_mask,
                             const cv::Mat* part_labels) {
@@ -462,6 +448,18 @@ void RecordingWriter::write(const Frame& frame, const FrameTruth* truth, const c
       if (p.skeleton) pj["skeleton"] = skeletonJson(*p.skeleton);
       if (p.tracker_skeleton) pj["tracker_skeleton"] = skeletonJson(*p.tracker_skeleton);
       t["persons"].push_back(pj);
+      if (p.box.width > 0 && p.box.height > 0 && std::isfinite(p.box.x) && std::isfinite(p.box.y)) {
+        MotRow row;
+        row.frame = std::int64_t(count_) + 1;
+        row.id = p.id;
+        row.box = p.box;
+        row.ground_truth = true;
+        row.consider = p.visible_fraction >= kMotGtMinVisible;
+        row.confidence = row.consider ? 1.0 : 0.0;
+        row.object_class = 1;
+        row.visibility = std::clamp(std::isfinite(p.visible_fraction) ? p.visible_fraction : 0.0, 0.0, 1.0);
+        m.mot_gt << toMotLine(row) << '\n';
+      }
     }
     m.truth << t.dump() << '\n';
     m.any_truth = true;
@@ -502,21 +500,8 @@ void RecordingWriter::commit() {
   writeFileAtomic((temp / "frames.jsonl").string(), m.frames.str());
   if (!m.truth.str().empty()) writeFileAtomic((temp / "groundtruth.jsonl").string(), m.truth.str());
   if (!m.actions.str().empty()) writeFileAtomic((temp / "actions.jsonl").string(), m.actions.str());
-  // Move into place: an existing recording is set aside first and removed only once the new one is in.
-  std::error_code ec;
-  const std::string old = m.folder + ".old-" + std::to_string(::getpid());
-  if (!m.replace_other) refuseToReplaceNonRecording(m.folder);  // again: something may have appeared meanwhile
-  const bool had_old = fs::exists(m.folder, ec);
-  if (had_old) {
-    fs::rename(m.folder, old, ec);
-    if (ec) throw Error(m.folder, "cannot replace the existing folder: " + ec.message());
-  }
-  fs::rename(m.temp, m.folder, ec);
-  if (ec) {
-    if (had_old) fs::rename(old, m.folder, ec);
-    throw Error(m.folder, "cannot move the finished recording into place");
-  }
-  if (had_old) fs::remove_all(old, ec);
+  if (!m.mot_gt.str().empty()) writeFileAtomic((temp / "gt" / "gt.txt").string(), m.mot_gt.str());
+  m.out->commit();  // an existing recording is set aside first and removed once the new one is in
   m.committed = true;
 }
 

@@ -455,14 +455,21 @@ PersonTruth person(int id, double x, double y, cv::Rect2d b, double visible) {
   return p;
 }
 
-}  // namespace
-
-TEST(MotEval, FramesFromTracksAndTruth) {
+/// Two frames of truth: person 1 fully visible, person 2 at 20 % (don't care at min_visible 0.5).
+std::vector<FrameTruth> twoTruthFrames() {
   FrameTruth t0;
   t0.index = 0;
   t0.persons = {person(1, 0, 0, {0, 0, 10, 20}, 1.0), person(2, 5, 0, {50, 0, 10, 20}, 0.2)};
   FrameTruth t1 = t0;
   t1.index = 1;
+  return {t0, t1};
+}
+
+}  // namespace
+
+TEST(MotEval, FramesFromTracksAndTruth) {
+  const std::vector<FrameTruth> truth = twoTruthFrames();
+  const FrameTruth &t0 = truth[0], &t1 = truth[1];
   TrackFrame k0;
   k0.frame = 0;
   k0.tracks = {track(7, TrackState::Validated, 0.1, 0, 1.7, {0, 0, 10, 20}, 2.0),   // on person 1 (z ignored)
@@ -489,6 +496,44 @@ TEST(MotEval, FramesFromTracksAndTruth) {
   orphan.frame = 5;
   EXPECT_THROW(motFramesFromTracks({orphan}, {t0}, 0.5), Error);
   EXPECT_THROW(motFramesFromTracks({k0}, {t0}, 1.5), Error);
+}
+
+// `eval mot --gt RECORDING`: the recording's truth against MOT rows gives the frames of the tracks.
+TEST(MotEval, FramesFromTruthAndMotRowsMatchTheTracks) {
+  const std::vector<FrameTruth> truth = twoTruthFrames();
+  const FrameTruth &t0 = truth[0], &t1 = truth[1];
+  TrackFrame k0;
+  k0.frame = 0;
+  k0.tracks = {track(7, TrackState::Validated, 0.1, 0, 1.7, {0, 0, 10, 20}, 2.0),
+               track(9, TrackState::Occluded, 5, 0.1, 1.7, {50, 0, 10, 20}, 1.0, false)};
+  std::vector<MotRow> rows;
+  for (const Track& t : k0.tracks) {  // what `track --mot` writes for them (1-based frames)
+    MotRow r;
+    r.frame = k0.frame + 1;
+    r.id = t.id;
+    r.box = t.box;
+    r.xyz = t.world_xyz;
+    rows.push_back(r);
+  }
+  const std::vector<MotFrame> a = motFramesFromTracks({k0}, {t0, t1}, 0.5);
+  const std::vector<MotFrame> b = motFramesFromTruth({t0, t1}, rows, 0.5, "pred.txt");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].hypotheses.size(), b[i].hypotheses.size());
+    for (std::size_t k = 0; k < a[i].hypotheses.size(); ++k) {
+      EXPECT_EQ(a[i].hypotheses[k].id, b[i].hypotheses[k].id);
+      EXPECT_EQ(a[i].hypotheses[k].box, b[i].hypotheses[k].box);
+      EXPECT_EQ(a[i].hypotheses[k].ground, b[i].hypotheses[k].ground);
+    }
+    ASSERT_EQ(a[i].truth.size(), b[i].truth.size());
+    for (std::size_t k = 0; k < a[i].truth.size(); ++k) EXPECT_EQ(a[i].truth[k].dont_care, b[i].truth[k].dont_care);
+  }
+  MotRow late = rows[0];
+  late.frame = 9;  // no truth for frame index 8
+  EXPECT_NE(test::errorOf([&] { motFramesFromTruth({t0}, {late}, 0.5, "pred.txt"); }).find("pred.txt"), std::string::npos);
+  MotRow gt = rows[0];
+  gt.ground_truth = true;
+  EXPECT_THROW(motFramesFromTruth({t0}, {gt}, 0.5, "pred.txt"), Error);
 }
 
 TEST(MotEval, TrackerDetCurveFromTracks) {

@@ -9,6 +9,7 @@
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/io/recording.h"
+#include "rgbd_people/io/mot.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -267,4 +268,78 @@ TEST(AtomicFile, CommitAndDiscard) {
   EXPECT_THROW(readFile(dir + "/missing.txt"), Error);
   EXPECT_THROW(readFile(dir), Error);
   EXPECT_THROW(AtomicFile a(dir), Error);  // a folder
+}
+
+TEST(Recording, GroundTruthAlsoAsMotChallengeGt) {
+  const std::string dir = test::tempDir() + "/rec_gt";
+  {
+    RecordingWriter w(dir, makeInfo());
+    for (int i = 0; i < 3; ++i) {
+      FrameTruth t = makeTruth(i);
+      if (i == 2) t.persons[0].visible_fraction = 0.3;  // don't care below kMotGtMinVisible
+      w.write(makeFrame(i), &t);
+    }
+    w.commit();
+  }
+  const std::vector<MotRow> rows = readMot(dir + "/gt/gt.txt");
+  ASSERT_EQ(rows.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const MotRow& r = rows[std::size_t(i)];
+    EXPECT_EQ(r.frame, i + 1);  // MOTChallenge frames are 1-based
+    EXPECT_EQ(r.id, 7);
+    EXPECT_TRUE(r.ground_truth);
+    EXPECT_EQ(r.object_class, 1);
+    EXPECT_EQ(r.box, cv::Rect2d(10.5, 5, 20, 40));
+    EXPECT_EQ(r.consider, i < 2) << i;
+    EXPECT_DOUBLE_EQ(r.visibility, i < 2 ? 0.75 : 0.3);
+  }
+  // Without ground truth there is no gt.txt.
+  const std::string plain = test::tempDir() + "/rec_plain";
+  RecordingWriter w(plain, makeInfo());
+  w.write(makeFrame(0));
+  w.commit();
+  EXPECT_FALSE(fs::exists(plain + "/gt"));
+}
+
+TEST(AtomicFolder, AppearsWholeAndReplacesOnlyItsOwnFolders) {
+  const std::string base = test::tempDir();
+  const std::string dir = base + "/images";
+  {
+    AtomicFolder f(dir, ".marker", "a test folder");
+    writeFileAtomic(f.tempPath() + "/a.txt", "1");
+    writeFileAtomic(f.tempPath() + "/b.txt", "2");
+    EXPECT_FALSE(fs::exists(dir));  // nothing before commit
+    f.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir + "/.marker"));
+  {
+    AtomicFolder f(dir, ".marker", "a test folder");  // a re-run replaces the earlier run's folder
+    writeFileAtomic(f.tempPath() + "/a.txt", "3");
+    f.commit();
+  }
+  EXPECT_EQ(readFile(dir + "/a.txt"), "3");
+  EXPECT_FALSE(fs::exists(dir + "/b.txt"));  // no mixing of runs
+  {
+    AtomicFolder f(dir, ".marker", "a test folder");
+    writeFileAtomic(f.tempPath() + "/a.txt", "never committed");
+  }
+  EXPECT_EQ(readFile(dir + "/a.txt"), "3");  // an interrupted run leaves the old folder
+  // A folder this project did not write is refused (the message names --force), and kept.
+  const std::string mine = base + "/mine";
+  fs::create_directories(mine);
+  writeFileAtomic(mine + "/notes.txt", "keep me");
+  const std::string e = test::errorOf([&] { AtomicFolder f(mine, ".marker", "a test folder"); });
+  EXPECT_NE(e.find("exists and is not a test folder (no .marker)"), std::string::npos) << e;
+  EXPECT_NE(e.find("--force"), std::string::npos) << e;
+  EXPECT_EQ(readFile(mine + "/notes.txt"), "keep me");
+  {
+    AtomicFolder f(mine, ".marker", "a test folder", /*replace_other=*/true);
+    f.commit();
+  }
+  EXPECT_FALSE(fs::exists(mine + "/notes.txt"));
+  // No temporary or set-aside folders are left behind.
+  for (const auto& entry : fs::directory_iterator(base))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  for (const auto& entry : fs::directory_iterator(base))
+    EXPECT_EQ(entry.path().filename().string().find(".old-"), std::string::npos) << entry.path();
 }

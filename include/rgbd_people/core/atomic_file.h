@@ -36,6 +36,35 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// A folder written under a temporary name beside its final path (`<folder>.tmp-<pid>`) and moved
+/// onto it by `commit()`: the folder appears whole or not at all, and a re-run replaces the earlier
+/// run's folder instead of mixing the two. Without `replace_other`, an existing folder is replaced
+/// only when it is empty or holds `marker` (a file this project writes into every such folder; for
+/// a recording its recording.yaml); anything else is refused with Error(folder, "exists and is not
+/// <what> ..."). If `commit()` is never called the temporary folder is removed and the old one stays.
+class AtomicFolder {
+ public:
+  /// Checks the final path and creates the temporary folder. Throws Error(folder, ...).
+  AtomicFolder(std::string folder, std::string marker, std::string what, bool replace_other = false);
+  ~AtomicFolder();
+  AtomicFolder(const AtomicFolder&) = delete;
+  AtomicFolder& operator=(const AtomicFolder&) = delete;
+
+  /// The temporary folder to write into.
+  const std::string& tempPath() const { return temp_; }
+  const std::string& path() const { return folder_; }
+  /// Writes the marker (an empty file, unless the temporary folder already holds it), moves an
+  /// existing folder aside, moves the new one into place and removes the old. Throws Error(folder, ...).
+  void commit();
+  bool committed() const { return committed_; }
+
+ private:
+  void refuseOther() const;
+  std::string folder_, temp_, marker_, what_;
+  bool replace_other_ = false;
+  bool committed_ = false;
+};
+
 /// Writes `content` to `path` atomically.
 void writeFileAtomic(const std::string& path, const std::string& content);
 /// Reads a whole file; throws Error(path, "cannot open ...") / ("read error").

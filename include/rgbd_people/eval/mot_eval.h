@@ -218,6 +218,13 @@ std::vector<MotFrame> motFramesFromRows(const std::vector<MotRow>& gt, const std
 std::vector<MotFrame> motFramesFromTracks(const std::vector<TrackFrame>& tracks, const std::vector<FrameTruth>& truth,
                                           double min_visible);
 
+/// Frames of a recording's ground truth (truth and don't care as in motFramesFromTracks) against
+/// MOTChallenge tracker rows (10-column form, e.g. `track --mot`): every row is a hypothesis of frame
+/// MotRow::frameIndex() with its box and world (x, y). A row of a frame without truth, or a 9-column
+/// ground-truth row, is Error(pred_source, ...). `eval mot --gt RECORDING` uses it.
+std::vector<MotFrame> motFramesFromTruth(const std::vector<FrameTruth>& truth, const std::vector<MotRow>& pred,
+                                         double min_visible, const std::string& pred_source);
+
 /// The tracker's output as detections, so that evaluateDetections / detCurve / plotDet / writeDetCsv
 /// give the tracker's DET curve (thesis Fig. 3.7): per frame, the tracks in state Validated, or
 /// Occluded and visible (associated with a detection in this frame), as detections with the track's

@@ -53,7 +53,13 @@ std::vector<ActionTruth> parseActions(const std::string& jsonl, const std::strin
 std::string skeletonToJson(const Skeleton& skeleton);
 Skeleton skeletonFromJson(const std::string& json, const std::string& source);
 
-/// Writes a recording folder. Everything goes to `<folder>.tmp-<pid>` and is moved into place by
+/// gt/gt.txt of a recording with ground truth (MOTChallenge 9-column form, for TrackEval,
+/// py-motmetrics and `eval mot`): persons less visible than this get consider = 0 (the
+/// evaluation's don't care, as `eval tracking --min-visible` and `eval detect --min-visible`).
+constexpr double kMotGtMinVisible = 0.5;
+
+/// Writes a recording folder. With ground truth it also writes gt/gt.txt (kMotGtMinVisible).
+/// Everything goes to `<folder>.tmp-<pid>` and is moved into place by
 /// `commit()`; a writer destroyed without commit removes its temporary folder and leaves an
 /// existing recording at `folder` untouched. An existing `folder` that is neither a recording nor
 /// empty is refused (Error "exists and is not a recording"), unless `replace_other` (the CLI's
