@@ -445,14 +445,21 @@ void writeConfusionPng(const std::string& path, const cv::Mat& confusion, const 
     label_w = std::max(label_w, cv::getTextSize(s, font, font_scale, 1, &base).width);
   }
   label_w += 10;
-  const int top = label_w;  // column labels are drawn rotated (vertical)
-  cv::Mat image(top + n * cell + 10, label_w + n * cell + 10, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Axis titles: "predicted action" above the column labels, "true action" left of the row labels
+  // (rotated), and what a cell holds under the matrix.
+  const int title = 26;
+  const int left = title + label_w, top = title + label_w;  // column labels are drawn rotated (vertical)
+  const std::string caption = "cell: % of the true action's test clips given the predicted action";
+  int base = 0;
+  const int caption_w = cv::getTextSize(caption, font, font_scale, 1, &base).width + 8;
+  cv::Mat image(top + n * cell + 10 + title, std::max(left + n * cell + 10, caption_w), CV_8UC3,
+                cv::Scalar(255, 255, 255));
   for (int r = 0; r < n; ++r) {
     const double row_sum = cv::sum(confusion.row(r))[0];
     for (int c = 0; c < n; ++c) {
       const double v = row_sum > 0 ? confusion.at<int>(r, c) / row_sum : 0.0;
       const int shade = static_cast<int>(std::lround(255 * (1.0 - v)));
-      const cv::Rect box(label_w + c * cell, top + r * cell, cell, cell);
+      const cv::Rect box(left + c * cell, top + r * cell, cell, cell);
       cv::rectangle(image, box, cv::Scalar(255, shade, shade), cv::FILLED);  // white -> blue (BGR)
       cv::rectangle(image, box, cv::Scalar(200, 200, 200), 1);
       if (confusion.at<int>(r, c) > 0) {
@@ -461,17 +468,33 @@ void writeConfusionPng(const std::string& path, const cv::Mat& confusion, const 
                     v > 0.5 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
       }
     }
-    cv::putText(image, names[static_cast<std::size_t>(r)], cv::Point(4, top + r * cell + cell / 2 + 5), font,
+    cv::putText(image, names[static_cast<std::size_t>(r)], cv::Point(title + 4, top + r * cell + cell / 2 + 5), font,
                 font_scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   // Column labels: written horizontally on a strip, rotated 90 degrees into place.
-  cv::Mat strip(cell * n, top, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat strip(cell * n, label_w, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int c = 0; c < n; ++c)
     cv::putText(strip, names[static_cast<std::size_t>(c)], cv::Point(4, c * cell + cell / 2 + 5), font, font_scale,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::Mat rotated;
-  cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);  // top x n*cell, text reads bottom-up
-  rotated.copyTo(image(cv::Rect(label_w, 0, n * cell, top)));
+  cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);  // label_w x n*cell, text reads bottom-up
+  rotated.copyTo(image(cv::Rect(left, title, n * cell, label_w)));
+  const double title_scale = 0.55;
+  const cv::Scalar ink(0, 0, 0);
+  cv::putText(image, "predicted action", cv::Point(left, title - 8), font, title_scale, ink, 1, cv::LINE_AA);
+  {
+    const std::string t = "true action";
+    const int w = cv::getTextSize(t, font, title_scale, 1, &base).width + 8;
+    cv::Mat vertical(title, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(vertical, t, cv::Point(4, title - 8), font, title_scale, ink, 1, cv::LINE_AA);
+    cv::Mat r;
+    cv::rotate(vertical, r, cv::ROTATE_90_COUNTERCLOCKWISE);  // title x w
+    const int y = std::min(top, std::max(0, image.rows - r.rows));
+    const int h = std::min(r.rows, image.rows - y);
+    r(cv::Rect(0, r.rows - h, r.cols, h)).copyTo(image(cv::Rect(0, y, r.cols, h)));
+  }
+  cv::putText(image, caption, cv::Point(4, top + n * cell + 10 + title - 8), font, font_scale, cv::Scalar(80, 80, 80), 1,
+              cv::LINE_AA);
   AtomicFile file(path);
   bool ok = false;
   try {

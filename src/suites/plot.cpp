@@ -24,8 +24,8 @@ std::string tick(double v) {
 
 void writeTextFile(const std::string& path, const std::string& text) { writeFileAtomic(path, text); }
 
-void plotLines(const std::string& path, const std::string& title, const std::string& x_label,
-               const std::vector<Series>& series, int width, int height) {
+void plotLines(const std::string& path, const std::string& title, const std::string& x_label, const std::string& y_label,
+               const std::vector<Series>& series, const std::string& y_right_label, int width, int height) {
   const int left = 70, right = 70, top = 40, bottom = 60;
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const double inf = std::numeric_limits<double>::infinity();
@@ -75,6 +75,14 @@ void plotLines(const std::string& path, const std::string& title, const std::str
   cv::rectangle(img, {left, top}, {left + W, top + H}, black, 1);
   cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, black, 1, cv::LINE_AA);
   cv::putText(img, x_label, {left + W / 2 - 30, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  // The y axis titles above their axes (horizontal: readable, like the top view's "y [m]").
+  cv::putText(img, y_label, {8, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  if (any_right && !y_right_label.empty()) {
+    int base = 0;
+    const int w = cv::getTextSize(y_right_label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base).width;
+    cv::putText(img, y_right_label, {std::max(0, width - w - 8), top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                cv::LINE_AA);
+  }
   int legend_y = top + 20;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];

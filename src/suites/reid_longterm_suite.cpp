@@ -87,7 +87,7 @@ void writeMeanRankPlot(const std::string& path, const std::vector<LongTermMethod
     }
     series.push_back(std::move(s));
   }
-  plotLines(path, title, "subject (y: mean rank of the true subject, 1 = best)", series, 1000, 500);
+  plotLines(path, title, "subject", "mean rank of the true subject (1 = best)", series, "", 1000, 500);
 }
 
 }  // namespace rgbd_people::suites

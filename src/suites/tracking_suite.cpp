@@ -806,8 +806,8 @@ void writeTrackingReport(const std::string& dir, const TrackingSuiteResult& r) {
     std::string file = k;
     std::replace(file.begin(), file.end(), '.', '_');
     std::replace(file.begin(), file.end(), ' ', '_');
-    plotLines((fs::path(dir) / ("sweep_" + file + ".png")).string(), k, "value",
-              {{"MOTA %", x, mota, false}, {"MOTP %", x, motp, false}, {"ID switches", x, idsw, true}});
+    plotLines((fs::path(dir) / ("sweep_" + file + ".png")).string(), k, "value of " + k, "MOTA, MOTP [%]",
+              {{"MOTA %", x, mota, false}, {"MOTP %", x, motp, false}, {"ID switches", x, idsw, true}}, "ID switches");
   }
   if (!r.ranges.empty()) {
     std::vector<double> x, motp, share;
@@ -820,7 +820,7 @@ void writeTrackingReport(const std::string& dir, const TrackingSuiteResult& r) {
       share.push_back(100.0 * double(b.instances) / double(total));
     }
     plotLines((fs::path(dir) / "motp_by_distance.png").string(), "3D MOTP by distance from the sensor", "distance [m]",
-              {{"MOTP [cm]", x, motp, false}, {"instances %", x, share, false}});
+              "MOTP [cm], share of instances [%]", {{"MOTP [cm]", x, motp, false}, {"instances %", x, share, false}});
   }
 }
 

@@ -59,19 +59,58 @@ void drawBox(cv::Mat& img, const cv::Rect2d& b, const cv::Scalar& c, int thickne
   dashedLine(img, bl, tl, c, thickness);
 }
 
-/// A label on a filled background above the box (inside the image when the box touches the top).
-void drawLabel(cv::Mat& img, const cv::Rect2d& b, const std::string& text, const cv::Scalar& c) {
+/// Places labels: above the box, else inside its top, else below it, moved down (then up) until it
+/// overlaps no label placed before; always inside the image.
+class LabelPlacer {
+ public:
+  explicit LabelPlacer(const cv::Mat& img) : cols_(img.cols), rows_(img.rows) {}
+  /// `bottom`: prefer the inside of the box's bottom edge (candidate labels), else above the box.
+  cv::Rect place(const cv::Rect2d& b, cv::Size size, bool bottom = false) {
+    const int w = std::min(size.width, cols_), h = std::min(size.height, rows_);
+    const int x = std::clamp(px(b.x), 0, std::max(0, cols_ - w));
+    const int top = px(b.y), bottom_y = px(b.y + b.height);
+    cv::Rect best;
+    bool found = false;
+    const std::vector<int> preferred =
+        bottom ? std::vector<int>{bottom_y - h - 1, top + 1} : std::vector<int>{top - h - 1, top + 1, bottom_y + 1};
+    for (int y0 : preferred) {
+      const int y = std::clamp(y0, 0, std::max(0, rows_ - h));
+      for (int step = 0; step < 2 * rows_ / std::max(1, h) + 2 && !found; ++step) {
+        // 0, +h, -h, +2h, -2h, ...: the nearest free slot around the preferred one
+        const int k = (step + 1) / 2, sign = step % 2 ? 1 : -1;
+        const int yy = y + sign * k * h;
+        if (yy < 0 || yy + h > rows_) continue;
+        const cv::Rect r(x, yy, w, h);
+        if (std::none_of(placed_.begin(), placed_.end(), [&r](const cv::Rect& q) { return (q & r).area() > 0; })) {
+          best = r;
+          found = true;
+        }
+      }
+      if (found) break;
+    }
+    if (!found) best = cv::Rect(x, std::clamp(top - h - 1, 0, std::max(0, rows_ - h)), w, h);
+    placed_.push_back(best);
+    return best;
+  }
+
+ private:
+  int cols_, rows_;
+  std::vector<cv::Rect> placed_;
+};
+
+double labelScale(const cv::Mat& img) { return std::clamp(img.rows / 960.0, 0.4, 1.0); }
+
+/// A label on a filled background near the box, inside the image, not over an earlier label.
+void drawLabel(cv::Mat& img, LabelPlacer& placer, const cv::Rect2d& b, const std::string& text, const cv::Scalar& c) {
   const int font = cv::FONT_HERSHEY_SIMPLEX;
-  const double scale = std::clamp(img.rows / 960.0, 0.4, 1.0);
+  const double scale = labelScale(img);
   int base = 0;
   const cv::Size ts = cv::getTextSize(text, font, scale, 1, &base);
-  int x = std::clamp(px(b.x), 0, std::max(0, img.cols - ts.width - 4));
-  int y = px(b.y) - 4;
-  if (y - ts.height - 4 < 0) y = std::clamp(px(b.y) + ts.height + 6, ts.height + 4, img.rows - 2);
-  cv::rectangle(img, cv::Point(x, y - ts.height - 4), cv::Point(x + ts.width + 4, y + base - 2), c, cv::FILLED);
+  const cv::Rect r = placer.place(b, cv::Size(ts.width + 4, ts.height + base + 4));
+  cv::rectangle(img, r, c, cv::FILLED);
   const double luma = 0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2];
   const cv::Scalar ink = luma > 140 ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255);
-  cv::putText(img, text, cv::Point(x + 2, y - 3), font, scale, ink, 1, cv::LINE_AA);
+  cv::putText(img, text, cv::Point(r.x + 2, r.y + 2 + ts.height), font, scale, ink, 1, cv::LINE_AA);
 }
 
 std::string fmt(const char* f, double v) {
@@ -99,6 +138,7 @@ cv::Scalar detectionColor(const Detection& detection) {
 void drawDetections(cv::Mat& image, const DetectionFrame& frame) {
   prepare(image, "drawDetections");
   const int thick = std::max(1, image.rows / 240);
+  LabelPlacer placer(image);
   for (const Detection& d : frame.detections) {
     if (!finiteBox(d.box)) continue;
     const cv::Scalar c = detectionColor(d);
@@ -106,13 +146,98 @@ void drawDetections(cv::Mat& image, const DetectionFrame& frame) {
     std::string label = std::isfinite(d.confidence) ? fmt("%.2f", d.confidence) : std::string("?");
     const double dist = d.camera_xyz.norm();
     if (std::isfinite(dist)) label += " " + fmt("%.1fm", dist);
-    drawLabel(image, d.box, label, c);
+    drawLabel(image, placer, d.box, label, c);
+  }
+}
+
+namespace {
+const cv::Scalar kCandidateGrey(150, 150, 150);
+}
+
+void drawRejectedCandidates(cv::Mat& image, const std::vector<Detection>& rejected) {
+  prepare(image, "drawRejectedCandidates");
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double scale = labelScale(image) * 0.8;
+  LabelPlacer placer(image);
+  for (const Detection& d : rejected) {
+    if (!finiteBox(d.box)) continue;
+    drawBox(image, d.box, kCandidateGrey, 1, true);
+    const std::string text = std::isfinite(d.confidence) ? fmt("%.2f", d.confidence) : std::string("?");
+    int base = 0;
+    const cv::Size ts = cv::getTextSize(text, font, scale, 1, &base);
+    const cv::Rect r = placer.place(d.box, cv::Size(ts.width + 4, ts.height + base + 4), true);
+    cv::putText(image, text, cv::Point(r.x + 2, r.y + 2 + ts.height), font, scale, kCandidateGrey, 1, cv::LINE_AA);
+  }
+}
+
+std::vector<KeyEntry> detectionKey(bool with_candidates) {
+  std::vector<KeyEntry> k = {
+      {cv::Scalar(0, 200, 0), KeyEntry::Style::Solid, "person (colour + depth): confidence, distance"},
+      {cv::Scalar(0, 140, 255), KeyEntry::Style::Solid, "person (depth only): shape confidence, distance"},
+      {cv::Scalar(220, 220, 220), KeyEntry::Style::Dashed, "dashed: partly hidden or cut by the image"}};
+  if (with_candidates) k.push_back({kCandidateGrey, KeyEntry::Style::Thin, "grey dashed: candidate under the threshold"});
+  return k;
+}
+
+std::vector<KeyEntry> trackKey(bool with_skeletons) {
+  std::vector<KeyEntry> k = {{colorForId(1), KeyEntry::Style::Solid, "track (colour = id): id, distance"},
+                             {colorForId(2), KeyEntry::Style::Thin, "thin: new, not yet validated"},
+                             {colorForId(3), KeyEntry::Style::Dashed, "dashed: occluded / not seen this frame"}};
+  if (with_skeletons) {
+    k.push_back({jointStateColor(JointState::Tracked), KeyEntry::Style::Dot, "joint tracked"});
+    k.push_back({jointStateColor(JointState::Inferred), KeyEntry::Style::Dot, "joint inferred (dashed bone)"});
+  }
+  return k;
+}
+
+std::vector<KeyEntry> skeletonKey() {
+  std::vector<KeyEntry> k = detectionKey(false);
+  k.resize(2);
+  k.push_back({jointStateColor(JointState::Tracked), KeyEntry::Style::Dot, "joint tracked (bones: person's colour)"});
+  k.push_back({jointStateColor(JointState::Inferred), KeyEntry::Style::Dot, "joint inferred (dashed bone)"});
+  return k;
+}
+
+void drawKey(cv::Mat& image, const std::vector<KeyEntry>& entries) {
+  prepare(image, "drawKey");
+  if (entries.empty()) return;
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const double scale = labelScale(image) * 0.85;
+  int base = 0;
+  const int line_h = cv::getTextSize("Ag", font, scale, 1, &base).height + base + 4;
+  const int sample_w = 2 * line_h;
+  int text_w = 0;
+  for (const KeyEntry& e : entries) text_w = std::max(text_w, cv::getTextSize(e.text, font, scale, 1, &base).width);
+  const int fit = std::max(0, (image.rows - 8) / line_h);
+  const int n = std::min<int>(int(entries.size()), fit);
+  if (n == 0) return;
+  const int w = std::min(image.cols, sample_w + text_w + 14), h = n * line_h + 6;
+  const cv::Rect panel(0, image.rows - h, w, h);
+  cv::Mat roi = image(panel);
+  cv::Mat dark(roi.size(), roi.type(), cv::Scalar(0, 0, 0));
+  cv::addWeighted(roi, 0.35, dark, 0.65, 0.0, roi);
+  for (int i = 0; i < n; ++i) {
+    const KeyEntry& e = entries[std::size_t(i)];
+    const int y = panel.y + 3 + i * line_h;
+    const cv::Rect2d sample(4, y + 3, sample_w - 6, line_h - 6);
+    switch (e.style) {
+      case KeyEntry::Style::Solid: drawBox(image, sample, e.color, 2, false); break;
+      case KeyEntry::Style::Thin: drawBox(image, sample, e.color, 1, e.color == kCandidateGrey); break;
+      case KeyEntry::Style::Dashed: drawBox(image, sample, e.color, 2, true); break;
+      case KeyEntry::Style::Dot:
+        cv::circle(image, cv::Point(px(sample.x + sample.width / 2), px(sample.y + sample.height / 2)),
+                   std::max(2, line_h / 4), e.color, cv::FILLED, cv::LINE_AA);
+        break;
+    }
+    cv::putText(image, e.text, cv::Point(sample_w + 6, y + line_h - base - 2), font, scale, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
   }
 }
 
 void drawTracks(cv::Mat& image, const TrackFrame& frame) {
   prepare(image, "drawTracks");
   const int thick = std::max(2, image.rows / 160);
+  LabelPlacer placer(image);
   for (const Track& t : frame.tracks) {
     if (t.state == TrackState::Deleted || !finiteBox(t.box)) continue;
     const cv::Scalar c = colorForId(t.id);
@@ -120,7 +245,7 @@ void drawTracks(cv::Mat& image, const TrackFrame& frame) {
     drawBox(image, t.box, c, t.state == TrackState::New ? 1 : thick, dashed);
     std::string label = "id " + std::to_string(t.id);
     if (std::isfinite(t.distance)) label += " " + fmt("%.1fm", t.distance);
-    drawLabel(image, t.box, label, c);
+    drawLabel(image, placer, t.box, label, c);
   }
 }
 
@@ -151,10 +276,12 @@ void drawSkeleton(cv::Mat& image, const Skeleton& skeleton, const Intrinsics& in
     if (!ok[ia] || !ok[ib]) continue;
     const JointState sa = skeleton[ia].state, sb = skeleton[ib].state;
     if (sa == JointState::NotTracked || sb == JointState::NotTracked) continue;
-    if (sa == JointState::Tracked && sb == JointState::Tracked)
-      cv::line(image, at[ia], at[ib], bone_color, thick + 1, cv::LINE_AA);
-    else
-      dashedLine(image, at[ia], at[ib], bone_color, thick + 1);
+    const bool solid = sa == JointState::Tracked && sb == JointState::Tracked;
+    // A black outline under every bone: visible on a colour picture and on a coloured depth one.
+    if (solid) cv::line(image, at[ia], at[ib], cv::Scalar(0, 0, 0), thick + 3, cv::LINE_AA);
+    else dashedLine(image, at[ia], at[ib], cv::Scalar(0, 0, 0), thick + 3);
+    if (solid) cv::line(image, at[ia], at[ib], bone_color, thick + 1, cv::LINE_AA);
+    else dashedLine(image, at[ia], at[ib], bone_color, thick + 1);
   }
   const int r = std::max(2, image.rows / 160);
   for (std::size_t i = 0; i < skeleton.size(); ++i) {

@@ -70,7 +70,7 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::openCodec() {
   const std::string ext = lowerExtension(path_);
   const std::vector<std::string> candidates =
-      ext == ".avi" ? std::vector<std::string>{"MJPG"} : std::vector<std::string>{"mp4v", "avc1"};
+      ext == ".avi" ? std::vector<std::string>{"MJPG"} : std::vector<std::string>{"avc1", "mp4v"};
   for (const std::string& cc : candidates) {
     auto w = std::make_unique<cv::VideoWriter>();
     try {

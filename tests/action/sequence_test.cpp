@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -234,6 +236,15 @@ TEST(Confusion, CsvContentAndPng) {
   const cv::Mat img = cv::imread(png);
   ASSERT_FALSE(img.empty());
   EXPECT_GT(img.cols, 80);
+  // Axis titles (issue 21): "predicted action" in the top strip and "true action" in the left one,
+  // above / beside the labels and the cells (dark text pixels there; the cells start further in).
+  auto darkPixels = [&img](const cv::Rect& r) {
+    cv::Mat grey;
+    cv::cvtColor(img(r & cv::Rect(0, 0, img.cols, img.rows)), grey, cv::COLOR_BGR2GRAY);
+    return cv::countNonZero(grey < 100);
+  };
+  EXPECT_GT(darkPixels(cv::Rect(0, 0, img.cols, 24)), 40);        // "predicted action"
+  EXPECT_GT(darkPixels(cv::Rect(0, 26, 24, img.rows - 26)), 40);  // "true action", vertical
   EXPECT_THROW(writeConfusionCsv(csv, m, {"one"}), Error);
   EXPECT_THROW(writeConfusionPng(png, cv::Mat::zeros(2, 3, CV_32S), {"a", "b"}), Error);
   int leftovers = 0;

@@ -138,3 +138,89 @@ TEST(Draw, WriteAnnotatedPngIsAtomicAndChecksItsArguments) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
   EXPECT_EQ(n, 1u);
 }
+
+// Pictures a person reads without the docs (issue 21): a key, candidates unlike detections, labels
+// inside the image and apart, bones that stand out on any background.
+TEST(Draw, KeySaysWhatBoxesAndColoursMean) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(200, 200, 200));
+  const std::vector<KeyEntry> key = detectionKey(true);
+  ASSERT_EQ(key.size(), 4u);
+  EXPECT_NE(key[0].text.find("colour + depth"), std::string::npos);
+  EXPECT_NE(key[1].text.find("depth only"), std::string::npos);
+  EXPECT_NE(key[3].text.find("under the threshold"), std::string::npos);
+  drawKey(img, key);
+  // The key sits in the bottom-left corner on a dark panel, with the detection colours as samples.
+  EXPECT_LT(cv::mean(img(cv::Rect(0, 420, 120, 60)))[0], 150.0);
+  EXPECT_GT(cv::mean(img(cv::Rect(500, 0, 140, 200)))[0], 199.0);  // the rest untouched
+  EXPECT_TRUE(hasColor(img, cv::Rect(0, 380, 60, 100), cv::Scalar(0, 200, 0)));
+  EXPECT_TRUE(hasColor(img, cv::Rect(0, 380, 60, 100), cv::Scalar(0, 140, 255)));
+  EXPECT_EQ(trackKey(true).size(), 5u);
+  EXPECT_EQ(skeletonKey().size(), 4u);
+  cv::Mat tiny(10, 10, CV_8UC3, cv::Scalar(0, 0, 0));
+  EXPECT_NO_THROW(drawKey(tiny, key));  // lines that do not fit are dropped
+}
+
+TEST(Draw, RejectedCandidatesAreGreyAndDashedNotLikeDetections) {
+  Detection d;
+  d.box = cv::Rect2d(100, 100, 60, 180);
+  d.confidence = -2.0;
+  d.camera_xyz = {0, 0, 3};
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(30, 30, 30));
+  drawRejectedCandidates(img, {d});
+  int grey = 0;  // anti-aliased dashes: grey pixels (equal channels, lighter than the background) on the box's top edge
+  for (int x = 95; x < 165; ++x) {
+    const cv::Vec3b p = img.at<cv::Vec3b>(100, x);
+    grey += p[0] == p[1] && p[1] == p[2] && p[0] > 60;
+  }
+  EXPECT_GT(grey, 10);
+  EXPECT_LT(grey, 60);  // dashed, not solid
+  EXPECT_FALSE(hasColor(img, cv::Rect(0, 0, 640, 480), detectionColor(d)));
+  EXPECT_FALSE(hasColor(img, cv::Rect(0, 0, 640, 480), cv::Scalar(0, 200, 0)));
+}
+
+TEST(Draw, LabelsStayInsideTheImageAndApart) {
+  DetectionFrame f;
+  for (int k = 0; k < 3; ++k) {  // three boxes at nearly the same place, at the image's top edge
+    Detection d;
+    d.box = cv::Rect2d(600 + k, -5, 60, 180);
+    d.camera_xyz = {0, 0, 2.0 + k};
+    d.confidence = 0.5;
+    d.has_image_confidence = true;
+    f.detections.push_back(d);
+  }
+  cv::Mat img(240, 640, CV_8UC3, cv::Scalar(30, 30, 30));
+  drawDetections(img, f);
+  // Three filled label backgrounds (box colour) one above the other, not on top of each other.
+  std::vector<int> rows_with_label;
+  for (int y = 0; y < img.rows; ++y) {
+    int filled = 0;
+    for (int x = 560; x < 640; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      filled += p[0] == 0 && p[1] == 200 && p[2] == 0;
+    }
+    if (filled > 30) rows_with_label.push_back(y);
+  }
+  ASSERT_FALSE(rows_with_label.empty());
+  EXPECT_GE(rows_with_label.back() - rows_with_label.front(), 3 * 12) << "labels overlap";
+  // Clipped at the right border: still inside (the text background reaches the last column, no further).
+  EXPECT_TRUE(hasColor(img, cv::Rect(600, 0, 40, 60), cv::Scalar(0, 200, 0)));
+}
+
+TEST(Draw, BonesHaveADarkOutline) {
+  Skeleton s(JointSet::Nite15);
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    s[j].position = {0.02 * double(j) - 0.15, -0.8 + 0.1 * double(j), 3.0};
+    s[j].state = JointState::Tracked;
+  }
+  // On a background of the bone colour itself, the outline keeps the bone visible.
+  const cv::Scalar bone(0, 0, 230);
+  cv::Mat img(480, 640, CV_8UC3, bone);
+  drawSkeleton(img, s, Intrinsics::kinectV1(), bone);
+  int dark = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      dark += p[0] + p[1] + p[2] < 60;
+    }
+  EXPECT_GT(dark, 200);
+}

@@ -42,7 +42,7 @@ TEST(Video, Mp4WrittenAndReadBack) {
   EXPECT_FALSE(fs::exists(path));  // nothing at the path before commit
   w.commit();
   EXPECT_EQ(w.frameCount(), 40u);
-  EXPECT_EQ(w.fourcc(), "mp4v");
+  EXPECT_EQ(w.fourcc(), "avc1");  // H.264: Debian 12's FFmpeg has libx264
   EXPECT_NEAR(w.fps(), 10.0, 1e-9);
   ASSERT_TRUE(fs::exists(path));
   cv::VideoCapture cap(path, cv::CAP_FFMPEG);

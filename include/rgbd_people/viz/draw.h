@@ -3,6 +3,7 @@
 
 #include <opencv2/core/mat.hpp>
 #include <string>
+#include <vector>
 
 #include "rgbd_people/core/detection.h"
 #include "rgbd_people/core/intrinsics.h"
@@ -20,10 +21,30 @@ cv::Scalar colorForId(int id);
 cv::Scalar detectionColor(const Detection& detection);
 
 /// Draws each detection's box with its confidence and distance ("0.73 2.4m": distance = |camera_xyz|)
-/// on `image` (CV_8UC3 BGR; a CV_8UC1 image is converted to BGR in place). Occluded detections are
+/// on `image`; labels are kept inside the image and moved so that they do not overlap (CV_8UC3 BGR; a CV_8UC1 image is converted to BGR in place). Occluded detections are
 /// drawn with a dashed box. Boxes with non-finite coordinates are skipped. Throws Error("draw", ...)
 /// for an empty image or another type.
 void drawDetections(cv::Mat& image, const DetectionFrame& frame);
+
+/// Draws candidates the classifier rejected (under the threshold): thin dashed grey boxes with their
+/// confidence in grey, so that they cannot be taken for detections. Same checks as drawDetections.
+void drawRejectedCandidates(cv::Mat& image, const std::vector<Detection>& rejected);
+
+/// One line of a picture's key: a box sample (colour, solid / dashed / thin) and what it means.
+struct KeyEntry {
+  cv::Scalar color;
+  enum class Style { Solid, Dashed, Thin, Dot } style = Style::Solid;
+  std::string text;
+};
+/// The key of drawDetections (and drawRejectedCandidates when `with_candidates`).
+std::vector<KeyEntry> detectionKey(bool with_candidates = false);
+/// The key of drawTracks (and of drawSkeleton's joint colours when `with_skeletons`).
+std::vector<KeyEntry> trackKey(bool with_skeletons = false);
+/// The key of `skeleton draw`: detection boxes, bones, joint states.
+std::vector<KeyEntry> skeletonKey();
+/// Draws `entries` as a key in the bottom-left corner on a dark translucent panel (scaled with the
+/// image; lines that do not fit are dropped). Throws Error("draw", ...) like drawDetections.
+void drawKey(cv::Mat& image, const std::vector<KeyEntry>& entries);
 
 /// Draws each track's box in colorForId(id) with "id <n> <distance>m": solid for validated, thin for
 /// new, dashed for occluded or not visible in this frame; deleted tracks are not drawn.
@@ -35,8 +56,8 @@ cv::Scalar jointStateColor(JointState state);
 /// Draws a skeleton (camera optical frame) projected with `intrinsics` (those of `image`: the colour
 /// intrinsics on a colour image, the depth intrinsics on a depth picture): bones in `bone_color`
 /// (solid between two Tracked joints, dashed when an end is Inferred, not drawn when an end is
-/// NotTracked), joints as dots in jointStateColor. Joints behind the camera or non-finite are
-/// skipped. Throws Error("draw", ...) like drawDetections.
+/// NotTracked; each bone over a black outline, so that it stands out on colour and depth pictures
+/// alike), joints as dots in jointStateColor. Joints behind the camera or non-finite are skipped. Throws Error("draw", ...) like drawDetections.
 void drawSkeleton(cv::Mat& image, const Skeleton& skeleton, const Intrinsics& intrinsics, const cv::Scalar& bone_color);
 
 /// A visible BGR picture of a depth image: CV_32FC1 metres (NaN, Inf and <= 0 = missing) or CV_16UC1

@@ -19,7 +19,8 @@ namespace rgbd_people {
 
 class AtomicFile;
 
-/// Writes frames to an MP4 file (OpenCV's FFmpeg backend, MPEG-4 Part 2 "mp4v", else H.264 "avc1")
+/// Writes frames to an MP4 file (OpenCV's FFmpeg backend: H.264 "avc1", which browsers play, else
+/// MPEG-4 Part 2 "mp4v" when the installed FFmpeg has no H.264 encoder; fourcc() says which)
 /// or, for a path ending in ".avi", to Motion-JPEG AVI. The file is written under AtomicFile's
 /// temporary name (same extension) and appears at `path` only on commit(); a writer destroyed
 /// without commit() leaves no file and an existing file untouched.
