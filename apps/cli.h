@@ -4,11 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rgbd_people/config/fwd.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/core/statistics.h"
 #include "rgbd_people/io/frame_source.h"
 
@@ -16,6 +19,9 @@
 
 namespace rgbd_people {
 struct RosOptions;  // io/options.h
+namespace detect {
+class GroundReport;  // detect/ground_estimator.h
+}  // namespace detect
 }  // namespace rgbd_people
 
 namespace rgbd_people::cli {
@@ -36,15 +42,35 @@ struct Global {
 /// Loads --config and applies --set onto global.config (throws Error on bad values).
 void resolveConfig(Global& global);
 
-/// Reader flags (--intrinsics, --intrinsics-file, --associations, --rotate90, --topics) added to a subcommand.
+/// Input flags of every command that reads frames (docs/cli.md, "Input"): --intrinsics,
+/// --intrinsics-file, --associations, --rotate90, --topics, --max-frames.
 struct SourceFlags {
   std::string intrinsics;  ///< "fx,fy,cx,cy" or "fx,fy,cx,cy,width,height"
   std::string intrinsics_file;
   std::string associations;
   bool rotate90 = false;
   std::string topics;      ///< ROS bags: "depth=/a,color=/b,..." over the ros section (applyBagTopics)
-  void add(CLI::App& app);
+  std::size_t max_frames = 0;  ///< --max-frames; 0: all
+  /// Adds the flags; `max_frames` false leaves --max-frames out (commands with their own count).
+  void add(CLI::App& app, bool max_frames = true);
   SourceOptions options(const Global& global) const;
+  /// The frame limit: --max-frames, or no limit when it is 0.
+  std::size_t frameLimit() const { return max_frames == 0 ? static_cast<std::size_t>(-1) : max_frames; }
+};
+
+/// Detector and ground flags of every command that detects people (docs/cli.md, "Detection"):
+/// --ground a,b,c,d, --camera-height H, --camera-pitch DEG, --camera-roll DEG, --svm FILE,
+/// --min-confidence T. `apply` writes them into the config's ground and detector sections.
+struct DetectorFlags {
+  std::string ground;  ///< fixed plane a,b,c,d (ground.mode fixed)
+  std::string svm;     ///< PCL's SVM file (detector.classifier pcl)
+  // NaN: not given (the config's value stays).
+  double camera_height = kNotGiven, camera_pitch = kNotGiven, camera_roll = kNotGiven;
+  double min_confidence = kNotGiven;
+  void add(CLI::App& app);
+  /// Throws Error("--ground ...") / Error("--camera-height ...") for bad values.
+  void apply(Config& config) const;
+  static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Applies `--topics depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f` (any subset, an
@@ -68,6 +94,11 @@ class Progress {
   Progress(std::string label, std::size_t total, bool enabled);
   ~Progress();
   void update(std::size_t done);
+  /// A warning line (spdlog) that does not land inside the bar: the bar's line is cleared first and
+  /// redrawn at the next update.
+  void warn(const std::string& message);
+  /// Ends the bar's line, so that a summary printed next starts on its own line; idempotent.
+  void finish();
 
  private:
   std::string label_;
@@ -75,6 +106,28 @@ class Progress {
   bool enabled_;
   std::size_t last_percent_ = 101;
 };
+
+/// An --images folder of annotated frames (<index, 6 digits>.png), written whole or not at all
+/// (AtomicFolder, marker ".rgbd-people-images"): a re-run replaces it; a folder this tool did not
+/// write is refused unless `force`.
+class ImageFolder {
+ public:
+  ImageFolder(const std::string& folder, bool force);
+  /// Writes frame `index`'s picture (writeAnnotatedPng).
+  void write(std::int64_t index, const cv::Mat& image);
+  /// Path of a further file in the folder (written before commit()).
+  std::string file(const std::string& name) const;
+  void commit();
+  const std::string& path() const;
+
+ private:
+  std::unique_ptr<AtomicFolder> folder_;
+};
+
+/// When a detecting run found nobody: one line saying why and what to do (no ground, nobody in the
+/// frames with ground, depth-only classification); empty when people were found.
+std::string emptyRunHint(std::size_t frames, std::size_t detections, const detect::GroundReport& ground,
+                         std::size_t depth_only_frames);
 
 /// Depth (and points) at a lower resolution, colour unchanged (what `bench detect --depth` and
 /// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).

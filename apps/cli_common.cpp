@@ -1,17 +1,24 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
 #include "cli.h"
 #include "rgbd_people/config/config.h"
+#include "rgbd_people/core/atomic_file.h"
+#include "rgbd_people/detect/ground_estimator.h"
+#include "rgbd_people/viz/draw.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include "rgbd_people/core/error.h"
+
+namespace fs = std::filesystem;
 
 namespace rgbd_people::cli {
 
@@ -31,7 +38,7 @@ void resolveConfig(Global& global) {
   for (const std::string& s : global.overrides) setParameter(global.config, s);
 }
 
-void SourceFlags::add(CLI::App& app) {
+void SourceFlags::add(CLI::App& app, bool with_max_frames) {
   app.add_option("--intrinsics", intrinsics, "camera intrinsics fx,fy,cx,cy[,width,height] (pixels)");
   app.add_option("--intrinsics-file", intrinsics_file, "YAML intrinsics file (docs/formats-images.md)");
   app.add_option("--associations", associations, "TUM RGB-D associations file for an image-pair folder");
@@ -39,6 +46,44 @@ void SourceFlags::add(CLI::App& app) {
   app.add_option("--topics", topics,
                  "ROS bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e (defaults: ros.bag_*_topic; "
                  "docs/ros-bags.md)");
+  if (with_max_frames) app.add_option("--max-frames", max_frames, "read at most this many frames (0: all)");
+}
+
+void DetectorFlags::add(CLI::App& app) {
+  app.add_option("--ground", ground, "fixed ground plane a,b,c,d in the camera frame (any sign convention)");
+  app.add_option("--camera-height", camera_height,
+                 "camera height above the floor, m: the ground when no floor is visible (docs/detection-ground.md)");
+  app.add_option("--camera-pitch", camera_pitch, "with --camera-height: camera pitch, degrees (positive: looking up)");
+  app.add_option("--camera-roll", camera_roll,
+                 "with --camera-height: camera roll, degrees (positive: turned clockwise seen from behind)");
+  app.add_option("--svm", svm, "linear SVM in PCL's format: classify with PCL's HOG variant");
+  app.add_option("--min-confidence", min_confidence, "confidence threshold of the active classifier");
+}
+
+void DetectorFlags::apply(Config& c) const {
+  if (!ground.empty()) {
+    if (!std::isnan(camera_height)) throw Error("--ground " + ground, "give either --ground or --camera-height, not both");
+    c.ground.mode = GroundMode::Fixed;
+    setOption(c.ground, "--ground", "coefficients", ground);
+  }
+  if ((!std::isnan(camera_pitch) || !std::isnan(camera_roll)) && std::isnan(camera_height) && !c.ground.hasMount())
+    throw Error("--camera-pitch", "needs --camera-height (the camera's height above the floor)");
+  if (!std::isnan(camera_height)) {
+    if (!(camera_height > 0)) throw Error(fmt::format("--camera-height {:g}", camera_height), "must be a positive height in metres");
+    c.ground.camera_height = camera_height;
+  }
+  if (!std::isnan(camera_pitch)) c.ground.camera_pitch_deg = camera_pitch;
+  if (!std::isnan(camera_roll)) c.ground.camera_roll_deg = camera_roll;
+  c.ground.validate();
+  if (!svm.empty()) {
+    c.detector.classifier = ImageClassifier::Pcl;
+    c.detector.svm_file = svm;
+  }
+  if (!std::isnan(min_confidence)) {
+    if (c.detector.classifier == ImageClassifier::Pcl) c.detector.min_confidence_pcl = min_confidence;
+    else if (c.detector.classifier == ImageClassifier::OpenCV) c.detector.min_confidence_opencv = min_confidence;
+    else c.detector.min_confidence_depth = min_confidence;
+  }
 }
 
 void applyBagTopics(const std::string& spec, RosOptions& ros) {
@@ -97,8 +142,48 @@ SourceOptions SourceFlags::options(const Global& global) const {
 Progress::Progress(std::string label, std::size_t total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled && total > 1 && ::isatty(STDERR_FILENO)) {}
 
-Progress::~Progress() {
-  if (enabled_) std::fprintf(stderr, "\n");
+Progress::~Progress() { finish(); }
+
+void Progress::finish() {
+  if (enabled_ && last_percent_ != 101) std::fprintf(stderr, "\n");
+  enabled_ = false;
+}
+
+void Progress::warn(const std::string& message) {
+  if (enabled_ && last_percent_ != 101) {
+    std::fprintf(stderr, "\r\033[K");
+    last_percent_ = 101;  // redrawn at the next update
+  }
+  spdlog::warn("{}", message);
+}
+
+ImageFolder::ImageFolder(const std::string& folder, bool force)
+    : folder_(std::make_unique<AtomicFolder>(folder, ".rgbd-people-images", "a folder of annotated frames", force)) {}
+
+void ImageFolder::write(std::int64_t index, const cv::Mat& image) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(index));
+  writeAnnotatedPng(file(name), image);
+}
+
+std::string ImageFolder::file(const std::string& name) const { return (fs::path(folder_->tempPath()) / name).string(); }
+
+void ImageFolder::commit() { folder_->commit(); }
+
+const std::string& ImageFolder::path() const { return folder_->path(); }
+
+std::string emptyRunHint(std::size_t frames, std::size_t detections, const detect::GroundReport& ground,
+                         std::size_t depth_only) {
+  if (detections > 0 || frames == 0) return "";
+  if (ground.framesWithoutGround() == frames)
+    return "nobody detected: no frame had a ground plane; give the camera's height above the floor (--camera-height H) "
+           "or the floor plane (--ground a,b,c,d); docs/detection-ground.md";
+  std::string why = "nobody detected in the " + std::to_string(frames - ground.framesWithoutGround()) +
+                    " frames with a ground plane";
+  if (depth_only == frames - ground.framesWithoutGround())
+    why += "; every frame was classified on depth only (no colour, or colour darker than detector.min_luminance)";
+  return why + "; is a person in view, 1.3-2.3 m tall (detector.min_height / max_height)? --all-candidates "
+               "(detect) writes the candidates under the threshold";
 }
 
 CLI::App& commandGroup(CLI::App& app, const std::string& name, const std::string& description) {

@@ -88,6 +88,8 @@ void addActionEval(CLI::App& action, Global& global) {
     action::SkeletonDataset data;
     std::vector<action::ClipFeatures> clips;
     const auto t0 = std::chrono::steady_clock::now();
+    // Phase lines on stderr (the run takes seconds to minutes; -q silences them).
+    spdlog::info("action eval: reading {} ({}) and describing its clips with {}...", a->dataset, a->format, a->method);
     if (flow) {
       data.format = a->format;
       clips = action::recordingFlowClips(a->dataset, a->method, o.frames, o, data.classes, &data.warnings);
@@ -99,6 +101,7 @@ void addActionEval(CLI::App& action, Global& global) {
     if (!flow) clips = action::datasetFeatures(data, a->method, o);
     const auto t1 = std::chrono::steady_clock::now();
     const int classes = static_cast<int>(data.classes.size());
+    spdlog::info("action eval: {} clips of {} actions; training and testing ({})...", clips.size(), classes, protocol);
     const action::ActionScores s = action::evaluateProtocol(clips, classes, protocol, o);
     const auto t2 = std::chrono::steady_clock::now();
     // Classification time per clip: one classifier trained on every clip, each clip classified once.

@@ -47,20 +47,24 @@ void addRecognize(CLI::App& action, Global& global) {
       "recognize", "online action detection: action segments per tracked person as JSON Lines (docs/actions.md)");
   struct Args {
     std::string input, output, train_dataset, train_format = "recording", label_file = "actionLabel.txt";
-    std::string skeletons = "recorded", method;  // method empty: action.online_method
+    std::string skeletons = "tracker", method;  // method empty: action.online_method
+    SourceFlags flags;
+    DetectorFlags detector;
     double train_step = 0;                        // not given: action.train_step_s
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("input", a->input,
                   "recording folder (skeletons in its ground truth) or a UTKinect joints_sNN_eMM.txt; with "
-                  "--skeletons estimated any input of `track` (recording, ONI, image pairs, ...)")
+                  "--skeletons estimated any input of `track` (recording, PCD, image pairs, ROS bag, ...)")
       ->required();
   cmd->add_option("--train-dataset", a->train_dataset, "labelled continuous data to train the classifier on")->required();
   cmd->add_option("--train-format", a->train_format, "utkinect | recording (default recording)");
   cmd->add_option("--label-file", a->label_file, "UTKinect label file, relative to the dataset (default actionLabel.txt)");
   cmd->add_option("--skeletons", a->skeletons,
-                  "recorded (the recording's tracker skeletons) | estimated (detection + tracking + the project's own "
-                  "skeletal tracker on every frame; person = track id)");
+                  "tracker (the skeletal tracker's skeletons recorded with the input, default) | estimated (detection "
+                  "+ tracking + the project's own skeletal tracker on every frame; person = track id)");
+  a->detector.add(*cmd);
+  a->flags.add(*cmd);
   cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body (default: action.online_method)");
   CLI::Option* step = cmd->add_option("--train-step", a->train_step,
                                       "training windows end every this many seconds (default: action.train_step_s)");
@@ -73,8 +77,10 @@ void addRecognize(CLI::App& action, Global& global) {
     if (a->method.empty()) a->method = o.online_method;
     checkStep(a->train_step);
     const bool estimated = a->skeletons == "estimated";
-    if (!estimated && a->skeletons != "recorded")
-      throw Error("action recognize", "--skeletons must be recorded or estimated (got '" + a->skeletons + "')");
+    if (!estimated && a->skeletons != "tracker")
+      throw Error("--skeletons " + a->skeletons, "must be tracker or estimated");
+    Config c = global.config;
+    a->detector.apply(c);
     // Input first: a missing input fails before any training.
     const bool is_recording = isRecording(a->input);
     if (!estimated && !is_recording && !fs::is_regular_file(a->input))
@@ -86,7 +92,7 @@ void addRecognize(CLI::App& action, Global& global) {
     if (estimated) {
       std::size_t frames = 0;
       streams = action::estimatedStreams(
-          a->input, global.config, describe, [](const std::string& m) { spdlog::warn("{}", m); }, &frames);
+          a->input, a->flags.options(global), a->flags.frameLimit(), c, describe, [](const std::string& m) { spdlog::warn("{}", m); }, &frames);
       if (!global.quiet)
         spdlog::info("{}: {} frames, {} track(s) with estimated skeletons", a->input, frames, streams.size());
     } else {

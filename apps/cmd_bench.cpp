@@ -44,12 +44,13 @@ void addBench(CLI::App& app, Global& global) {
       "detect", "time our people detector and PCL's GroundBasedPeopleDetectionApp on the same frames");
   struct Args {
     std::vector<std::string> inputs;
-    std::string baseline = "pcl", ground, svm, scenario, depth = "vga", write_detections;
+    std::string baseline = "pcl", scenario, depth = "vga", write_detections;
     std::uint64_t seed = 1;
     std::size_t frames = 30;
     int repeat = 3;
     bool json = false, profile = false;
     SourceFlags flags;
+    DetectorFlags detector;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("inputs", a->inputs, "recordings, PCD files or folders, image-pair folders");
@@ -59,20 +60,21 @@ void addBench(CLI::App& app, Global& global) {
       ->check(CLI::IsMember({"pcl", "none"}));
   cmd->add_option("--frames", a->frames, "frames per input")->capture_default_str();
   cmd->add_option("--repeat", a->repeat, "runs per frame (the median is kept)")->capture_default_str()->check(CLI::Range(1, 100));
-  cmd->add_option("--ground", a->ground, "ground plane a,b,c,d for every input (default: our estimate on each input's first frame)");
-  cmd->add_option("--svm", a->svm, "PCL's SVM file (both detectors use it)");
   cmd->add_option("--depth", a->depth, "depth resolution for our detector: vga, qvga, qqvga (colour stays)")
       ->check(CLI::IsMember({"vga", "qvga", "qqvga"}));
   cmd->add_flag("--json", a->json, "print a JSON summary");
   cmd->add_option("--write-detections", a->write_detections,
                   "folder: every candidate of both detectors as ours.jsonl and pcl.jsonl (first input), for eval detect");
   cmd->add_flag("--profile", a->profile, "print our time per stage");
-  a->flags.add(*cmd);
+  // The ground of both detectors: --ground, else ours on each input's first frame (with --camera-height
+  // as its prior); --svm: PCL's SVM file, used by both.
+  a->detector.add(*cmd);
+  a->flags.add(*cmd, /*max_frames=*/false);  // --frames is the count per input here
   cmd->callback([&global, a] {
     resolveConfig(global);
     Config c = global.config;
+    a->detector.apply(c);
     if (a->inputs.empty() && a->scenario.empty()) throw Error("bench detect", "give inputs or --scenario NAME");
-    if (!a->svm.empty()) c.detector.svm_file = a->svm;
     if (a->baseline == "pcl") {
       if (c.detector.svm_file.empty())
         throw Error("bench detect", "PCL's detector needs its SVM file: --svm FILE (../shared/data/pcl-people-svm)");
@@ -123,13 +125,11 @@ void addBench(CLI::App& app, Global& global) {
     for (const Input& in : inputs) {
       // The same ground plane for both: given, or ours on the first frame.
       GroundOptions g = c.ground;
-      if (!a->ground.empty()) {
-        g.mode = GroundMode::Fixed;
-        setOption(g, "--ground", "coefficients", a->ground);
-      } else {
+      if (g.mode != GroundMode::Fixed) {
         detect::PeopleDetector probe(c.detector, c.ground);
         const auto r = probe.detect(in.frames.front());
-        if (!r.ground.plane) throw Error(in.name, "no ground plane found in the first frame: give --ground a,b,c,d");
+        if (!r.ground.plane)
+          throw Error(in.name, "no ground plane found in the first frame: give --camera-height H or --ground a,b,c,d");
         const Eigen::Vector4d k = r.ground.plane->coefficients();
         g.mode = GroundMode::Fixed;
         g.coefficients = std::array<double, 4>{k[0], k[1], k[2], k[3]};

@@ -26,7 +26,6 @@ void addConvert(CLI::App& app, Global& global) {
   struct Args {
     std::string input, output, color_format = "png";
     bool force = false;
-    std::size_t max_frames = static_cast<std::size_t>(-1);
     SourceFlags flags;
   };
   auto a = std::make_shared<Args>();
@@ -34,7 +33,6 @@ void addConvert(CLI::App& app, Global& global) {
   cmd->add_option("-o,--output", a->output, "recording folder to write (replaced only when complete)")->required();
   cmd->add_flag("--force", a->force, "replace --output even when it is a folder with other things than a recording");
   cmd->add_option("--color-format", a->color_format, "png (lossless) or jpg")->check(CLI::IsMember({"png", "jpg"}));
-  cmd->add_option("--max-frames", a->max_frames, "convert at most this many frames");
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
@@ -51,7 +49,7 @@ void addConvert(CLI::App& app, Global& global) {
     else throw Error(a->input, "has no depth: a recording needs depth frames");
     if (f.hasColor()) info.color_intrinsics = f.color_intrinsics;
     RecordingWriter writer(a->output, info, a->force);
-    const std::size_t total = std::min(source->frameCount().value_or(a->max_frames), a->max_frames);
+    const std::size_t total = std::min(source->frameCount().value_or(a->flags.frameLimit()), a->flags.frameLimit());
     Progress progress("converting", total, !global.quiet);
     std::size_t n = 0;
     do {
@@ -61,8 +59,9 @@ void addConvert(CLI::App& app, Global& global) {
       if (f.hasColor()) f.color_intrinsics = sameCamera(info.color_intrinsics, f.color_intrinsics, f.source);
       writer.write(f);
       progress.update(++n);
-    } while (n < a->max_frames && source->next(f));
+    } while (n < a->flags.frameLimit() && source->next(f));
     writer.commit();
+    progress.finish();
     spdlog::info("wrote {} frames to {}", n, a->output);
   });
 }

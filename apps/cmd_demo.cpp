@@ -93,8 +93,11 @@ void addDemo(CLI::App& app, Global& global) {
               << "  annotated frame (most tracks): " << run.annotated << "\n"
               << "  video: " << run.video << "\n"
               << "  top view of the trajectories and the robot path: " << run.topview << "\n"
-              << "Next: rgbd-people track " << rec_dir << " --video out.mp4 (your own recordings too), "
-              << "rgbd-people eval mot --gt GT --pred " << run.mot << ", rgbd-people eval tracking --suite ktp-like\n";
+              << "Next (each runs as printed; a CLI test runs them):\n"
+              << "  rgbd-people track " << rec_dir << " --video " << (out / "tracks.mp4").string()
+              << "    # your own recordings, bags and image pairs too\n"
+              << "  rgbd-people eval mot --gt " << rec_dir << " --pred " << run.mot << "    # CLEAR MOT, IDF1, HOTA\n"
+              << "  rgbd-people eval tracking --suite ktp-like    # the KTP-like benchmark (several minutes)\n";
   });
 }
 

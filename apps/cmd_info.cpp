@@ -1,5 +1,6 @@
 // rgbd-people info <input>: what a recording, file or folder holds.
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/disparity_pgm.h"
 #include "rgbd_people/io/image_pairs.h"
+#include "rgbd_people/io/intrinsics_yaml.h"
 #include "rgbd_people/io/pcd.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/io/skeleton_io.h"
@@ -118,6 +120,25 @@ json frameInfo(const std::string& path, const SourceOptions& options, std::size_
         out["color_intrinsics"] = intrinsicsJson(f.color_intrinsics);
       }
       out["organized_cloud"] = f.hasPoints();
+      // Where the intrinsics came from and the image size they were calibrated at (issue 21: four
+      // numbers hold at the input's own size; six numbers and files name their size).
+      std::optional<Intrinsics> given;
+      json g;
+      if (options.intrinsics) {
+        g["from"] = "--intrinsics";
+        if (!options.intrinsics_any_size) given = *options.intrinsics;
+      } else if (!options.intrinsics_file.empty()) {
+        g["from"] = options.intrinsics_file;
+        given = readIntrinsicsYaml(options.intrinsics_file);
+      }
+      if (!g.empty()) {
+        const Intrinsics& used = f.hasDepth() ? f.depth_intrinsics : f.color_intrinsics;
+        g["calibrated_at"] = given ? std::to_string(given->width) + "x" + std::to_string(given->height)
+                                   : std::string("the input's own size (four numbers)");
+        if (given && (given->width != used.width || given->height != used.height))
+          g["rescaled_to"] = std::to_string(used.width) + "x" + std::to_string(used.height);
+        out["intrinsics_given"] = g;
+      }
     }
     t1 = f.stamp;
     with_color += f.hasColor();
@@ -209,20 +230,18 @@ void addInfo(CLI::App& app, Global& global) {
   struct Args {
     std::string input;
     bool json = false;
-    std::size_t max_frames = static_cast<std::size_t>(-1);
     SourceFlags flags;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("input", a->input, "file or folder")->required();
   cmd->add_flag("--json", a->json, "print one JSON object instead of text");
-  cmd->add_option("--max-frames", a->max_frames, "read at most this many frames");
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
     if (!fs::exists(a->input)) throw Error(a->input, "no such file or folder");
     const SkeletonKind sk = skeletonKind(a->input);
     const json out = sk != SkeletonKind::None ? skeletonInfo(a->input, sk, global)
-                                              : frameInfo(a->input, a->flags.options(global), a->max_frames, global);
+                                              : frameInfo(a->input, a->flags.options(global), a->flags.frameLimit(), global);
     if (a->json) std::cout << out.dump(2) << "\n";
     else printHuman(out);
   });

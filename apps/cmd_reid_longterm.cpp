@@ -235,7 +235,7 @@ void addReidModel(CLI::App& reid, Global& global, RecordingSamples recording_sam
   build->add_option("--seed", b->seed, "--suite: seed of the synthetic world")->capture_default_str();
   build->add_option("--people", b->people, "--suite: people (0: the suite's)")->capture_default_str();
   build->add_option("--frames", b->frames, "--suite: frames per sequence (0: the suite's)")->capture_default_str();
-  build->add_option("--set", b->set, "--suite: the gallery's or the probe's views (gallery | probe)")->capture_default_str();
+  build->add_option("--split", b->set, "--suite: the gallery's or the probe's views (gallery | probe)")->capture_default_str();
   build->add_option("--skeletons", b->skeletons, "--recording: tracker | estimated")->capture_default_str();
   build->add_option("--person", b->person, "only this person: --output is then the model file");
   build->add_option("--model-frames", b->model_frames, "frames per model, evenly spaced (0: all selected)")->capture_default_str();

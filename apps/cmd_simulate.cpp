@@ -43,8 +43,15 @@ void addSimulate(CLI::App& app, Global& global) {
   cmd->add_flag("--force", a->force, "replace --output even when it is a folder with other things than a recording");
   cmd->callback([&global, a] {
     if (a->list) {
-      for (const auto& [name, description] : sim::builtinScenarios())
-        std::cout << name << std::string(name.size() < 32 ? 32 - name.size() : 1, ' ') << description << "\n";
+      resolveConfig(global);
+      for (const auto& [name, description] : sim::builtinScenarios()) {
+        // How many of its frames show somebody (scripts and robot path only, no rendering).
+        const sim::World world(sim::scenario(name, a->seed, a->people), global.config, a->seed, a->frames);
+        const std::string frames = std::to_string(world.frameCount()) + " frames, " +
+                                   std::to_string(world.framesWithPeopleInView()) + " with people in view";
+        std::cout << name << std::string(name.size() < 32 ? 32 - name.size() : 1, ' ') << description << " ["
+                  << frames << "]\n";
+      }
       return;
     }
     if (a->scenario.empty()) throw Error("simulate", "--scenario NAME|FILE.yaml is required (--list names the built-in ones)");
@@ -77,8 +84,14 @@ void addSimulate(CLI::App& app, Global& global) {
       sim::writeWorldRecording(world, a->output, [&](std::size_t done, std::size_t) { progress.update(done); },
                                a->force);
     }
-    spdlog::info("wrote {} frames of scenario {} (seed {}, {} people) to {}", world.frameCount(), scenario.name,
-                 a->seed, world.people().size(), a->output);
+    progress.finish();
+    const std::size_t in_view = world.framesWithPeopleInView();
+    spdlog::info("wrote {} frames of scenario {} (seed {}, {} people; {} frames with people in view) to {}",
+                 world.frameCount(), scenario.name, a->seed, world.people().size(), in_view, a->output);
+    if (in_view * 4 < world.frameCount())
+      spdlog::warn("only {} of the {} frames show a person: the scenario's people enter later or stay out of view "
+                   "(--frames N for more of its duration; simulate --list gives each scenario's count)",
+                   in_view, world.frameCount());
   });
 }
 

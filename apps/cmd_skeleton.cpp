@@ -74,7 +74,7 @@ void addTrain(CLI::App& skeleton, Global& global) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--seed", a->seed, "seed of the generated people, poses and views")->capture_default_str();
-  cmd->add_option("--images", a->images, "training views (default: skeleton_train.images)");
+  cmd->add_option("--views", a->images, "training views (default: skeleton_train.images)");
   cmd->add_option("--trees", a->trees, "trees (default: skeleton_train.trees)");
   cmd->add_option("--depth", a->depth, "deepest tree level (default: skeleton_train.max_depth)");
   cmd->add_option("--budget-minutes", a->budget, "training time bound (default: skeleton_train.budget_minutes)");

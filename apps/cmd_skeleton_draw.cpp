@@ -66,36 +66,40 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
   CLI::App* cmd = skeleton->add_subcommand(
       "draw", "detect people, estimate and draw their skeletons on every frame of an input (docs/skeleton.md)");
   struct Args {
-    std::string input, images, output, ground;
-    std::size_t max_frames = static_cast<std::size_t>(-1);
+    std::string input, images, output;
+    bool force = false;
     SourceFlags flags;
+    DetectorFlags detector;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("input", a->input, "recording, PCD file/folder, image-pair folder or disparity PGM")->required();
-  cmd->add_option("--images", a->images, "folder for the annotated frames (PNG) and skeletons.jsonl")->required();
+  cmd->add_option("input", a->input, "recording, PCD file/folder, image-pair folder, disparity PGM or ROS bag")->required();
+  cmd->add_option("--images", a->images,
+                  "folder for the annotated frames (PNG) and skeletons.jsonl, replaced only when complete")
+      ->required();
+  cmd->add_flag("--force", a->force, "replace --images even when it is a folder this tool did not write");
   cmd->add_option("-o,--output", a->output, "skeletons as JSON Lines (default: <images>/skeletons.jsonl)");
-  cmd->add_option("--ground", a->ground, "fixed ground plane a,b,c,d in the camera frame (any sign convention)");
-  cmd->add_option("--max-frames", a->max_frames, "process at most this many frames");
+  a->detector.add(*cmd);
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
     Config c = global.config;
-    if (!a->ground.empty()) {
-      c.ground.mode = GroundMode::Fixed;
-      setOption(c.ground, "--ground", "coefficients", a->ground);
-    }
+    a->detector.apply(c);
     auto source = openFrameSource(a->input, a->flags.options(global));
     detect::PeopleDetector detector(c.detector, c.ground);
     pose::SkeletonEstimator estimator(c.skeleton);
-    fs::create_directories(a->images);
-    AtomicFile out(a->output.empty() ? (fs::path(a->images) / "skeletons.jsonl").string() : a->output);
-    Progress progress("skeletons", std::min(source->frameCount().value_or(0), a->max_frames), !global.quiet);
+    ImageFolder images(a->images, a->force);
+    AtomicFile out(a->output.empty() ? images.file("skeletons.jsonl") : a->output);
+    const std::size_t limit = a->flags.frameLimit();
+    Progress progress("skeletons", std::min(source->frameCount().value_or(0), limit), !global.quiet);
     Frame f;
-    std::size_t frames = 0, people = 0, skeletons = 0, implausible = 0;
+    std::size_t frames = 0, people = 0, skeletons = 0, implausible = 0, depth_only = 0;
+    detect::GroundReport ground;
     std::vector<double> ms;
-    while (frames < a->max_frames && source->next(f)) {
+    while (frames < limit && source->next(f)) {
       const detect::DetectionResult r = detector.detect(f);
-      cv::Mat canvas = f.hasColor() ? f.color.clone() : depthToColor(f.depth, 0.5, 8.0);
+      if (const std::string w = ground.add(r.ground, f.index); !w.empty()) progress.warn(w);
+      depth_only += r.ground.plane && !r.image_used;
+      cv::Mat canvas = annotationCanvas(f);
       const Intrinsics& K = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
       drawDetections(canvas, r.frame);
       Json line;
@@ -114,7 +118,8 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
         if (!s) continue;
         ++frame_skeletons;
         const std::vector<std::string> bad = implausibleBones(*s, d.height);
-        for (const std::string& b : bad) spdlog::warn("{}: person {}: bone length outside [0.5, 2] x standard: {}", f.source, i, b);
+        for (const std::string& b : bad)
+          progress.warn(fmt::format("{}: person {}: bone length outside [0.5, 2] x standard: {}", f.source, i, b));
         implausible += !bad.empty();
         drawSkeleton(canvas, *s, K, colorForId(int(i)));
         Json o;
@@ -130,14 +135,16 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
       out.writeLine(line.dump());
       people += r.frame.detections.size();
       skeletons += frame_skeletons;
-      spdlog::info("frame {} ({}): {} people, {} skeletons", f.index, f.source, r.frame.detections.size(), frame_skeletons);
-      char name[32];
-      std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(f.index));
-      writeAnnotatedPng((fs::path(a->images) / name).string(), canvas);
+      spdlog::debug("frame {} ({}): {} people, {} skeletons", f.index, f.source, r.frame.detections.size(), frame_skeletons);
+      drawKey(canvas, skeletonKey());
+      images.write(f.index, canvas);
       progress.update(++frames);
     }
     if (frames == 0) throw Error(a->input, "holds no frames");
     out.commit();
+    images.commit();
+    progress.finish();
+    if (const std::string hint = emptyRunHint(frames, people, ground, depth_only); !hint.empty()) spdlog::warn("{}", hint);
     spdlog::info("{} frames, {} people, {} skeletons, {} with implausible bone lengths; median {:.1f} ms per skeleton",
                  frames, people, skeletons, implausible, median(ms));
   });

@@ -40,6 +40,9 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (!a.mot.empty()) mot.open(a.mot);
   std::unique_ptr<VideoWriter> video;
   if (!a.video.empty()) video = std::make_unique<VideoWriter>(a.video, config.output);
+  std::optional<ImageFolder> images;
+  if (!a.images.empty()) images.emplace(a.images, a.force);
+  detect::GroundReport ground;
   MotTrackFilter filter;  // what the MOT file reports: validated tracks, occluded ones included
   filter.include_new = false;
 
@@ -53,6 +56,8 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   while (s.frames < a.max_frames && source->next(f)) {
     // Detection, tracking, skeletons and (reid_track.enabled) re-identification of lost tracks.
     track::PipelineResult r = pipeline.process(f);
+    if (const std::string w = ground.add(r.detection.ground, f.index); !w.empty()) progress.warn(w);
+    s.depth_only += r.detection.ground.plane && !r.detection.image_used;
     detect_ms.push_back(r.detect_ms);
     track_ms.push_back(r.track_ms);
     if (a.skeletons) skeleton_ms.push_back(r.skeleton_ms);
@@ -71,13 +76,15 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
       detections.write(d);
     }
     if (mot.isOpen()) mot.write(r.tracks, filter);
-    if (video || !a.annotated.empty()) {
+    if (video || images || !a.annotated.empty()) {
       cv::Mat canvas = annotationCanvas(f);
       drawTracks(canvas, r.tracks);
       const Intrinsics& K = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
       for (const Track& t : r.tracks.tracks)
         if (t.skeleton && t.state != TrackState::Deleted) drawSkeleton(canvas, *t.skeleton, K, colorForId(t.id));
+      drawKey(canvas, trackKey(a.skeletons));
       if (video) video->write(canvas, f.stamp);
+      if (images) images->write(f.index, canvas);
       if (!a.annotated.empty() && (s.annotated.empty() || r.tracks.tracks.size() > s.busiest)) {
         s.annotated = canvas;
         s.busiest = r.tracks.tracks.size();
@@ -90,15 +97,23 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   // The images first: if one cannot be written, the streamed outputs are not committed either.
   if (!a.topview.empty()) plotTopView(a.topview, all, robot, config.output);
   if (!a.annotated.empty() && !s.annotated.empty()) writeAnnotatedPng(a.annotated, s.annotated);
+  if (images) images->commit();
   if (jsonl.isOpen()) jsonl.commit();
   if (detections.isOpen()) detections.commit();
   if (mot.isOpen()) mot.commit();
-  if (video) video->commit();
+  if (video) {
+    video->commit();
+    if (video->fourcc() == "mp4v")
+      spdlog::warn("{}: written as MPEG-4 Part 2 (mp4v): this FFmpeg has no H.264 encoder, and browsers may not play it",
+                   a.video);
+  }
   s.median_detect_ms = median(detect_ms);
   s.median_track_ms = median(track_ms);
   s.median_skeleton_ms = median(skeleton_ms);
   s.tracks = ids.size();
   s.stats = pipeline.tracker().stats();
+  s.ground = ground.summary();
+  s.empty_hint = emptyRunHint(s.frames, s.detections, ground, s.depth_only);
   return s;
 }
 
@@ -107,7 +122,8 @@ void addTrack(CLI::App& app, Global& global) {
   struct Args {
     TrackRunArgs run;
     SourceFlags flags;
-    std::string appearance;
+    DetectorFlags detector;
+    std::string appearance, skeletons;
     bool reid = false;
   };
   auto a = std::make_shared<Args>();
@@ -118,14 +134,26 @@ void addTrack(CLI::App& app, Global& global) {
   cmd->add_option("--topview", a->run.topview, "top view of all trajectories and the robot path (PNG)");
   cmd->add_option("--detections", a->run.detections, "the detections too, as JSON Lines");
   cmd->add_option("--appearance", a->appearance, "tracker appearance term: online | fixed | bhattacharyya | none");
-  cmd->add_option("--max-frames", a->run.max_frames, "process at most this many frames");
-  cmd->add_flag("--skeletons", a->run.skeletons,
-                "estimate a skeleton per track and write it with the track (docs/skeleton.md, \"In tracking\")");
+  cmd->add_option("--images", a->run.images, "folder for the annotated frames (PNG), replaced only when complete");
+  cmd->add_flag("--force", a->run.force, "replace --images even when it is a folder this tool did not write");
+  cmd->add_option("--skeletons", a->skeletons,
+                  "estimate a skeleton per track and write it with the track: estimated (the project's own skeletal "
+                  "tracker, the only source of a live run; also when given alone; docs/skeleton.md, \"In tracking\")")
+      ->expected(0, 1)
+      ->default_str("estimated");
   cmd->add_flag("--reid", a->reid, "re-identify new tracks against recently lost ones by colour (reid_track.enabled)");
+  a->detector.add(*cmd);
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
     Config c = global.config;
+    a->detector.apply(c);
+    a->run.max_frames = a->flags.frameLimit();
+    if (!a->skeletons.empty() && a->skeletons != "estimated")
+      throw Error("--skeletons " + a->skeletons,
+                  "track estimates skeletons itself: estimated (the input's recorded tracker skeletons are for "
+                  "action recognize and reid)");
+    a->run.skeletons = !a->skeletons.empty();
     if (!a->appearance.empty()) setOption(c.tracker, "--appearance", "appearance", a->appearance);
     if (a->reid) c.reid_track.enabled = true;
     a->run.source_options = a->flags.options(global);
@@ -138,6 +166,8 @@ void addTrack(CLI::App& app, Global& global) {
                  s.stats.late_frames ? ", " + std::to_string(s.stats.late_frames) + " late frames dropped" : std::string(),
                  s.stats.invalid_detections ? ", " + std::to_string(s.stats.invalid_detections) + " invalid detections dropped"
                                             : std::string());
+    spdlog::info("ground: {}; depth only in {} of {} frames", s.ground, s.depth_only, s.frames);
+    if (!s.empty_hint.empty()) spdlog::warn("{}", s.empty_hint);
     if (a->run.skeletons)
       spdlog::info("{} skeletons, median {:.1f} ms skeleton estimation per frame", s.skeletons, s.median_skeleton_ms);
   });

@@ -16,6 +16,8 @@ namespace rgbd_people::cli {
 /// (apps/cmd_track.cpp). Empty paths are not written.
 struct TrackRunArgs {
   std::string input, output, mot, video, topview, detections, annotated;
+  std::string images;   ///< folder of annotated frames (ImageFolder)
+  bool force = false;   ///< --force: replace an --images folder this tool did not write
   SourceOptions source_options;
   std::size_t max_frames = static_cast<std::size_t>(-1);
   bool print = false;  ///< no --output: print the JSON Lines on standard output
@@ -27,6 +29,9 @@ struct TrackRunSummary {
   double median_skeleton_ms = 0;  ///< per frame, all tracks (skeletons on)
   std::size_t skeletons = 0;      ///< skeletons estimated over the run
   track::TrackerStats stats;
+  std::size_t depth_only = 0;  ///< frames classified on depth only
+  std::string ground;          ///< detect::GroundReport::summary()
+  std::string empty_hint;      ///< emptyRunHint(): why nobody was detected, else empty
   cv::Mat annotated;  ///< the annotated frame with the most tracks (when args.annotated and video are set)
 };
 TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);

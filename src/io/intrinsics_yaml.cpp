@@ -36,7 +36,9 @@ double readNumber(const YAML::Node& node, const std::string& key, const std::str
 }
 
 int readSize(const YAML::Node& node, const std::string& key, const std::string& source) {
-  if (!node) throw Error(source, "missing key '" + key + "'");
+  if (!node)
+    throw Error(source, "missing key '" + key + "': intrinsics hold for the image size they were calibrated at; give "
+                        "width and height (or --intrinsics fx,fy,cx,cy for the input's own size)");
   const double value = readNumber(node, key, source);
   if (value <= 0 || value != std::floor(value) || value > kMaxImageSide)
     throw Error(source, "key '" + key + "' must be a positive integer up to " + std::to_string(kMaxImageSide) +

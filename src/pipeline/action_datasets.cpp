@@ -411,13 +411,13 @@ std::vector<ActionStream> recordedStreams(const std::string& input, const Skelet
   return streams;
 }
 
-std::vector<ActionStream> estimatedStreams(const std::string& input, const Config& config,
-                                           const SkeletonDescriber& describe,
+std::vector<ActionStream> estimatedStreams(const std::string& input, const SourceOptions& source_options, std::size_t max_frames,
+                                           const Config& config, const SkeletonDescriber& describe,
                                            const std::function<void(const std::string&)>& log, std::size_t* frames) {
   track::TrackingPipeline pipeline(config);
   pipeline.enableSkeletons(true);
   if (log) pipeline.setLogger(log);
-  SourceOptions so;
+  SourceOptions so = source_options;
   so.io = config.io;
   auto source = openFrameSource(input, so);
   struct Person {
@@ -428,7 +428,7 @@ std::vector<ActionStream> estimatedStreams(const std::string& input, const Confi
   std::map<int, Person> persons;
   Frame f;
   std::size_t n = 0;
-  while (source->next(f)) {
+  while (n < max_frames && source->next(f)) {
     ++n;
     const track::PipelineResult r = pipeline.process(f);
     for (const Track& t : r.tracks.tracks) {

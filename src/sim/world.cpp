@@ -312,6 +312,26 @@ Pose World::robotPose(double t) const {
   return T;
 }
 
+std::size_t World::framesWithPeopleInView() const {
+  const Intrinsics& K = intrinsics();
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < frames_; ++i) {
+    const double t = double(i) / config_.sensor.frame_rate;
+    const Pose T_camera_world = cameraPoseOnRobot(robotPose(t), config_.sensor).inverse();
+    bool any = false;
+    for (std::size_t k = 0; k < people_.size() && !any; ++k) {
+      if (!impl_->animators[k].present(t)) continue;
+      const Eigen::Vector2d xy = impl_->animators[k].at(t).position;
+      const Vector3d p = T_camera_world * Vector3d(xy.x(), xy.y(), scene_.floorHeight(xy.x(), xy.y()) + 1.0);
+      if (!(p.z() > 0.3) || p.norm() > config_.sensor.max_range) continue;
+      const Eigen::Vector2d uv = K.project(p);
+      any = uv.x() >= 0 && uv.y() >= 0 && uv.x() < K.width && uv.y() < K.height;
+    }
+    count += any;
+  }
+  return count;
+}
+
 bool World::next(WorldFrame& out) {
   if (next_ >= frames_) return false;
   const double t = double(next_) / config_.sensor.frame_rate;

@@ -26,7 +26,7 @@ const std::string& tinyModel() {
     fs::create_directories(dir);
     const std::string model = dir + "/tiny.rgbf";
     const CliRun r = test::runCli("-q --set skeleton_train.candidate_features=50 --set skeleton_train.pixels_per_image=50 "
-                                  "skeleton train --images 40 --trees 1 --depth 6 --validation 5 --jobs 2 -o " + model);
+                                  "skeleton train --views 40 --trees 1 --depth 6 --validation 5 --jobs 2 -o " + model);
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("skeleton train: 40 images"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("held-out per-pixel accuracy"), std::string::npos) << r.out;
@@ -96,7 +96,7 @@ TEST(SkeletonCli, BadInputGivesOneLineErrors) {
   EXPECT_NE(u.err.find("frontal"), std::string::npos) << u.err;
   EXPECT_NE(u.err.find("occluded"), std::string::npos) << u.err;
   // Invalid training options are refused before anything is generated or written.
-  rgbd_people::test::expectOneLineError(test::runCli("skeleton train --images 5 --validation -1 -o " + dir + "/x.rgbf"), "", "validation");
+  rgbd_people::test::expectOneLineError(test::runCli("skeleton train --views 5 --validation -1 -o " + dir + "/x.rgbf"), "", "validation");
   EXPECT_FALSE(fs::exists(dir + "/x.rgbf"));
 }
 

@@ -112,7 +112,10 @@ std::vector<ActionStream> recordedStreams(const std::string& input, const Skelet
 /// frames where it was given a new skeleton, subject = track id. Tracks with fewer than 2 such frames
 /// are left out. `log` receives the pipeline's warnings; `frames` the number of frames read. Throws
 /// Error(input, ...) for an input without frames or without any tracked person with skeletons.
-std::vector<ActionStream> estimatedStreams(const std::string& input, const Config& config,
+/// `source` are the reader options (intrinsics, bag topics, ...; `io` is taken from config); at
+/// most `max_frames` frames are read.
+std::vector<ActionStream> estimatedStreams(const std::string& input, const SourceOptions& source, std::size_t max_frames,
+                                           const Config& config,
                                            const SkeletonDescriber& describe,
                                            const std::function<void(const std::string&)>& log = {},
                                            std::size_t* frames = nullptr);

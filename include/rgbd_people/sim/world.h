@@ -107,6 +107,10 @@ class World {
   /// Restarts from frame 0 (same frames again).
   void rewind();
 
+  /// Frames in which at least one person's body centre (1 m above the floor point below the hip) lies
+  /// in the camera's view within sensor.max_range: from the scripts and the robot's path only, without
+  /// rendering (what `simulate --list` reports; occlusion is not considered).
+  std::size_t framesWithPeopleInView() const;
   /// The scripted actions as frame ranges (the frames inside [start, end] of each action).
   std::vector<ActionTruth> actions() const;
   /// A recording header for this world (intrinsics, frame count, has_groundtruth, seed, scenario).
