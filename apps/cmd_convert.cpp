@@ -2,12 +2,20 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
 #include <iostream>
 
 #include "cli.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/recording.h"
+#ifdef RGBDP_HAVE_ROSBAG
+#include "rgbd_people/io/bag.h"
+#endif
+
+namespace fs = std::filesystem;
 
 namespace rgbd_people::cli {
 
@@ -36,7 +44,20 @@ void addConvert(CLI::App& app, Global& global) {
   a->flags.add(*cmd);
   cmd->callback([&global, a] {
     resolveConfig(global);
-    auto source = openFrameSource(a->input, a->flags.options(global));
+    const SourceOptions options = a->flags.options(global);
+    auto source = openFrameSource(a->input, options);
+    // Ground truth of the input, when it has some (a recording's, a bag's truth topic): carried
+    // over, so that the converted recording has groundtruth.jsonl and gt/gt.txt too.
+    std::map<std::int64_t, FrameTruth> truth;
+    if (const auto* rec = dynamic_cast<const RecordingSource*>(source.get())) {
+      for (std::size_t i = 0; i < rec->records().size(); ++i)
+        if (const FrameTruth* t = rec->truth(i)) truth[rec->records()[i].index] = *t;
+    }
+#ifdef RGBDP_HAVE_ROSBAG
+    if (fs::path(a->input).extension() == ".bag")
+      if (!options.ros.bag_truth_topic.empty())
+        for (FrameTruth& t : readBagTruth(a->input, options.ros)) truth[t.index] = std::move(t);
+#endif
     Frame f;
     if (!source->next(f)) throw Error(a->input, "holds no frames");
     RecordingInfo info;
@@ -57,12 +78,14 @@ void addConvert(CLI::App& app, Global& global) {
       // per recording, so frames within 0.5 % of the first frame's intrinsics take them.
       if (f.hasDepth()) f.depth_intrinsics = sameCamera(info.depth_intrinsics, f.depth_intrinsics, f.source);
       if (f.hasColor()) f.color_intrinsics = sameCamera(info.color_intrinsics, f.color_intrinsics, f.source);
-      writer.write(f);
+      const auto t = truth.find(f.index);
+      writer.write(f, t == truth.end() ? nullptr : &t->second);
       progress.update(++n);
     } while (n < a->flags.frameLimit() && source->next(f));
     writer.commit();
     progress.finish();
-    spdlog::info("wrote {} frames to {}", n, a->output);
+    spdlog::info("wrote {} frames to {}{}", n, a->output,
+                 truth.empty() ? std::string() : " with the input's ground truth (groundtruth.jsonl, gt/gt.txt)");
   });
 }
 

@@ -279,3 +279,48 @@ TEST(Usability, QuietByDefaultAndOnlyFormatsThatAreRead) {
   const CliRun oni = runCli("info " + dir + "/x.oni");
   EXPECT_EQ(oni.status, 1) << oni.err;
 }
+
+// convert from an input with ground truth carries it over, MOTChallenge gt.txt included.
+TEST(Usability, ConvertKeepsTheInputsGroundTruth) {
+  const std::string rec = usabilityRecording(), dir = rgbd_people::test::tempDir();
+  const CliRun r = runCli("convert " + rec + " --max-frames 45 -o " + dir + "/copy");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("with the input's ground truth"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/copy/groundtruth.jsonl"));
+  ASSERT_TRUE(fs::exists(dir + "/copy/gt/gt.txt"));
+  // The same rows as the original's first 45 frames.
+  std::ifstream a(rec + "/gt/gt.txt"), b(dir + "/copy/gt/gt.txt");
+  std::string la, lb;
+  std::size_t rows = 0;
+  while (std::getline(b, lb)) {
+    ASSERT_TRUE(std::getline(a, la));
+    EXPECT_EQ(la, lb);
+    ++rows;
+  }
+  EXPECT_GT(rows, 10u);
+}
+
+// On a terminal, the progress bar ends before the summary line, and a warning does not land in it.
+TEST(Usability, ProgressBarEndsBeforeTheSummary) {
+  const std::string rec = usabilityRecording(), dir = rgbd_people::test::tempDir();
+  // `script` gives the command a terminal; its output is what a user would see.
+  for (const std::string& cmd : {"simulate --scenario ktp-back-and-forth-still --frames 10 -o " + dir + "/s",
+                                 "detect " + rec + " -o " + dir + "/d.jsonl --max-frames 10",
+                                 "convert " + rec + " -o " + dir + "/c --max-frames 10"}) {
+    const std::string full = "--set sensor.resolution_scale=0.25 " + cmd;
+    const std::string shell = "script -qec \"" + std::string(RGBDP_CLI) + " " + full + "\" /dev/null";
+    FILE* p = ::popen(shell.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string out;
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    ASSERT_EQ(::pclose(p), 0) << cmd << "\n" << out;
+    const std::size_t bar = out.rfind("100%");
+    ASSERT_NE(bar, std::string::npos) << cmd << "\n" << out;
+    // The summary ("info", coloured on a terminal) comes after the finished bar, on a line of its own.
+    const std::size_t summary = out.find("info", bar), line_end = out.find('\n', bar);
+    ASSERT_NE(summary, std::string::npos) << cmd << "\n" << out;
+    EXPECT_LT(line_end, summary) << cmd << "\n" << out;
+    EXPECT_EQ(out.substr(bar, line_end - bar).find("info"), std::string::npos) << cmd << "\n" << out;
+  }
+}
