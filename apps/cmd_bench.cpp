@@ -123,6 +123,9 @@ void addBench(CLI::App& app, Global& global) {
     }
     bool first_input = true;
     for (const Input& in : inputs) {
+      if (!global.quiet && !a->json)
+        spdlog::info("bench detect: {}: {} frames x {} runs{}...", in.name, in.frames.size(), a->repeat,
+                     a->baseline == "pcl" ? ", ours and PCL's" : "");
       // The same ground plane for both: given, or ours on the first frame.
       GroundOptions g = c.ground;
       if (g.mode != GroundMode::Fixed) {

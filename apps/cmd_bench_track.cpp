@@ -154,6 +154,7 @@ void addBenchTrack(CLI::App& bench, Global& global) {
     };
     std::vector<Row> rows;
     for (const std::string& depth : depths) {
+      if (!global.quiet && !a->json) spdlog::info("bench track: {} frames at {} depth...", frames.size(), depth);
       const double scale = depth == "vga" ? 1.0 : depth == "qvga" ? 0.5 : 0.25;
       std::vector<Frame> scaled;
       scaled.reserve(frames.size());
