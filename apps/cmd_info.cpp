@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli.h"
+#include "json_number.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/disparity_pgm.h"
@@ -197,6 +198,24 @@ json frameInfo(const std::string& path, const SourceOptions& options, std::size_
   }
 #ifdef RGBDP_HAVE_ROSBAG
   if (kindOf(*source) == "ros-bag") {
+    // Every topic with its type, encoding and count, which ones the reader uses (and which it found
+    // by itself), and how far the colour is from the depth it is paired with.
+    const BagLayout layout = inspectBag(path, options.ros);
+    json topics = json::array();
+    for (const BagTopic& t : layout.topics) {
+      json o = {{"topic", t.topic}, {"type", t.type}, {"messages", t.messages}};
+      if (!t.encoding.empty()) o["encoding"] = t.encoding;
+      if (!t.role.empty()) o["used_as"] = t.role;
+      topics.push_back(o);
+    }
+    out["bag_topics"] = topics;
+    if (!layout.picked.empty()) out["bag_topics_found"] = layout.picked;
+    if (layout.ros.bag_points_topic.empty())
+      out["color_pairing"] = {{"depth_frames", layout.depth_frames},
+                              {"with_color", layout.paired_frames},
+                              {"max_pair_interval_s", layout.ros.bag_max_pair_interval},
+                              {"median_gap_s", cli::number(layout.median_gap)},
+                              {"max_gap_s", cli::number(layout.max_gap)}};
     std::size_t persons = 0;
     const std::vector<FrameTruth> truth = readBagTruth(path, options.ros);
     for (const FrameTruth& t : truth) persons += t.persons.size();

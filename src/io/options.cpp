@@ -51,6 +51,11 @@ void RosOptions::validate() const {
   need(trajectory_length >= 2, "trajectory_length", "must be at least 2");
   need(!bag_depth_topic.empty() || !bag_points_topic.empty(), "bag_depth_topic", "bag_depth_topic or bag_points_topic must be set");
   need(std::isfinite(bag_max_pair_interval) && bag_max_pair_interval > 0, "bag_max_pair_interval", "must be positive");
+  need(bag_depth_format == "32FC1" || bag_depth_format == "16UC1" || bag_depth_format == "compressedDepth",
+       "bag_depth_format", "must be 32FC1, 16UC1 or compressedDepth");
+  need(bag_color_format == "bgr8" || bag_color_format == "jpeg" || bag_color_format == "png", "bag_color_format",
+       "must be bgr8, jpeg or png");
+  need(std::isfinite(bag_color_delay) && std::abs(bag_color_delay) <= 10, "bag_color_delay", "must lie in [-10, 10] s");
 }
 
 }  // namespace rgbd_people

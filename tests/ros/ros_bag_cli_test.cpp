@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <algorithm>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_run.h"
 #include "rgbd_people/io/jsonl.h"
@@ -16,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::runCli;
+using test::CliRun;
 
 const char* kSim = " -q --set sensor.resolution_scale=0.5 simulate --scenario ktp-side-by-side-still --seed 3 --frames 60";
 
@@ -95,6 +97,35 @@ TEST(RosBagCli, TopicErrorsAreOneLine) {
   r = runCli("-q simulate --scenario ktp-still --frames 2 --format recording --topics depth=/d -o " + dir + "/x");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--topics is for --format bag"), std::string::npos) << r.err;
+}
+
+// A bag written like a robot's (issue 27): own topic names, compressed depth and colour, colour 0.2 s
+// late, no tf. `info` lists its topics and what it picked; `detect` with no option uses the colour.
+TEST(RosBagCli, ARobotLikeBagNeedsNoOptions) {
+  const std::string dir = test::tempDir(), bag = dir + "/robot.bag";
+  CliRun r = runCli("-q --set sensor.resolution_scale=0.5 --set ros.bag_depth_format=compressedDepth "
+                    "--set ros.bag_color_format=jpeg --set ros.bag_color_delay=0.2 --set ros.bag_write_tf=false "
+                    "simulate --topics depth=/head/depth/image_raw,color=/head/rgb/image_raw,camera_info=/head/rgb/camera_info "
+                    "--scenario ktp-back-and-forth-still --frames 60 -o " + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runCli("info --json --max-frames 2 " + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::map<std::string, std::string> used;
+  for (const auto& t : j["bag_topics"])
+    if (t.contains("used_as")) used[t["used_as"]] = t["topic"];
+  EXPECT_EQ(used["depth"], "/head/depth/image_raw/compressedDepth");
+  EXPECT_EQ(used["color"], "/head/rgb/image_raw/compressed");
+  EXPECT_EQ(used["camera_info"], "/head/rgb/camera_info");
+  EXPECT_EQ(j["bag_topics_found"].size(), 3u);
+  EXPECT_EQ(j["color_pairing"]["with_color"], 60);
+  EXPECT_NEAR(j["color_pairing"]["max_gap_s"].get<double>(), 0.2, 1e-6);
+  r = runCli("detect " + bag + " -o " + dir + "/d.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("depth only"), std::string::npos) << r.err;  // the colour is in use in every frame
+  std::size_t people = 0;
+  for (const DetectionFrame& f : readDetectionsJsonl(dir + "/d.jsonl")) people += f.detections.size();
+  EXPECT_GE(people, 15u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -290,7 +291,7 @@ TEST(RosBag, MissingTopicsAndBrokenFilesGiveOneLineErrors) {
   EXPECT_EQ(missing.find('\n'), std::string::npos);
   options.ros.bag_depth_topic = "/odom";
   EXPECT_EQ(errorOf([&] { openBagSource(path, options); }),
-            path + ": topic /odom holds nav_msgs/Odometry, expected sensor_msgs/Image");
+            path + ": topic /odom holds nav_msgs/Odometry, expected sensor_msgs/Image or sensor_msgs/CompressedImage");
   options = SourceOptions();
   options.ros.bag_color_topic = "/camera/rgb/image_rect";
   EXPECT_NE(errorOf([&] { openBagSource(path, options); }).find("no topic '/camera/rgb/image_rect' (ros.bag_color_topic; empty for depth only)"),
@@ -339,6 +340,163 @@ TEST(RosBag, UnclosedWriterLeavesNothingAndKeepsAnExistingBag) {
                                : bad.source + ": time stamp -1.000000 s is negative (ROS times are >= 0)");
   const std::string nowhere = dir + "/no/such/folder/x.bag";
   EXPECT_EQ(errorOf([&] { BagWriter(nowhere, RosOptions{}); }).rfind(nowhere + ": cannot write the bag (", 0), 0u);
+}
+
+// Bags as robots record them (issue 27): every depth and colour encoding the writer can produce
+// reads back, raw or compressed.
+TEST(RosBag, EveryDepthAndColourEncodingRoundTrips) {
+  const WorldFrames w = worldFrames(3);
+  const std::string dir = test::tempDir();
+  registerBagSupport();
+  for (const char* depth : {"32FC1", "16UC1", "compressedDepth"})
+    for (const char* color : {"bgr8", "jpeg", "png"}) {
+      RosOptions ros;
+      ros.bag_depth_format = depth;
+      ros.bag_color_format = color;
+      const std::string path = writeWorldBag(w, dir + "/" + depth + "_" + color + ".bag", ros);
+      auto src = openFrameSource(path);  // default options: the compressed topics are found
+      Frame f;
+      for (std::size_t i = 0; i < w.frames.size(); ++i) {
+        ASSERT_TRUE(src->next(f)) << depth << " " << color;
+        const Frame& e = w.frames[i];
+        if (std::string(depth) == "32FC1") {
+          EXPECT_TRUE(sameDepth(f.depth, e.depth)) << depth;
+        } else {  // millimetres: within half a millimetre, the same pixels missing
+          double worst = 0;
+          int mismatched = 0;
+          for (int v = 0; v < e.depth.rows; ++v)
+            for (int u = 0; u < e.depth.cols; ++u) {
+              const float a = f.depth.at<float>(v, u), b = e.depth.at<float>(v, u);
+              if (std::isnan(a) != std::isnan(b)) ++mismatched;
+              else if (!std::isnan(a)) worst = std::max(worst, double(std::abs(a - b)));
+            }
+          EXPECT_EQ(mismatched, 0) << depth;
+          EXPECT_LE(worst, 0.0005 + 1e-6) << depth;
+        }
+        ASSERT_TRUE(f.hasColor()) << depth << " " << color;
+        if (std::string(color) == "jpeg") {
+          cv::Mat diff;
+          cv::absdiff(f.color, e.color, diff);
+          EXPECT_LT(cv::mean(diff)[0], 4.0) << "jpeg";
+        } else {
+          EXPECT_TRUE(rgbd_people::test::sameBytes(f.color, e.color)) << color;
+        }
+        EXPECT_EQ(f.depth_intrinsics, e.depth_intrinsics);
+      }
+    }
+}
+
+TEST(RosBag, CompressedDepthOfFloatsDecodesTheInverseDepthQuantisation) {
+  // compressed_depth_image_transport's 32FC1 coding: q = A / z + B, z = A / (q - B); 0 = missing.
+  const float A = 100.0f * 101.0f, B = 1.0f - A / 10.0f;
+  cv::Mat q(2, 3, CV_16UC1);
+  const float z[6] = {0.5f, 1.0f, 2.5f, 4.0f, 7.5f, 0.0f};
+  for (int i = 0; i < 6; ++i) q.at<std::uint16_t>(i / 3, i % 3) = z[i] > 0 ? std::uint16_t(A / z[i] + B) : 0;
+  std::vector<std::uint8_t> png;
+  ASSERT_TRUE(cv::imencode(".png", q, png));
+  sensor_msgs::CompressedImage msg;
+  msg.format = "32FC1; compressedDepth png";
+  msg.data.assign(12, 0);
+  std::memcpy(msg.data.data() + 4, &A, 4);
+  std::memcpy(msg.data.data() + 8, &B, 4);
+  msg.data.insert(msg.data.end(), png.begin(), png.end());
+  const cv::Mat d = ra::depthFromImage(ra::imageFromCompressed(msg, "/depth/compressedDepth"), "/depth");
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(d.at<float>(i / 3, i % 3), z[i], 0.01 * z[i] * z[i]) << z[i];
+  EXPECT_TRUE(std::isnan(d.at<float>(1, 2)));
+  // Bad input: one line naming the topic.
+  msg.format = "16UC1; compressedDepth rvl";
+  EXPECT_NE(errorOf([&] { ra::imageFromCompressed(msg, "/d"); }).find("/d: compressedDepth rvl is not supported"), std::string::npos);
+  msg.format = "16UC1; compressedDepth png";
+  msg.data.resize(8);
+  EXPECT_NE(errorOf([&] { ra::imageFromCompressed(msg, "/d"); }).find("truncated header"), std::string::npos);
+  sensor_msgs::CompressedImage jpeg;
+  jpeg.format = "jpeg";
+  jpeg.data = {1, 2, 3, 4};
+  EXPECT_NE(errorOf([&] { ra::imageFromCompressed(jpeg, "/c"); }).find("/c: compressed image (format 'jpeg') does not decode"),
+            std::string::npos);
+}
+
+// A robot's bag: its own topic names, compressed depth and colour, colour 0.2 s late, no tf. Read
+// with no option: every topic found, the colour paired (default gap 0.25 s), info says how.
+TEST(RosBag, ARobotsBagIsReadWithoutOptions) {
+  const WorldFrames w = worldFrames(12);
+  RosOptions ros;
+  ros.bag_depth_topic = "/head_camera/depth/image_raw";
+  ros.bag_color_topic = "/head_camera/rgb/image_raw";
+  ros.bag_camera_info_topic = "/head_camera/rgb/camera_info";
+  ros.bag_depth_format = "compressedDepth";
+  ros.bag_color_format = "jpeg";
+  ros.bag_color_delay = 0.2;
+  ros.bag_write_tf = false;
+  const std::string path = writeWorldBag(w, test::tempDir() + "/robot.bag", ros);
+  const BagLayout layout = inspectBag(path, RosOptions{});
+  EXPECT_EQ(layout.ros.bag_depth_topic, "/head_camera/depth/image_raw/compressedDepth");
+  EXPECT_EQ(layout.ros.bag_color_topic, "/head_camera/rgb/image_raw/compressed");
+  EXPECT_EQ(layout.ros.bag_camera_info_topic, "/head_camera/rgb/camera_info");
+  ASSERT_EQ(layout.picked.size(), 3u);
+  EXPECT_NE(layout.picked[0].find("depth: /head_camera/depth/image_raw/compressedDepth"), std::string::npos) << layout.picked[0];
+  EXPECT_EQ(layout.depth_frames, 12u);
+  EXPECT_EQ(layout.paired_frames, 12u);
+  EXPECT_NEAR(layout.max_gap, 0.2, 1e-6);
+  bool depth_listed = false;
+  for (const BagTopic& t : layout.topics)
+    if (t.topic == "/head_camera/depth/image_raw/compressedDepth") {
+      depth_listed = true;
+      EXPECT_EQ(t.role, "depth");
+      EXPECT_EQ(t.encoding, "16UC1; compressedDepth png");
+      EXPECT_EQ(t.messages, 12u);
+    }
+  EXPECT_TRUE(depth_listed);
+  auto src = openBagSource(path, SourceOptions{});
+  Frame f;
+  std::size_t with_color = 0;
+  while (src->next(f)) {
+    with_color += f.hasColor();
+    EXPECT_FALSE(f.sensor_pose.has_value());  // no tf in the bag
+  }
+  EXPECT_EQ(with_color, 12u);
+  // A narrower gap than the colour's latency: the first frames have no colour within it.
+  SourceOptions strict;
+  strict.ros.bag_max_pair_interval = 0.1;
+  EXPECT_EQ(inspectBag(path, strict.ros).paired_frames, 12u - 3u);  // depth at 0, 1/30, 2/30 s: colour from 0.2 s on
+}
+
+// Several topics of one kind: the reader does not guess; the error names them and the option.
+TEST(RosBag, AmbiguousTopicsAreNamed) {
+  const WorldFrames w = worldFrames(2);
+  const std::string dir = test::tempDir();
+  RosOptions ros;
+  ros.bag_color_topic = "/cam/rgb/image_raw";
+  ros.bag_depth_topic = "/cam/depth/image_raw";
+  const std::string path = writeWorldBag(w, dir + "/two_colour.bag", ros);
+  {  // a second colour stream on another topic
+    rosbag::Bag bag(path, rosbag::bagmode::Append);
+    std_msgs::Header h = ra::headerOf(w.frames[0]);
+    bag.write("/cam/ir/image", std::max(h.stamp, ros::TIME_MIN), ra::colorToImage(w.frames[0].color, h));
+  }
+  const std::string e = errorOf([&] { openBagSource(path, SourceOptions{}); });
+  EXPECT_NE(e.find("several color image topics (/cam/ir/image, /cam/rgb/image_raw): choose one with --topics color=TOPIC"),
+            std::string::npos)
+      << e;
+  // Named: no question.
+  SourceOptions named;
+  named.ros.bag_color_topic = "/cam/rgb/image_raw";
+  named.ros.bag_depth_topic = "/cam/depth/image_raw";
+  EXPECT_NO_THROW(openBagSource(path, named));
+  // A raw topic and its compressed twin are one stream: the raw one is read.
+  RosOptions twin = ros;
+  twin.bag_color_format = "png";
+  const std::string both = writeWorldBag(w, dir + "/twin.bag", twin);
+  {
+    rosbag::Bag bag(both, rosbag::bagmode::Append);
+    for (const Frame& f : w.frames) {
+      std_msgs::Header h = ra::headerOf(f);
+      bag.write("/cam/rgb/image_raw", std::max(h.stamp, ros::TIME_MIN), ra::colorToImage(f.color, h));
+    }
+  }
+  SourceOptions d;
+  d.ros.bag_depth_topic = "/cam/depth/image_raw";
+  EXPECT_EQ(inspectBag(both, d.ros).ros.bag_color_topic, "/cam/rgb/image_raw");
 }
 
 }  // namespace

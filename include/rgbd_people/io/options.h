@@ -103,8 +103,17 @@ struct RosOptions {
   std::string bag_points_topic = "";
   std::string bag_odometry_topic = "/odom";
   std::string bag_truth_topic = "/rgbd_people/ground_truth";
-  /// Largest stamp difference between a depth image and the colour image paired with it, s.
-  double bag_max_pair_interval = 0.02;
+  /// Largest stamp difference between a depth image and the colour image paired with it, s
+  /// (issue 27: robots record colour up to 0.2 s after the depth; the nearest colour is taken).
+  double bag_max_pair_interval = 0.25;
+  /// Bag writer only: how depth and colour are written (what robots record): depth 32FC1 (metres),
+  /// 16UC1 (millimetres) or compressedDepth (16UC1 PNG on <depth topic>/compressedDepth); colour
+  /// bgr8, or jpeg / png on <colour topic>/compressed. Colour stamped this much after the depth (s),
+  /// and tf written or not.
+  std::string bag_depth_format = "32FC1";
+  std::string bag_color_format = "bgr8";
+  double bag_color_delay = 0.0;
+  bool bag_write_tf = true;
 
   template <class V>
   void visit(V& v) {
@@ -127,7 +136,11 @@ struct RosOptions {
     v("bag_points_topic", bag_points_topic, "-", "organized PointCloud2 topic read instead of images when set", "project choice");
     v("bag_odometry_topic", bag_odometry_topic, "-", "nav_msgs/Odometry topic in bags", "thesis B.1.2 (KTP robot odometry)");
     v("bag_truth_topic", bag_truth_topic, "-", "ground-truth topic written by the simulator", "project choice");
-    v("bag_max_pair_interval", bag_max_pair_interval, "s", "largest depth-colour stamp difference when pairing bag images", "project choice (< 1 frame at 30 Hz)");
+    v("bag_max_pair_interval", bag_max_pair_interval, "s", "largest depth-colour stamp difference when pairing bag images (the nearest is taken)", "issue 27 (robots' colour up to 0.2 s late)");
+    v("bag_depth_format", bag_depth_format, "-", "bag writer: depth as 32FC1, 16UC1 or compressedDepth", "ROS image_transport formats");
+    v("bag_color_format", bag_color_format, "-", "bag writer: colour as bgr8, jpeg or png (compressed)", "ROS image_transport formats");
+    v("bag_color_delay", bag_color_delay, "s", "bag writer: colour stamped this much after the depth", "issue 27 (a robot's bag: 0.2 s)");
+    v("bag_write_tf", bag_write_tf, "-", "bag writer: write /tf (sensor pose, odometry)", "project choice");
   }
 
   /// Throws Error("ros", "<key>: ...") for an invalid value (defined in src/io/ros_options.cpp).

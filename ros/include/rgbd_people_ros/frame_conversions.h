@@ -10,6 +10,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Header.h>
@@ -53,6 +54,17 @@ cv::Mat depthFromImage(const sensor_msgs::Image& image, const std::string& topic
 /// Colour image as CV_8UC3 BGR from bgr8, rgb8, bgra8, rgba8 or mono8. Errors as depthFromImage.
 cv::Mat colorFromImage(const sensor_msgs::Image& image, const std::string& topic);
 
+/// A raw image from a sensor_msgs/CompressedImage as image_transport writes them: `compressed`
+/// colour (format "jpeg", "png", "bgr8; jpeg compressed bgr8", ...) decoded to bgr8, and
+/// `compressedDepth` depth (format "16UC1; compressedDepth png": 16UC1 millimetres; "32FC1;
+/// compressedDepth png": the inverse-depth quantisation of compressed_depth_image_transport, depth =
+/// A / (q - B) with A, B from the 12-byte header, q = 0 missing) decoded to 16UC1 / 32FC1. Throws
+/// Error(topic, ...) for RVL depth, a truncated header, data that does not decode, or a decoded
+/// image of the wrong type.
+sensor_msgs::Image imageFromCompressed(const sensor_msgs::CompressedImage& image, const std::string& topic);
+/// True when a CompressedImage format is compressed depth ("...compressedDepth...").
+bool isCompressedDepth(const std::string& format);
+
 /// Topic names used in the error messages of frameFromImages().
 struct ImageTopics {
   std::string depth = "depth";
@@ -87,6 +99,15 @@ Frame frameFromCloud(const sensor_msgs::PointCloud2& cloud, const std::string& t
 sensor_msgs::Image depthToImage(const cv::Mat& depth, const std_msgs::Header& header);
 /// bgr8 image from a CV_8UC3 BGR image; step = 3 x width.
 sensor_msgs::Image colorToImage(const cv::Mat& bgr, const std_msgs::Header& header);
+/// 16UC1 image (millimetres, 0 where missing or beyond 65.535 m) from a CV_32FC1 depth image in metres.
+sensor_msgs::Image depthToImage16(const cv::Mat& depth, const std_msgs::Header& header);
+/// "16UC1; compressedDepth png" of a CV_32FC1 depth image in metres (millimetres, lossless at 1 mm),
+/// as compressed_depth_image_transport writes it (12-byte header, then the PNG).
+sensor_msgs::CompressedImage depthToCompressed(const cv::Mat& depth, const std_msgs::Header& header);
+/// "bgr8; jpeg compressed bgr8" (quality 90) or "bgr8; png compressed bgr8" of a CV_8UC3 BGR image;
+/// `codec` is "jpeg" or "png".
+sensor_msgs::CompressedImage colorToCompressed(const cv::Mat& bgr, const std_msgs::Header& header,
+                                               const std::string& codec);
 /// CameraInfo with K and P from the intrinsics, R = identity, plumb_bob with D = 0 (no distortion).
 sensor_msgs::CameraInfo cameraInfoFromIntrinsics(const Intrinsics& k, const std_msgs::Header& header);
 /// Organized PointCloud2 (x, y, z, rgb float32, point_step 16, is_dense false) of a frame: from

@@ -12,9 +12,13 @@
 #include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
 
+#include <boost/make_shared.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -38,13 +42,23 @@ std::string firstLine(const std::string& text) {
   return line.empty() ? std::string("unknown error") : line;
 }
 
-/// "/camera/depth_registered/image_raw" -> "/camera/depth_registered/camera_info".
+/// An image topic without its image_transport suffix: ".../image_raw/compressedDepth" -> ".../image_raw".
+std::string transportBase(const std::string& topic) {
+  for (const std::string suffix : {"/compressedDepth", "/compressed"})
+    if (topic.size() > suffix.size() && topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return topic.substr(0, topic.size() - suffix.size());
+  return topic;
+}
+
+/// "/camera/depth_registered/image_raw" (or its /compressedDepth) -> "/camera/depth_registered/camera_info".
 std::string siblingCameraInfo(const std::string& image_topic) {
-  const std::size_t slash = image_topic.rfind('/');
-  return (slash == std::string::npos ? std::string() : image_topic.substr(0, slash)) + "/camera_info";
+  const std::string base = transportBase(image_topic);
+  const std::size_t slash = base.rfind('/');
+  return (slash == std::string::npos ? std::string() : base.substr(0, slash)) + "/camera_info";
 }
 
 constexpr const char* kImageType = "sensor_msgs/Image";
+constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
 constexpr const char* kInfoType = "sensor_msgs/CameraInfo";
 constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
 constexpr const char* kOdomType = "nav_msgs/Odometry";
@@ -124,6 +138,135 @@ boost::shared_ptr<T> load(const rosbag::MessageInstance& m, const std::string& p
   return msg;
 }
 
+/// Throws unless the bag holds `topic` as sensor_msgs/Image or sensor_msgs/CompressedImage.
+void requireImageTopic(const std::map<std::string, std::string>& types, const std::string& topic, const char* option,
+                       const std::string& path) {
+  const auto it = types.find(topic);
+  if (it == types.end()) requireTopic(types, topic, kImageType, option, path);  // the error listing the topics
+  if (it->second != kImageType && it->second != kCompressedType)
+    throw Error(path, "topic " + topic + " holds " + it->second + ", expected sensor_msgs/Image or sensor_msgs/CompressedImage");
+}
+
+/// A raw image from an Image or a CompressedImage message (decompressed).
+boost::shared_ptr<sensor_msgs::Image> loadImage(const rosbag::MessageInstance& m, const std::string& path) {
+  if (m.getDataType() == kCompressedType) {
+    const auto c = load<sensor_msgs::CompressedImage>(m, path);
+    return boost::make_shared<sensor_msgs::Image>(ra::imageFromCompressed(*c, m.getTopic()));
+  }
+  return load<sensor_msgs::Image>(m, path);
+}
+
+enum class ImageRole { None, Depth, Color };
+
+ImageRole imageRole(const BagTopic& t) {
+  if (t.type == kCompressedType) return ra::isCompressedDepth(t.encoding) ? ImageRole::Depth : ImageRole::Color;
+  if (t.type != kImageType) return ImageRole::None;
+  const std::string& e = t.encoding;
+  if (e == "16UC1" || e == "mono16" || e == "32FC1") return ImageRole::Depth;
+  if (e == "bgr8" || e == "rgb8" || e == "bgra8" || e == "rgba8" || e == "mono8" || e == "8UC1") return ImageRole::Color;
+  return ImageRole::None;
+}
+
+/// Every topic with its type, message count and (images) the first message's encoding or format.
+std::vector<BagTopic> listTopics(rosbag::Bag& bag, const std::string& path) {
+  std::map<std::string, BagTopic> by;
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    BagTopic& t = by[c->topic];
+    t.topic = c->topic;
+    t.type = c->datatype;
+  }
+  std::vector<BagTopic> out;
+  for (auto& [name, t] : by) {
+    rosbag::View v(bag, rosbag::TopicQuery(name));
+    t.messages = v.size();
+    if (t.type == kImageType || t.type == kCompressedType)
+      for (const rosbag::MessageInstance& m : v) {
+        if (t.type == kImageType) t.encoding = load<sensor_msgs::Image>(m, path)->encoding;
+        else t.encoding = load<sensor_msgs::CompressedImage>(m, path)->format;
+        break;
+      }
+    out.push_back(t);
+  }
+  return out;
+}
+
+/// The reader's topics (docs/ros-bags.md, "Topics"): a topic the bag holds, or one the user named,
+/// stays; a default the bag lacks is replaced by the bag's only topic of that kind (an image_transport
+/// raw topic and its compressed one are the same stream: the raw one is taken). Several: Error naming
+/// them and the option. No colour topic at all: depth only.
+RosOptions resolveTopics(const std::vector<BagTopic>& topics, RosOptions ros, const std::string& path,
+                         std::vector<std::string>& picked) {
+  const RosOptions defaults;
+  auto has = [&](const std::string& name) {
+    return std::any_of(topics.begin(), topics.end(), [&](const BagTopic& t) { return t.topic == name; });
+  };
+  auto pick = [&](std::string& field, const std::string& fallback, ImageRole role, const std::string& kind,
+                  const std::string& key) {
+    if (field.empty() || has(field) || field != fallback) return;
+    std::map<std::string, std::vector<const BagTopic*>> groups;  // by transport base
+    for (const BagTopic& t : topics)
+      if (imageRole(t) == role) groups[transportBase(t.topic)].push_back(&t);
+    if (groups.empty()) {
+      if (role == ImageRole::Color) {
+        field.clear();
+        picked.push_back("color: none (the bag has no colour image topic): depth only");
+      }
+      return;
+    }
+    if (groups.size() > 1) {
+      std::string list;
+      for (const auto& [base, g] : groups)
+        for (const BagTopic* t : g) list += (list.empty() ? "" : ", ") + t->topic;
+      throw Error(path, "several " + kind + " image topics (" + list + "): choose one with --topics " + key + "=TOPIC");
+    }
+    const std::vector<const BagTopic*>& g = groups.begin()->second;
+    const BagTopic* best = g.front();
+    for (const BagTopic* t : g)
+      if (t->type == kImageType) best = t;
+    field = best->topic;
+    picked.push_back(kind + ": " + field + " (" + best->encoding + "; the bag's only " + kind + " image topic)");
+  };
+  if (ros.bag_points_topic.empty()) pick(ros.bag_depth_topic, defaults.bag_depth_topic, ImageRole::Depth, "depth", "depth");
+  pick(ros.bag_color_topic, defaults.bag_color_topic, ImageRole::Color, "color", "color");
+  std::string& info = ros.bag_camera_info_topic;
+  if (!info.empty() && !has(info) && info == defaults.bag_camera_info_topic) {
+    std::vector<std::string> infos;
+    for (const BagTopic& t : topics)
+      if (t.type == kInfoType) infos.push_back(t.topic);
+    const std::string beside_color = ros.bag_color_topic.empty() ? "" : siblingCameraInfo(ros.bag_color_topic);
+    const std::string beside_depth = siblingCameraInfo(ros.bag_depth_topic);
+    std::string chosen;
+    if (!beside_color.empty() && has(beside_color)) chosen = beside_color;
+    else if (has(beside_depth)) chosen = beside_depth;
+    else if (infos.size() == 1) chosen = infos.front();
+    else if (infos.size() > 1) {
+      std::string list;
+      for (const std::string& t : infos) list += (list.empty() ? "" : ", ") + t;
+      throw Error(path, "several camera_info topics (" + list + "), none beside the images: choose one with --topics camera_info=TOPIC");
+    }
+    if (!chosen.empty()) {
+      info = chosen;
+      picked.push_back("camera_info: " + info + (chosen == beside_color || chosen == beside_depth ? " (beside the images)" : " (the bag's only one)"));
+    }
+  }
+  return ros;
+}
+
+/// Roles of the topics the reader uses, for `info`.
+void markRoles(std::vector<BagTopic>& topics, const RosOptions& ros) {
+  for (BagTopic& t : topics) {
+    if (t.topic == ros.bag_depth_topic && ros.bag_points_topic.empty()) t.role = "depth";
+    else if (!ros.bag_color_topic.empty() && t.topic == ros.bag_color_topic) t.role = "color";
+    else if (t.topic == ros.bag_camera_info_topic) t.role = "camera_info";
+    else if (t.topic == siblingCameraInfo(ros.bag_depth_topic)) t.role = "depth camera_info";
+    else if (!ros.bag_points_topic.empty() && t.topic == ros.bag_points_topic) t.role = "points";
+    else if (t.topic == ros.bag_odometry_topic) t.role = "odometry";
+    else if (t.topic == ros.bag_truth_topic) t.role = "ground truth";
+    else if (t.topic == "/tf" || t.topic == "/tf_static") t.role = "tf";
+  }
+}
+
 template <class T>
 struct Stamped {
   double stamp;
@@ -150,6 +293,8 @@ class BagSource : public FrameSource {
   BagSource(const std::string& path, const SourceOptions& options) : path_(path), options_(options) {
     options_.ros.validate();
     openBag(bag_, path_);
+    std::vector<std::string> picked;
+    options_.ros = resolveTopics(listTopics(bag_, path_), options_.ros, path_, picked);
     const RosOptions& ros = options_.ros;
     const auto types = topicTypes(bag_);
     points_ = !ros.bag_points_topic.empty();
@@ -160,7 +305,7 @@ class BagSource : public FrameSource {
         for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_points_topic)))
           frames_.push_back({headerStamp(m, buffer, path_), keep(m)});
       } else {
-        requireTopic(types, ros.bag_depth_topic, kImageType, "ros.bag_depth_topic", path_);
+        requireImageTopic(types, ros.bag_depth_topic, "ros.bag_depth_topic", path_);
         depth_info_topic_ = siblingCameraInfo(ros.bag_depth_topic);
         const bool depth_info = hasTopic(types, depth_info_topic_, kInfoType);
         const bool color_info = hasTopic(types, ros.bag_camera_info_topic, kInfoType);
@@ -170,7 +315,7 @@ class BagSource : public FrameSource {
         for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_depth_topic)))
           frames_.push_back({headerStamp(m, buffer, path_), keep(m)});
         if (!ros.bag_color_topic.empty()) {
-          requireTopic(types, ros.bag_color_topic, kImageType, "ros.bag_color_topic; empty for depth only", path_);
+          requireImageTopic(types, ros.bag_color_topic, "ros.bag_color_topic; empty for depth only", path_);
           for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(ros.bag_color_topic)))
             color_.push_back({headerStamp(m, buffer, path_), keep(m)});
         }
@@ -215,10 +360,10 @@ class BagSource : public FrameSource {
         frame = ra::frameFromCloud(*cloud, ros.bag_points_topic,
                                    options_.intrinsics ? *options_.intrinsics : kinectIntrinsics(options_.io));
       } else {
-        const auto depth = load<sensor_msgs::Image>(messages_[frames_[i].value], path_);
+        const auto depth = loadImage(messages_[frames_[i].value], path_);
         boost::shared_ptr<sensor_msgs::Image> color;
         const long c = nearestColor(t);
-        if (c >= 0) color = load<sensor_msgs::Image>(messages_[color_[static_cast<std::size_t>(c)].value], path_);
+        if (c >= 0) color = loadImage(messages_[color_[static_cast<std::size_t>(c)].value], path_);
         const sensor_msgs::CameraInfo& dinfo = depth_info_[static_cast<std::size_t>(latestAtOrBefore(depth_info_, t))].value;
         const long ci = latestAtOrBefore(color_info_, t);
         const sensor_msgs::CameraInfo* cinfo = ci >= 0 ? &color_info_[static_cast<std::size_t>(ci)].value : nullptr;
@@ -334,6 +479,50 @@ std::unique_ptr<FrameSource> openBagSource(const std::string& path, const Source
   return std::make_unique<BagSource>(path, options);
 }
 
+BagLayout inspectBag(const std::string& path, const RosOptions& ros) {
+  ros.validate();
+  rosbag::Bag bag;
+  openBag(bag, path);
+  BagLayout layout;
+  try {
+    layout.topics = listTopics(bag, path);
+    layout.ros = resolveTopics(layout.topics, ros, path, layout.picked);
+    markRoles(layout.topics, layout.ros);
+    std::vector<std::uint8_t> buffer;
+    auto stamps = [&](const std::string& topic) {
+      std::vector<double> t;
+      if (topic.empty()) return t;
+      for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic))) t.push_back(headerStamp(m, buffer, path));
+      std::sort(t.begin(), t.end());
+      return t;
+    };
+    const std::vector<double> depth = stamps(layout.ros.bag_points_topic.empty() ? layout.ros.bag_depth_topic : layout.ros.bag_points_topic);
+    const std::vector<double> color = layout.ros.bag_points_topic.empty() ? stamps(layout.ros.bag_color_topic) : std::vector<double>();
+    layout.depth_frames = depth.size();
+    std::vector<double> gaps;
+    for (double t : depth) {
+      if (color.empty()) break;
+      const auto it = std::lower_bound(color.begin(), color.end(), t);
+      double g = INFINITY;
+      if (it != color.end()) g = std::min(g, std::abs(*it - t));
+      if (it != color.begin()) g = std::min(g, std::abs(*(it - 1) - t));
+      gaps.push_back(g);
+      layout.paired_frames += g <= layout.ros.bag_max_pair_interval;
+    }
+    if (gaps.empty()) {
+      layout.median_gap = layout.max_gap = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      layout.max_gap = *std::max_element(gaps.begin(), gaps.end());
+      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+      layout.median_gap = gaps[gaps.size() / 2];
+    }
+  } catch (const Error& e) {
+    if (e.source() == path) throw;
+    throw Error(path, e.what());
+  }
+  return layout;
+}
+
 std::vector<FrameTruth> readBagTruth(const std::string& path, const RosOptions& ros) {
   rosbag::Bag bag;
   openBag(bag, path);
@@ -392,12 +581,24 @@ void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
   const ros::Time time = std::max(header.stamp, ros::TIME_MIN);  // rosbag refuses time 0
   try {
     if (frame.hasDepth()) {
-      m.bag.write(ros.bag_depth_topic, time, ra::depthToImage(frame.depth, header));
+      if (ros.bag_depth_format == "compressedDepth")
+        m.bag.write(ros.bag_depth_topic + "/compressedDepth", time, ra::depthToCompressed(frame.depth, header));
+      else if (ros.bag_depth_format == "16UC1")
+        m.bag.write(ros.bag_depth_topic, time, ra::depthToImage16(frame.depth, header));
+      else
+        m.bag.write(ros.bag_depth_topic, time, ra::depthToImage(frame.depth, header));
       m.bag.write(siblingCameraInfo(ros.bag_depth_topic), time, ra::cameraInfoFromIntrinsics(frame.depth_intrinsics, header));
     }
     if (frame.hasColor()) {
-      m.bag.write(ros.bag_color_topic, time, ra::colorToImage(frame.color, header));
-      m.bag.write(ros.bag_camera_info_topic, time, ra::cameraInfoFromIntrinsics(frame.color_intrinsics, header));
+      // A colour camera with latency: its images stamped (and recorded) bag_color_delay later.
+      std_msgs::Header ch = header;
+      ch.stamp = ra::toRosTime(std::max(0.0, frame.stamp + ros.bag_color_delay), "colour stamp");
+      const ros::Time ctime = std::max(ch.stamp, ros::TIME_MIN);
+      if (ros.bag_color_format == "bgr8")
+        m.bag.write(ros.bag_color_topic, ctime, ra::colorToImage(frame.color, ch));
+      else
+        m.bag.write(ros.bag_color_topic + "/compressed", ctime, ra::colorToCompressed(frame.color, ch, ros.bag_color_format));
+      m.bag.write(ros.bag_camera_info_topic, ctime, ra::cameraInfoFromIntrinsics(frame.color_intrinsics, ch));
     }
     if (!ros.bag_points_topic.empty()) m.bag.write(ros.bag_points_topic, time, ra::cloudFromFrame(frame, header));
     tf2_msgs::TFMessage tf;
@@ -416,7 +617,7 @@ void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
       t.header.seq = odom.header.seq;
       tf.transforms.push_back(t);
     }
-    if (!tf.transforms.empty()) m.bag.write("/tf", time, tf);
+    if (!tf.transforms.empty() && ros.bag_write_tf) m.bag.write("/tf", time, tf);
     if (truth && !ros.bag_truth_topic.empty()) {
       FrameTruth t = *truth;
       if (t.index < 0) t.index = frame.index;

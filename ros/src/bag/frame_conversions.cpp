@@ -5,7 +5,10 @@
 #include <sensor_msgs/distortion_models.h>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +18,7 @@
 
 namespace rgbd_people::ros_adapter {
 namespace {
+sensor_msgs::Image imageMessage(const cv::Mat& image, const std_msgs::Header& header, const char* encoding);
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
@@ -184,6 +188,60 @@ cv::Mat depthFromImage(const sensor_msgs::Image& image, const std::string& topic
                          "' (expected 16UC1 millimetres or 32FC1 metres)");
 }
 
+bool isCompressedDepth(const std::string& format) {
+  std::string f = format;
+  std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return f.find("compresseddepth") != std::string::npos;
+}
+
+sensor_msgs::Image imageFromCompressed(const sensor_msgs::CompressedImage& image, const std::string& topic) {
+  std_msgs::Header header = image.header;
+  if (image.data.empty()) throw Error(topic, "empty compressed image");
+  if (isCompressedDepth(image.format)) {
+    const std::size_t semi = image.format.find(';');
+    std::string enc = image.format.substr(0, semi);
+    enc.erase(std::remove_if(enc.begin(), enc.end(), [](unsigned char c) { return std::isspace(c); }), enc.end());
+    if (image.format.find("rvl") != std::string::npos)
+      throw Error(topic, "compressedDepth rvl is not supported (only png): republish the depth as 'compressedDepth png' or raw");
+    constexpr std::size_t kHeader = 12;  // compressed_depth_image_transport's ConfigHeader: int32 format, float A, float B
+    if (image.data.size() <= kHeader)
+      throw Error(topic, "compressedDepth image of " + std::to_string(image.data.size()) + " bytes: truncated header");
+    float quant[2];
+    std::memcpy(quant, image.data.data() + 4, sizeof quant);
+    const std::vector<std::uint8_t> png(image.data.begin() + kHeader, image.data.end());
+    cv::Mat q;
+    try {
+      q = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      q.release();
+    }
+    if (q.empty() || q.type() != CV_16UC1)
+      throw Error(topic, "compressedDepth data does not decode to a 16-bit single-channel PNG");
+    if (enc == "16UC1" || enc == "mono16") return imageMessage(q, header, "16UC1");
+    if (enc == "32FC1") {
+      if (!std::isfinite(quant[0]) || !std::isfinite(quant[1]))
+        throw Error(topic, "compressedDepth 32FC1 with non-finite quantisation parameters");
+      cv::Mat z(q.size(), CV_32FC1);
+      for (int v = 0; v < q.rows; ++v) {
+        const std::uint16_t* in = q.ptr<std::uint16_t>(v);
+        float* out = z.ptr<float>(v);
+        for (int u = 0; u < q.cols; ++u) out[u] = in[u] ? quant[0] / (float(in[u]) - quant[1]) : kNaN;
+      }
+      return imageMessage(z, header, "32FC1");
+    }
+    throw Error(topic, "compressedDepth of encoding '" + printableExcerpt(enc) + "' (expected 16UC1 or 32FC1)");
+  }
+  cv::Mat bgr;
+  try {
+    bgr = cv::imdecode(image.data, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    bgr.release();
+  }
+  if (bgr.empty())
+    throw Error(topic, "compressed image (format '" + printableExcerpt(image.format) + "') does not decode as JPEG or PNG");
+  return imageMessage(bgr, header, "bgr8");
+}
+
 cv::Mat colorFromImage(const sensor_msgs::Image& image, const std::string& topic) {
   const std::string& enc = image.encoding;
   int channels = 0;
@@ -335,6 +393,46 @@ sensor_msgs::Image imageMessage(const cv::Mat& image, const std_msgs::Header& he
 sensor_msgs::Image depthToImage(const cv::Mat& depth, const std_msgs::Header& header) {
   if (depth.type() != CV_32FC1 || depth.empty()) throw Error("depthToImage", "depth image must be a non-empty CV_32FC1 (metres)");
   return imageMessage(depth, header, "32FC1");
+}
+
+sensor_msgs::Image depthToImage16(const cv::Mat& depth, const std_msgs::Header& header) {
+  if (depth.type() != CV_32FC1 || depth.empty()) throw Error("depthToImage16", "depth image must be a non-empty CV_32FC1 (metres)");
+  cv::Mat mm(depth.size(), CV_16UC1);
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* in = depth.ptr<float>(v);
+    std::uint16_t* out = mm.ptr<std::uint16_t>(v);
+    for (int u = 0; u < depth.cols; ++u)
+      out[u] = std::isfinite(in[u]) && in[u] > 0.f && in[u] < 65.5355f ? std::uint16_t(std::lround(in[u] * 1000.0f)) : 0;
+  }
+  return imageMessage(mm, header, "16UC1");
+}
+
+sensor_msgs::CompressedImage depthToCompressed(const cv::Mat& depth, const std_msgs::Header& header) {
+  const sensor_msgs::Image mm = depthToImage16(depth, header);
+  const cv::Mat view(int(mm.height), int(mm.width), CV_16UC1, const_cast<std::uint8_t*>(mm.data.data()), mm.step);
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", view, png)) throw Error("depthToCompressed", "PNG encoding failed");
+  sensor_msgs::CompressedImage msg;
+  msg.header = header;
+  msg.format = "16UC1; compressedDepth png";
+  msg.data.assign(12, 0);  // ConfigHeader: format INV_DEPTH (0), quantisation unused for 16UC1
+  msg.data.insert(msg.data.end(), png.begin(), png.end());
+  return msg;
+}
+
+sensor_msgs::CompressedImage colorToCompressed(const cv::Mat& bgr, const std_msgs::Header& header,
+                                               const std::string& codec) {
+  if (bgr.type() != CV_8UC3 || bgr.empty()) throw Error("colorToCompressed", "colour image must be a non-empty CV_8UC3 (BGR)");
+  if (codec != "jpeg" && codec != "png") throw Error("colorToCompressed", "codec must be jpeg or png, got '" + codec + "'");
+  std::vector<std::uint8_t> data;
+  const std::vector<int> params = codec == "jpeg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 90} : std::vector<int>{};
+  if (!cv::imencode(codec == "jpeg" ? ".jpg" : ".png", bgr, data, params))
+    throw Error("colorToCompressed", codec + " encoding failed");
+  sensor_msgs::CompressedImage msg;
+  msg.header = header;
+  msg.format = "bgr8; " + codec + " compressed bgr8";
+  msg.data = std::move(data);
+  return msg;
 }
 
 sensor_msgs::Image colorToImage(const cv::Mat& bgr, const std_msgs::Header& header) {
