@@ -33,7 +33,7 @@ void addEvalTracking(CLI::App& eval, Global& global) {
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--suite", a->o.suite, "suite: ktp-like (5 KTP situations x 4 robot motions)")->capture_default_str();
+  cmd->add_option("--suite", a->o.suite, "suite: ktp-like (5 KTP situations x 4 robot motions) | mount-like (4 camera mounts over a floor that returns no depth, with and without the mount given)")->capture_default_str();
   cmd->add_option("--seed", a->o.seed, "seed of the synthetic world")->capture_default_str();
   cmd->add_option("--frames", a->o.frames, "frames per video (0: each scenario's whole duration)")->capture_default_str();
   cmd->add_option("--ablations", a->o.ablations,

@@ -65,6 +65,7 @@ void Scenario::validate() const {
   auto fail = [&](const std::string& what) { throw Error(src, what); };
   if (!(duration > 0) || !std::isfinite(duration)) fail("duration must be positive and finite");
   if (room.empty()) fail("room is empty");
+  if (!(floor_reflectivity >= 0 && floor_reflectivity <= 1)) fail("floor_reflectivity must lie in [0, 1]");
   const RobotScript& r = robot;
   if (!finite2(r.start) || !std::isfinite(r.start_heading) || !std::isfinite(r.speed) ||
       !std::isfinite(r.turn_rate) || !std::isfinite(r.amplitude))
@@ -205,7 +206,8 @@ PersonScript readPerson(const Reader& r, const YAML::Node& n, const std::string&
 Scenario buildScenario(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
   const Reader r(source);
   if (!root.IsMap()) r.fail("", "a scenario file must be a YAML mapping");
-  r.keys(root, "", {"name", "description", "room", "light", "duration", "outfit", "faces", "skeleton", "sensor", "robot", "people"});
+  r.keys(root, "", {"name", "description", "room", "light", "duration", "outfit", "faces", "skeleton", "floor_reflectivity",
+                    "sensor", "robot", "people"});
   Scenario s;
   s.name = root["name"] ? r.text(root["name"], "name") : std::string("scenario");
   if (root["description"]) s.description = r.text(root["description"], "description");
@@ -223,6 +225,10 @@ Scenario buildScenario(const YAML::Node& root, const std::string& source, const 
   }
   if (const YAML::Node f = root["faces"]) {
     if (!f.IsScalar() || !YAML::convert<bool>::decode(f, s.faces)) r.fail("faces", "expected true or false");
+  }
+  if (root["floor_reflectivity"]) {
+    s.floor_reflectivity = r.number(root["floor_reflectivity"], "floor_reflectivity");
+    if (!(s.floor_reflectivity >= 0 && s.floor_reflectivity <= 1)) r.fail("floor_reflectivity", "must lie in [0, 1]");
   }
   if (root["skeleton"]) {
     const std::string k = r.text(root["skeleton"], "skeleton");
@@ -310,6 +316,7 @@ std::string scenarioToYaml(const Scenario& s) {
   e << YAML::Key << "outfit" << YAML::Value << s.outfit;
   if (s.faces) e << YAML::Key << "faces" << YAML::Value << true;
   e << YAML::Key << "skeleton" << YAML::Value << (s.skeleton == JointSet::Kinect20 ? "kinect20" : "nite15");
+  if (s.floor_reflectivity != 1.0) e << YAML::Key << "floor_reflectivity" << YAML::Value << s.floor_reflectivity;
   if (!s.sensor.empty()) {
     e << YAML::Key << "sensor" << YAML::Value << YAML::Flow << YAML::BeginMap;
     for (const auto& [k, v] : s.sensor) e << YAML::Key << k << YAML::Value << v;
@@ -652,6 +659,47 @@ Scenario actionsScenario(std::uint64_t seed, int people) {
   return s;
 }
 
+/// The camera mounts of the "mount-" family (issue 27): height above the floor (m) and pitch
+/// (degrees, positive looking up; the sensor's mount_tilt_deg is positive looking down).
+struct MountCase {
+  const char* name;
+  double height, pitch;
+};
+const std::vector<MountCase>& mountCases() {
+  static const std::vector<MountCase> m{{"mount-h0.5-up15", 0.5, 15.0},
+                                        {"mount-h0.8-level", 0.8, 0.0},
+                                        {"mount-h1.2-down10", 1.2, -10.0},
+                                        {"mount-h1.8-down30", 1.8, -30.0}};
+  return m;
+}
+
+Scenario mountScenario(const MountCase& m, std::uint64_t seed) {
+  // A service robot in a hall whose floor returns no depth: one person stands 1.8 m in front of
+  // the camera (feet below the image for most mounts), another walks across at 3-4 m, and a third
+  // stands further back. Robot still; the camera's height and pitch are the case's.
+  Scenario s;
+  s.name = m.name;
+  s.room = "lab";
+  s.floor_reflectivity = 0.0;
+  s.robot.start = kRobotStart;
+  s.sensor = {{"mount_height", std::to_string(m.height)}, {"mount_tilt_deg", std::to_string(-m.pitch)}};
+  std::mt19937 rng(static_cast<std::mt19937::result_type>(seed * 40503u + 7));
+  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+  PersonScript near = person(1, kRobotStart + Vector2d(1.8 + jitter(rng), 0.1 + jitter(rng)), kPi, 0.0);
+  near.steps.push_back(stand(8.0, kPi));
+  PersonScript walker = person(2, kRobotStart + Vector2d(3.5, 2.2), -kPi / 2, 0.5);
+  walker.steps.push_back(walk({kRobotStart + Vector2d(3.6 + jitter(rng), -2.2)}, 1.0));
+  walker.leave = true;
+  PersonScript back = person(3, kRobotStart + Vector2d(4.6 + jitter(rng), -0.9), kPi, 0.0);
+  back.steps.push_back(stand(8.0, kPi + 0.3));
+  s.people = {near, walker, back};
+  s.duration = 6.0;
+  s.description = "robot camera " + std::to_string(m.height).substr(0, 3) + " m above a floor that returns no depth, pitch " +
+                  std::to_string(int(m.pitch)) + " deg; people 1.8-4.6 m away (--camera-height " +
+                  std::to_string(m.height).substr(0, 3) + " --camera-pitch " + std::to_string(int(m.pitch)) + ")";
+  return s;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> builtinScenarios() {
@@ -669,6 +717,7 @@ std::vector<std::pair<std::string, std::string>> builtinScenarios() {
   out.emplace_back("reid-b", "re-identification session b: the same people in the office, other light");
   out.emplace_back("reid-c", "re-identification session c: as b, other clothes");
   out.emplace_back("actions", "actors performing the 15 IAS-Lab actions (--people N actors)");
+  for (const MountCase& m : mountCases()) out.emplace_back(m.name, mountScenario(m, 1).description);
   return out;
 }
 
@@ -684,6 +733,13 @@ Scenario builtinScenario(const std::string& name, std::uint64_t seed, int people
     s.validate();
     return s;
   }
+  for (const MountCase& m : mountCases())
+    if (name == m.name) {
+      if (people > 0) throw Error("scenario " + name, "the number of people is fixed in this scenario");
+      Scenario s = mountScenario(m, seed);
+      s.validate();
+      return s;
+    }
   if (name.rfind("ktp-", 0) == 0) {
     const std::string rest = name.substr(4);
     for (const auto& [motion, m] : robotMotions()) {

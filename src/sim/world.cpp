@@ -226,6 +226,11 @@ World::World(Scenario scenario, const WorldOptions& config, std::uint64_t seed, 
   config_.sensor.seed = int(mix(seed, 7) & 0x7fffffff);
   scene_ = sim::scene(scenario_.room);
   if (scenario_.light) scene_.light = *scenario_.light;
+  // A floor that returns no depth (issue 27): the floor plane's near-infrared reflectivity; the
+  // ceiling (normal pointing down) keeps its own.
+  if (scenario_.floor_reflectivity != 1.0)
+    for (Plane& p : scene_.planes)
+      if (p.normal.dot(scene_.floorNormal()) > 0.99) p.material.ir_reflectivity = scenario_.floor_reflectivity;
   const double fps = config_.sensor.frame_rate;
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("scenario " + scenario_.name, "sensor.frame_rate must be positive");
   frames_ = frames > 0 ? frames : std::size_t(std::floor(scenario_.duration * fps + 1e-9));

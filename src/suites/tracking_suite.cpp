@@ -84,12 +84,19 @@ std::shared_ptr<const reid::Signature> detectionSignature(const Detection& d, co
   return sig;
 }
 
+/// `mount`: the detector is given the scenario's camera mount (its sensor.mount_height and
+/// mount_tilt_deg overrides) as `--camera-height` / `--camera-pitch` would (the mount-like suite).
 DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64_t seed, std::size_t frames,
-                          bool with_signatures = false) {
+                          bool with_signatures = false, bool mount = false) {
   DetectedVideo out;
   out.video = v;
-  sim::World world(sim::scenario(v.scenario, seed), config, seed, frames);
+  const sim::Scenario scenario = sim::scenario(v.scenario, seed);
+  sim::World world(scenario, config, seed, frames);
   Config detect_only = config;  // the tracks are replayed later (replay): no linking here
+  if (mount) {
+    detect_only.ground.camera_height = world.config().sensor.mount_height;
+    detect_only.ground.camera_pitch_deg = -world.config().sensor.mount_tilt_deg;
+  }
   detect_only.reid_track.enabled = false;
   track::TrackingPipeline pipeline(detect_only);
   sim::WorldFrame wf;
@@ -236,11 +243,17 @@ struct Variant {
   bool detector = false;  // changes the detection itself: detect again
   bool same_as_full = false;  // a sweep point at the full method's own value: its scores are copied
   bool reid = false;      // the tracker's output goes through the track linker
+  bool mount = false;     // the detector is given each scenario's camera mount (detectVideo)
 };
 
-std::vector<Variant> variants(const Config& full, const std::string& ablations, bool reid) {
+std::vector<Variant> variants(const Config& full, const std::string& ablations, bool reid, const std::string& suite) {
   std::vector<Variant> v;
   v.push_back({"full", "full method", "", 0, [](Config&) {}, false});
+  if (suite == "mount-like") {  // the suite's point: the same videos with the mount given (issue 27)
+    Variant m{"ground", "camera mount given (--camera-height, --camera-pitch)", "", 0, [](Config&) {}, true};
+    m.mount = true;
+    v.push_back(m);
+  }
   if (reid) {
     v.push_back({"reid", "re-identification (" + full.reid.method + ")", "", 0, [](Config&) {}, false, false, true});
     // The linker's distance limit and vote share, replayed on the same detections and signatures.
@@ -459,7 +472,7 @@ StressResult runStress(const Config& base, std::uint64_t seed, std::size_t frame
 }  // namespace
 
 void TrackingSuiteOptions::validate() const {
-  require(suite == "ktp-like", "unknown suite '" + suite + "' (known: ktp-like)");
+  require(suite == "ktp-like" || suite == "mount-like", "unknown suite '" + suite + "' (known: ktp-like, mount-like)");
   require(ablations == "none" || ablations == "tracker" || ablations == "all",
           "ablations must be none, tracker or all (got '" + ablations + "')");
   require(jobs >= 1 && jobs <= 64, "jobs must be in [1, 64]");
@@ -467,8 +480,13 @@ void TrackingSuiteOptions::validate() const {
 }
 
 std::vector<SuiteVideo> suiteVideos(const std::string& suite) {
-  require(suite == "ktp-like", "unknown suite '" + suite + "' (known: ktp-like)");
+  require(suite == "ktp-like" || suite == "mount-like", "unknown suite '" + suite + "' (known: ktp-like, mount-like)");
   std::vector<SuiteVideo> v;
+  if (suite == "mount-like") {  // floors that return no depth, camera heights 0.5-1.8 m, pitch -30..+15 deg
+    for (const char* name : {"mount-h0.5-up15", "mount-h0.8-level", "mount-h1.2-down10", "mount-h1.8-down30"})
+      v.push_back({name, "mount", "still"});
+    return v;
+  }
   for (const char* motion : {"still", "translation", "rotation", "arc"})
     for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
       v.push_back({std::string("ktp-") + sit + "-" + motion, sit, motion});
@@ -485,7 +503,7 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
   result.suite = options.suite;
   result.seed = options.seed;
   const std::vector<SuiteVideo> videos = suiteVideos(options.suite);
-  const std::vector<Variant> vars = variants(config, options.ablations, options.reid);
+  const std::vector<Variant> vars = variants(config, options.ablations, options.reid, options.suite);
   if (options.reid) {  // fail before the long detection stage
     config.reid.validate();
     config.reid_track.validate();
@@ -493,12 +511,12 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
   }
 
   // Stage 1: simulate and detect every video with the full method's detector.
-  auto detectAll = [&](const Config& c, const std::string& what) {
+  auto detectAll = [&](const Config& c, const std::string& what, bool mount = false) {
     std::vector<DetectedVideo> detected(videos.size());
     std::atomic<std::size_t> done{0};
     std::mutex m;
     parallelFor(videos.size(), options.jobs, [&](std::size_t i) {
-      detected[i] = detectVideo(videos[i], c, options.seed, options.frames, options.reid && &c == &config);
+      detected[i] = detectVideo(videos[i], c, options.seed, options.frames, options.reid && &c == &config, mount);
       std::lock_guard<std::mutex> lock(m);
       log(what + ": " + videos[i].scenario + " (" + std::to_string(detected[i].truth.size()) + " frames, " +
           std::to_string(++done) + "/" + std::to_string(videos.size()) + ")");
@@ -536,7 +554,7 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
     Config c = config;
     var.apply(c);
     std::vector<DetectedVideo> redetected;
-    if (var.detector) redetected = detectAll(c, var.name);
+    if (var.detector) redetected = detectAll(c, var.name, var.mount);
     const std::vector<DetectedVideo>& src = var.detector ? redetected : base;
     VariantScore vs;
     vs.group = var.group;
@@ -667,8 +685,13 @@ eval::MotMetrics subset(const VariantScore& v, const std::function<bool(const Su
 std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
   std::ostringstream s;
   const VariantScore& full = r.full();
+  const bool mount_suite = r.suite == "mount-like";
   s << "# Tracking benchmark: suite " << r.suite << ", seed " << r.seed << "\n\n"
-    << r.frames << " frames in " << full.videos.size() << " videos (5 KTP situations x 4 robot motions, 30 Hz, VGA). "
+    << r.frames << " frames in " << full.videos.size() << " videos ("
+    << (mount_suite ? "4 camera mounts, 0.5-1.8 m high and pitched -30 to +15 deg, over a floor that returns no depth; "
+                      "the full method as run without options, and with each video's mount given"
+                    : "5 KTP situations x 4 robot motions")
+    << ", 30 Hz, VGA). "
     << "2D: a match needs IoU >= 0.5, MOTP is the mean IoU (thesis 3.9.1); 3D: a match needs a ground-plane distance "
     << "<= 0.3 m, MOTP in metres. FP and FN are percentages of the ground-truth instances. ID switches in parentheses are "
     << "re-entries (the person had left the ground truth for >= 1 s), as thesis Table 3.5 counts them. "
@@ -711,6 +734,21 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
       << " usable signatures (median " << r.signature_ms << " ms each), " << r.signature_misses
       << " detections without a usable view.\n";
   }
+  for (const VariantScore& v : r.variants) {
+    if (v.group != "ground") continue;
+    s << "\n## With the camera's mount given (issue 27)\n\nThe same videos detected with `--camera-height H "
+      << "--camera-pitch P` of each video's mount (docs/detection-ground.md).\n\n"
+      << "| | 2D MOTA | 2D recall | FP | ID sw. | IDF1 | 3D MOTA | 3D MOTP |\n|---|---|---|---|---|---|---|---|\n";
+    for (const VariantScore* x : {&full, &v})
+      s << "| " << (x == &full ? std::string("without the mount") : v.name) << " | " << pct(x->d2.mota) << " | "
+        << pct(x->d2.recall) << " | " << x->d2.fp << " | " << x->d2.idsw << " | " << pct(x->d2.idf1) << " | "
+        << pct(x->d3.mota) << " | " << metres(x->d3.motp) << " |\n";
+    s << "\n| video | without: 2D MOTA | with the mount: 2D MOTA | 3D MOTA |\n|---|---|---|---|\n";
+    for (std::size_t i = 0; i < v.videos.size() && i < full.videos.size(); ++i)
+      s << "| " << v.videos[i].video.scenario << " | " << pct(full.videos[i].d2.mota) << " | " << pct(v.videos[i].d2.mota)
+        << " | " << pct(v.videos[i].d3.mota) << " |\n";
+  }
+  if (!mount_suite) {
   s << "\n## By video (thesis Table 3.4)\n\n" << kHead;
   for (const char* m : {"still", "translation", "rotation", "arc"})
     s << row2d(m, subset(full, [m](const SuiteVideo& v) { return v.motion == m; }, false));
@@ -720,6 +758,7 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
   s << "\n## By situation, 3D (thesis Table 3.6)\n\n" << kHead;
   for (const char* sit : {"back-and-forth", "random-walk", "side-by-side", "running", "group"})
     s << row3d(sit, subset(full, [sit](const SuiteVideo& v) { return v.situation == sit; }, true), true);
+  }
   bool any_cs = false;
   for (const VariantScore& v : r.variants) any_cs |= v.group == "color space";
   if (any_cs) {

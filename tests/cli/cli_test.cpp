@@ -235,7 +235,7 @@ TEST(Cli, InterruptLeavesNoPartialOutput) {
 TEST(Cli, SimulateListsPrintsAndWritesScenarios) {
   const CliRun list = rgbd_people::test::runCli("simulate --list");
   ASSERT_EQ(list.status, 0) << list.err;
-  EXPECT_EQ(rgbd_people::test::lineCount(list.out), 28) << list.out;
+  EXPECT_EQ(rgbd_people::test::lineCount(list.out), 32) << list.out;  // 24 ktp, 3 reid, actions, 4 mount
   EXPECT_NE(list.out.find("ktp-group-rotation"), std::string::npos);
   const std::string dir = test::tempDir();
   // --print gives a scenario file that simulate takes back.

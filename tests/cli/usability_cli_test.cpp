@@ -324,3 +324,33 @@ TEST(Usability, ProgressBarEndsBeforeTheSummary) {
     EXPECT_EQ(out.substr(bar, line_end - bar).find("info"), std::string::npos) << cmd << "\n" << out;
   }
 }
+
+// A floor that returns no depth (issue 27): nobody is found without the mount, the people with it;
+// the tracking suite reports both.
+TEST(Usability, MountScenariosNeedTheCameraHeight) {
+  const std::string dir = rgbd_people::test::tempDir();
+  const CliRun list = runCli("simulate --list");
+  for (const char* name : {"mount-h0.5-up15", "mount-h0.8-level", "mount-h1.2-down10", "mount-h1.8-down30"})
+    EXPECT_NE(list.out.find(name), std::string::npos) << name;
+  const CliRun print = runCli("simulate --scenario mount-h1.2-down10 --print");
+  EXPECT_NE(print.out.find("floor_reflectivity: 0"), std::string::npos) << print.out;
+  ASSERT_EQ(runCli("-q --set sensor.resolution_scale=0.5 simulate --scenario mount-h1.2-down10 --frames 30 -o " + dir + "/m").status, 0);
+  const CliRun without = runCli("detect " + dir + "/m -o " + dir + "/a.jsonl");
+  ASSERT_EQ(without.status, 0) << without.err;
+  EXPECT_NE(without.err.find("nobody detected: no frame had a ground plane"), std::string::npos) << without.err;
+  const CliRun with = runCli("-q detect " + dir + "/m --camera-height 1.2 --camera-pitch -10 -o " + dir + "/b.jsonl");
+  ASSERT_EQ(with.status, 0) << with.err;
+  std::size_t people = 0;
+  for (const auto& j : jsonLinesOfFile(dir + "/b.jsonl")) people += j["detections"].size();
+  EXPECT_GE(people, 2u * 30u);  // three people in view; at least two found per frame on average
+  const CliRun suite = runCli("-q --set sensor.resolution_scale=0.5 eval tracking --suite mount-like --frames 30 --no-stress "
+                              "--ablations none --json");
+  ASSERT_EQ(suite.status, 0) << suite.err;
+  const auto j = nlohmann::json::parse(suite.out);
+  const double without_mount = j["overall"]["mota"].get<double>();
+  ASSERT_EQ(j["variants"].size(), 1u);
+  EXPECT_EQ(j["variants"][0]["group"], "ground");
+  const double with_mount = j["variants"][0]["2d"]["mota"].get<double>();
+  EXPECT_LT(without_mount, 0.1);
+  EXPECT_GT(with_mount, 0.5);
+}

@@ -31,7 +31,7 @@ sim::WorldOptions smallConfig() {
 
 TEST(Scenario, EveryBuiltinIsValidAndListed) {
   const auto list = builtinScenarios();
-  EXPECT_EQ(list.size(), 4u + 5u * 4u + 3u + 1u);
+  EXPECT_EQ(list.size(), 4u + 5u * 4u + 3u + 1u + 4u);  // ktp, situations, reid, actions, mount
   std::set<std::string> names;
   for (const auto& [name, description] : list) {
     EXPECT_FALSE(description.empty());
@@ -463,3 +463,29 @@ TEST(World, TiltedFloorCarriesPeopleAndRobot) {
 
 }  // namespace
 }  // namespace rgbd_people::sim
+
+// A floor that returns no depth (Scenario::floor_reflectivity, issue 27): the image rows that see
+// only floor have no depth, and the scenario file keeps the setting.
+TEST(World, FloorThatReturnsNoDepth) {
+  rgbd_people::sim::Scenario s = rgbd_people::sim::builtinScenario("mount-h0.8-level", 1, 0);
+  EXPECT_EQ(s.floor_reflectivity, 0.0);
+  rgbd_people::sim::WorldOptions c;
+  c.sensor.resolution_scale = 0.25;
+  auto bottomRowValid = [&](const rgbd_people::sim::Scenario& sc) {
+    rgbd_people::sim::World world(sc, c, 1, 1);
+    rgbd_people::sim::WorldFrame f;
+    EXPECT_TRUE(world.next(f));
+    const cv::Mat& d = f.sensor.frame.depth;
+    int valid = 0;
+    for (int u = 0; u < d.cols; ++u) valid += std::isfinite(d.at<float>(d.rows - 1, u)) && d.at<float>(d.rows - 1, u) > 0;
+    return double(valid) / d.cols;
+  };
+  EXPECT_LT(bottomRowValid(s), 0.3);  // people's legs only
+  rgbd_people::sim::Scenario lit = s;
+  lit.floor_reflectivity = 1.0;
+  EXPECT_GT(bottomRowValid(lit), 0.9);
+  const rgbd_people::sim::Scenario back = rgbd_people::sim::parseScenario(rgbd_people::sim::scenarioToYaml(s), "mount.yaml");
+  EXPECT_EQ(back.floor_reflectivity, 0.0);
+  EXPECT_NE(rgbd_people::test::errorOf([] { rgbd_people::sim::parseScenario("floor_reflectivity: 2\n", "bad.yaml"); }).find("floor_reflectivity"),
+            std::string::npos);
+}

@@ -69,6 +69,9 @@ struct Scenario {
   /// of clothes leaves the face alone); off, every outfit draws them anew.
   bool faces = false;
   JointSet skeleton = JointSet::Kinect20;  ///< joint set of the ground-truth skeletons
+  /// Near-infrared reflectivity of the floor (Material::ir_reflectivity): 0 = the floor returns no
+  /// depth (a shiny floor at a shallow angle, a dark carpet; issue 27), 1 = the room's floor.
+  double floor_reflectivity = 1.0;
   /// sensor.* parameter overrides ("mount_height" -> "1.2"), applied over the configuration.
   std::vector<std::pair<std::string, std::string>> sensor;
   RobotScript robot;
