@@ -128,5 +128,43 @@ TEST(RosBagCli, ARobotLikeBagNeedsNoOptions) {
   EXPECT_GE(people, 15u);
 }
 
+// The user flow on a fixture bag written like the robot's: a level head camera 1.2 m above a
+// floor that returns no depth, compressed topics under the robot's names, colour 0.2 s late, no tf.
+// `detect BAG --camera-height 1.2` and nothing else finds the person standing 1.8 m ahead (feet
+// below the image) in every frame, with colour. (A tilted camera needs --camera-pitch too: without
+// floor points nothing corrects the pitch.)
+TEST(RosBagCli, DetectOnARobotsBagWithOnlyTheCameraHeight) {
+  const std::string dir = test::tempDir(), bag = dir + "/hall.bag";
+  // The mount-h1.2-down10 scenario with its camera level, as a user's scenario file.
+  CliRun r = runCli("simulate --scenario mount-h1.2-down10 --print");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string yaml = r.out;
+  const std::size_t tilt = yaml.find("mount_tilt_deg: ");
+  ASSERT_NE(tilt, std::string::npos) << yaml;
+  yaml.replace(tilt, yaml.find('}', tilt) - tilt, "mount_tilt_deg: 0");
+  test::writeText(dir + "/level.yaml", yaml);
+  r = runCli("-q --set sensor.resolution_scale=0.5 --set ros.bag_depth_format=compressedDepth "
+             "--set ros.bag_color_format=jpeg --set ros.bag_color_delay=0.2 --set ros.bag_write_tf=false "
+             "simulate --topics depth=/xtion/depth/image_raw,color=/xtion/rgb/image_raw,camera_info=/xtion/rgb/camera_info "
+             "--scenario " + dir + "/level.yaml --frames 30 -o " + bag);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = runCli("detect " + bag + " -o " + dir + "/none.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("--camera-height"), std::string::npos) << r.err;  // the fix is named
+  r = runCli("detect " + bag + " --camera-height 1.2 -o " + dir + "/d.jsonl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("depth only"), std::string::npos) << r.err;
+  std::size_t frames = 0, with_near_person = 0;
+  for (const DetectionFrame& f : readDetectionsJsonl(dir + "/d.jsonl")) {
+    ++frames;
+    bool near = false;  // the person standing 1.8 m ahead
+    for (const Detection& d : f.detections) near = near || (d.camera_xyz.z() > 1.4 && d.camera_xyz.z() < 2.3);
+    with_near_person += near;
+    EXPECT_EQ(f.ground, "mount");
+  }
+  EXPECT_EQ(frames, 30u);
+  EXPECT_EQ(with_near_person, 30u);
+}
+
 }  // namespace
 }  // namespace rgbd_people
