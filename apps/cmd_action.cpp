@@ -39,6 +39,7 @@ void addActionEval(CLI::App& action, Global& global) {
     std::string dataset, format = "utkinect", protocol, method = "body", classifier, confusion;
     int frames = 0;
     bool json = false;
+    std::string train_subjects;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "dataset folder")->required();
@@ -48,6 +49,8 @@ void addActionEval(CLI::App& action, Global& global) {
   cmd->add_option("--protocol", a->protocol,
                   "leave-one-person-out | leave-one-sequence-out | cross-subject (default: the dataset's own: "
                   "utkinect leave-one-sequence-out, msr-action3d cross-subject, recording leave-one-person-out)");
+  cmd->add_option("--train-subjects", a->train_subjects,
+                  "with --protocol cross-subject: the training subjects, e.g. 1,3,5 (default: the odd ones)");
   cmd->add_option("--method", a->method,
                   "dP | dO | dTOT | body; with format recording also sumflow | sumflow-raw | meanflow (docs/actions.md)")
       ->capture_default_str();
@@ -69,11 +72,15 @@ void addActionEval(CLI::App& action, Global& global) {
       throw Error("action", "unknown method '" + a->method + "' (skeleton methods: " +
                                 joined(action::skeletonMethods()) + "; with format recording also " +
                                 joined(action::flowMethods()) + ")");
-    const std::string protocol = !a->protocol.empty()          ? a->protocol
+    std::string protocol = !a->protocol.empty()          ? a->protocol
                                  : a->format == "msr-action3d" ? "cross-subject"
                                  : a->format == "recording"    ? "leave-one-person-out"
                                                                : "leave-one-sequence-out";
-    action::protocolSplits({}, protocol);  // rejects an unknown name before reading anything
+    if (!a->train_subjects.empty()) {
+      if (protocol != "cross-subject") throw Error("--train-subjects", "goes with --protocol cross-subject");
+      protocol += ":" + a->train_subjects;
+    }
+    action::protocolSplits({}, protocol);  // rejects an unknown name or a bad subject list before reading anything
     // Skeleton methods: z-scored (thesis 5.3.1, statistics of the training clips); the clip-level body
     // method with its own classifier and PCA (action.body_classifier, body_pca_variance). Flow as is.
     ActionOptions o = flow ? global.config.action : action::skeletonMethodOptions(global.config.action, a->method);

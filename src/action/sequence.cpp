@@ -361,14 +361,36 @@ std::vector<Split> protocolSplits(const std::vector<ClipFeatures>& clips, const 
         if (i != k) split.train.push_back(i);
       splits.push_back(std::move(split));
     }
-  } else if (protocol == "cross-subject") {
-    // Li, Zhang & Liu 2010: subjects 1, 3, 5, 7, 9 train; 2, 4, 6, 8, 10 test.
+  } else if (protocol == "cross-subject" || protocol.rfind("cross-subject:", 0) == 0) {
+    // Li, Zhang & Liu 2010: subjects 1, 3, 5, 7, 9 train; 2, 4, 6, 8, 10 test. "cross-subject:1,3,5"
+    // names the training subjects instead (datasets whose split is not odd / even).
+    std::set<int> train_subjects;
+    const bool named = protocol.size() > 13;
+    if (named) {
+      std::stringstream list(protocol.substr(14));
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        std::size_t used = 0;
+        int v = -1;
+        try {
+          v = std::stoi(item, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != item.size() || v < 0)
+          throw Error("action", "--train-subjects: '" + item + "' is not a subject number (e.g. 1,3,5)");
+        train_subjects.insert(v);
+      }
+      if (train_subjects.empty()) throw Error("action", "--train-subjects: no subject given");
+    }
     Split split;
-    split.name = "cross-subject (odd subjects train, even test)";
+    split.name = named ? "cross-subject (train subjects " + protocol.substr(14) + ", the others test)"
+                       : "cross-subject (odd subjects train, even test)";
     for (std::size_t i = 0; i < clips.size(); ++i) {
       if (clips[i].subject < 0)
         throw Error(clips[i].name.empty() ? "action" : clips[i].name, "cross-subject protocol needs a subject number");
-      (clips[i].subject % 2 == 1 ? split.train : split.test).push_back(i);
+      const bool train = named ? train_subjects.count(clips[i].subject) > 0 : clips[i].subject % 2 == 1;
+      (train ? split.train : split.test).push_back(i);
     }
     splits.push_back(std::move(split));
   } else {

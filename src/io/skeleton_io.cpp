@@ -229,11 +229,14 @@ SkeletonSequence parseMsrAction3dSkeleton(const std::string& text, const std::st
   seq.source = source;
   seq.joint_set = JointSet::Kinect20;
   if (const auto n = parseMsrAction3dName(source)) {
-    if (n->action < 1 || n->action > static_cast<int>(msrAction3dActions().size()))
-      throw Error(source, "action number " + std::to_string(n->action) + " in the file name is outside 1..20");
+    // Any positive action number: MSR Action3D's own 1..20 have names; a dataset laid out the same way
+    // with more actions names them in a classes.txt beside its files (pipeline readMsrAction3dClips).
+    if (n->action < 1 || n->action > 999)
+      throw Error(source, "action number " + std::to_string(n->action) + " in the file name is outside 1..999");
     seq.name = n->name;
     seq.action_index = n->action;
-    seq.action = msrAction3dActions()[n->action - 1];
+    seq.action = n->action <= static_cast<int>(msrAction3dActions().size()) ? msrAction3dActions()[n->action - 1]
+                                                                            : "a" + std::to_string(n->action);
     seq.subject = n->subject;
     seq.execution = n->execution;
   } else {

@@ -11,10 +11,12 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "rgbd_people/action/cloud.h"
 #include "rgbd_people/action/flow_methods.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
+#include "rgbd_people/core/atomic_file.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/io/recording.h"
 #include "rgbd_people/io/skeleton_io.h"
@@ -42,8 +44,15 @@ const std::vector<std::string>& datasetFormats() {
 SkeletonDataset readUtkinectClips(const std::string& folder, const std::string& label_file, const IoOptions& io) {
   SkeletonDataset out;
   out.format = "utkinect";
-  out.classes = utkinectActions();
   const std::vector<SkeletonSequence> sequences = rgbd_people::readUtkinectDataset(folder, label_file, io);
+  // The class set comes from the data: UTKinect's ten in their order, then any other label of the
+  // label file (sorted), so that a dataset of one's own laid out like UTKinect keeps its classes.
+  out.classes = utkinectActions();
+  std::set<std::string> others;
+  for (const SkeletonSequence& seq : sequences)
+    for (const ActionSegment& seg : seq.segments)
+      if (std::find(out.classes.begin(), out.classes.end(), seg.label) == out.classes.end()) others.insert(seg.label);
+  out.classes.insert(out.classes.end(), others.begin(), others.end());
   for (const SkeletonSequence& seq : sequences) {
     for (const ActionSegment& seg : seq.segments) {
       const auto it = std::find(out.classes.begin(), out.classes.end(), seg.label);
@@ -75,8 +84,28 @@ SkeletonDataset readUtkinectClips(const std::string& folder, const std::string& 
 SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions& io) {
   SkeletonDataset out;
   out.format = "msr-action3d";
-  out.classes = msrAction3dActions();
   const std::vector<SkeletonSequence> sequences = rgbd_people::readMsrAction3dDataset(folder, io);
+  // Classes 1..max(20, the largest action number); names from classes.txt beside the files (one per
+  // line, line k = action k) when present, else MSR Action3D's own and "a21", "a22", ... beyond them.
+  int largest = 0;
+  for (const SkeletonSequence& seq : sequences) largest = std::max(largest, seq.action_index);
+  const fs::path names_file = fs::path(folder) / "classes.txt";
+  std::error_code ec;
+  if (fs::is_regular_file(names_file, ec)) {
+    std::istringstream in(readFile(names_file.string()));
+    for (std::string line; std::getline(in, line);) {
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+      std::size_t b = 0;
+      while (b < line.size() && (line[b] == ' ' || line[b] == '\t')) ++b;
+      if (b < line.size()) out.classes.push_back(line.substr(b));
+    }
+    if (int(out.classes.size()) < largest)
+      throw Error(names_file.string(), "names " + std::to_string(out.classes.size()) + " actions but action " +
+                                           std::to_string(largest) + " appears in the file names");
+  } else {
+    out.classes = msrAction3dActions();
+    for (int k = int(out.classes.size()) + 1; k <= largest; ++k) out.classes.push_back("a" + std::to_string(k));
+  }
   for (const SkeletonSequence& seq : sequences) {
     if (seq.all_zero) {
       out.warnings.push_back(seq.source + ": every frame is all zeros: skipped");

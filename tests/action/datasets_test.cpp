@@ -125,5 +125,62 @@ TEST(ActionDatasets, MissingFolderAndUnknownFormat) {
   }
 }
 
+// A dataset of one's own laid out like MSR Action3D (issue 23): any positive action number, names
+// from classes.txt; and a cross-subject split that is not odd / even.
+TEST(ActionDatasets, MsrLayoutTakesItsClassesFromTheData) {
+  RGBDP_REQUIRE_SHARED("msr-action3d-sample");
+  const std::string dir = test::tempDir();
+  namespace fs = std::filesystem;
+  const std::string src = test::sharedData("msr-action3d-sample/");
+  fs::copy_file(src + "a01_s01_e01_skeleton3D.txt", dir + "/a01_s01_e01_skeleton3D.txt");
+  fs::copy_file(src + "a02_s01_e01_skeleton3D.txt", dir + "/a27_s01_e01_skeleton3D.txt");
+  fs::copy_file(src + "a02_s01_e01_skeleton3D.txt", dir + "/a27_s04_e01_skeleton3D.txt");
+  fs::copy_file(src + "a01_s01_e01_skeleton3D.txt", dir + "/a01_s04_e01_skeleton3D.txt");
+  const SkeletonDataset numbered = readMsrAction3dClips(dir);
+  ASSERT_EQ(numbered.classes.size(), 27u);
+  EXPECT_EQ(numbered.classes[0], "high arm wave");
+  EXPECT_EQ(numbered.classes[26], "a27");
+  ASSERT_EQ(numbered.clips.size(), 4u);
+  std::set<int> labels;
+  for (const SkeletonClip& c : numbered.clips) labels.insert(c.label);
+  EXPECT_EQ(labels, (std::set<int>{0, 26}));
+  std::string names;
+  for (int k = 1; k <= 27; ++k) names += "action " + std::to_string(k) + "\n";
+  test::writeText(dir + "/classes.txt", names);
+  EXPECT_EQ(readMsrAction3dClips(dir).classes[26], "action 27");
+  test::writeText(dir + "/classes.txt", "wave\nclap\n");
+  EXPECT_NE(test::errorOf([&] { readMsrAction3dClips(dir); }).find("names 2 actions but action 27 appears"),
+            std::string::npos);
+  fs::remove(dir + "/classes.txt");
+  // --train-subjects 4: subject 4 trains, subject 1 tests.
+  ActionOptions o;
+  const auto clips = datasetFeatures(numbered, "dTOT", o);
+  const auto split = protocolSplits(clips, "cross-subject:4");
+  ASSERT_EQ(split.size(), 1u);
+  EXPECT_EQ(split[0].train.size(), 2u);
+  EXPECT_EQ(split[0].test.size(), 2u);
+  for (std::size_t i : split[0].train) EXPECT_EQ(clips[i].subject, 4);
+  EXPECT_NE(test::errorOf([&] { protocolSplits(clips, "cross-subject:1,x"); }).find("'x' is not a subject number"),
+            std::string::npos);
+}
+
+// UTKinect's layout with other label names keeps them (issue 23: a 27-action dataset lost 24).
+TEST(ActionDatasets, UtkinectLayoutKeepsItsOwnLabels) {
+  RGBDP_REQUIRE_SHARED("utkinect-action3d/joints_s01_e01.txt");
+  const std::string dir = test::tempDir();
+  namespace fs = std::filesystem;
+  fs::copy_file(test::sharedData("utkinect-action3d/joints_s01_e01.txt"), dir + "/joints_s01_e01.txt");
+  fs::copy_file(test::sharedData("utkinect-action3d/joints_s01_e01.txt"), dir + "/joints_s02_e01.txt");
+  test::writeText(dir + "/actionLabel.txt",
+                  "s01_e01\nwalk: 252 390\nsquat: 572 686\nswipe_left: 704 752\n"
+                  "s02_e01\nwalk: 252 390\nsquat: 572 686\nswipe_left: 704 752\n");
+  const SkeletonDataset d = readUtkinectClips(dir);
+  ASSERT_EQ(d.classes.size(), 12u);  // UTKinect's ten, then the others sorted
+  EXPECT_EQ(d.classes[10], "squat");
+  EXPECT_EQ(d.classes[11], "swipe_left");
+  EXPECT_TRUE(d.warnings.empty());
+  EXPECT_EQ(d.clips.size(), 6u);
+}
+
 }  // namespace
 }  // namespace rgbd_people::action

@@ -80,6 +80,11 @@ TEST(ActionEvalCli, BadInputGivesOneLineErrors) {
   const test::CliRun f = test::runCli("action eval --dataset " + missing + " --format kinetics");
   EXPECT_EQ(f.status, 1);
   EXPECT_NE(f.err.find("msr-action3d"), std::string::npos) << f.err;
+  // --train-subjects: a list of subject numbers, with the cross-subject protocol only.
+  test::expectOneLineError(test::runCli("action eval --dataset " + missing + " --format msr-action3d --train-subjects 1,x"),
+                           "--train-subjects", "'x' is not a subject number");
+  test::expectOneLineError(test::runCli("action eval --dataset " + missing + " --format utkinect --train-subjects 1"),
+                           "--train-subjects", "goes with --protocol cross-subject");
 }
 
 // Two actors doing their first few IAS-Lab actions (simulator scenario `actions`), QVGA at 10 Hz,

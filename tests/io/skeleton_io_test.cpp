@@ -226,9 +226,12 @@ TEST(MsrAction3d, NameScheme) {
   EXPECT_EQ(s.name, "fuzz");
   EXPECT_EQ(s.action, "");
   EXPECT_EQ(s.subject, -1);
-  expectSkeletonError([] { parseMsrAction3dSkeleton(msrFrame(), "a21_s01_e01_skeleton3D.txt"); },
-              {"a21_s01_e01_skeleton3D.txt: ", "outside 1..20"});
-  expectSkeletonError([] { parseMsrAction3dSkeleton(msrFrame(), "a00_s01_e01_skeleton3D.txt"); }, {"outside 1..20"});
+  // Any positive action number (a dataset of one's own laid out like MSR Action3D, issue 23).
+  const auto a27 = parseMsrAction3dSkeleton(msrFrame(), "a27_s01_e01_skeleton3D.txt");
+  EXPECT_EQ(a27.action_index, 27);
+  EXPECT_EQ(a27.action, "a27");
+  expectSkeletonError([] { parseMsrAction3dSkeleton(msrFrame(), "a00_s01_e01_skeleton3D.txt"); },
+                      {"a00_s01_e01_skeleton3D.txt: ", "outside 1..999"});
 }
 
 TEST(MsrAction3d, AllZeroSequenceIsFlagged) {

@@ -61,7 +61,7 @@ struct Split {
 };
 /// Protocols: "leave-one-person-out" (one split per subject), "leave-one-sequence-out" (one split per
 /// clip: train on every other clip), "cross-subject" (MSR Action3D: odd subjects train, even test;
-/// one split). Throws Error("action", ...) for an unknown name (the message lists the names).
+/// one split), "cross-subject:1,3,5" (the named subjects train, the others test; one split). Throws Error("action", ...) for an unknown name (the message lists the names).
 std::vector<Split> protocolSplits(const std::vector<ClipFeatures>& clips, const std::string& protocol);
 
 /// Accuracy and confusion over all splits of a protocol.
