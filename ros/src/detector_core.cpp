@@ -14,11 +14,18 @@
 #include "rgbd_people_ros/msg_conversions.h"
 #include "rgbd_people_ros/params.h"
 
+#include <optional>
+
 namespace rgbd_people::ros_adapter {
 
 DetectorCore::DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : config_(std::make_unique<Config>(configFromParameters(private_nh))), nh_(nh), pnh_(private_nh) {
   sensor_id_ = stringParameter(pnh_, "sensor_id", "");
+  ground_frame_ = stringParameter(pnh_, "ground_frame", "");
+  if (!ground_frame_.empty()) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
+  }
   detector_ = std::make_unique<detect::PeopleDetector>(config_->detector, config_->ground);
   bool skeletons = false;
   pnh_.param("skeletons", skeletons, false);
@@ -81,9 +88,26 @@ void DetectorCore::convertAndProcess(const std::function<Frame()>& convert) {
 void DetectorCore::process(Frame& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
   frame.index = next_index_++;
+  // ~ground_frame: the floor is that frame's z = 0 plane; in the camera frame its normal is the third
+  // row of R (T_ground_camera = [R | t]) and its offset t_z (the camera's height above it).
+  std::optional<GroundPlane> from_tf;
+  if (tf_buffer_) {
+    try {
+      const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(
+          ground_frame_, frame.frame_id, toRosTime(frame.stamp), ros::Duration(config_->ros.tf_timeout));
+      const Pose T = poseFromTransform(t.transform, "tf " + ground_frame_ + " <- " + frame.frame_id);
+      const Eigen::Vector3d n = T.linear().row(2).transpose();
+      from_tf = GroundPlane(n.x(), n.y(), n.z(), T.translation().z(), "tf " + ground_frame_);
+    } catch (const std::exception& e) {
+      if (!ground_tf_warned_)
+        ROS_WARN_STREAM("rgbd_people detector: no transform " << ground_frame_ << " <- " << frame.frame_id << " ("
+                                                              << e.what() << "); the ground is estimated instead");
+      ground_tf_warned_ = true;
+    }
+  }
   detect::DetectionResult r;
   try {
-    r = detector_->detect(frame);
+    r = detector_->detect(frame, from_tf ? &*from_tf : nullptr);
   } catch (const Error& e) {
     ++stats_.errors;
     ROS_ERROR_STREAM_THROTTLE(2.0, "rgbd_people detector: " << e.what());

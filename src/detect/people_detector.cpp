@@ -413,7 +413,9 @@ std::vector<Cluster> PeopleDetector::Impl::subcluster(const Cluster& c) const {
   return out;
 }
 
-DetectionResult PeopleDetector::detect(const Frame& frame) {
+DetectionResult PeopleDetector::detect(const Frame& frame) { return detect(frame, nullptr); }
+
+DetectionResult PeopleDetector::detect(const Frame& frame, const GroundPlane* given_ground) {
   Impl& im = *impl_;
   const DetectorOptions& opt = im.opt;
   DetectionResult result;
@@ -430,7 +432,13 @@ DetectionResult PeopleDetector::detect(const Frame& frame) {
   im.voxelize(frame, prof);
 
   auto t0 = Clock::now();
-  result.ground = im.ground.update(im.cloud);
+  if (given_ground) {
+    result.ground = GroundResult{};
+    result.ground.status = GroundStatus::Given;
+    result.ground.plane = *given_ground;
+  } else {
+    result.ground = im.ground.update(im.cloud);
+  }
   result.frame.ground = toString(result.ground.status);
   if (!result.ground.plane) {
     prof.ground_ms = msSince(t0);

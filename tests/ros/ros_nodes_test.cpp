@@ -338,6 +338,55 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
   spinner.stop();
 }
 
+TEST(RosNodes, DetectorTakesTheGroundFromTf) {
+  // ~ground_frame (issue 27): the floor is that frame's z = 0 plane, from tf. The floor can never be
+  // estimated here (ground.min_inliers beyond any cloud), so every detection comes from the tf ground;
+  // they are the library's on the same frames given the same plane.
+  const std::string dir = scratchDir("ground_tf");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 60);
+  Config cfg = sceneConfig();
+  cfg.ground.min_inliers = 1000000;
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  std::vector<std::string> args = detectorArgs("cam1", config);
+  args.push_back("_ground_frame:=" + cfg.ros.world_frame);  // the simulator's world: z = 0 is the floor
+  h::Process detector(args, env, dir + "/detector.log");
+  initRos(env, "rgbdp_test_ground_tf");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  Feeder feeder(nh, "cam1", cfg.ros.world_frame);
+  std::mutex mutex;
+  std::vector<std::size_t> counts;
+  ros::Subscriber sub = nh.subscribe<rgbd_people_msgs::DetectionArray>("/detections", 100, [&](const rgbd_people_msgs::DetectionArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    counts.push_back(m->detections.size());
+  });
+  ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && sub.getNumPublishers() > 0; }, 20.0));
+  detect::PeopleDetector library(cfg.detector, cfg.ground);
+  std::size_t expected_total = 0;
+  for (std::size_t i = 0; i < cams[0].frames.size(); ++i) {
+    Frame f = cams[0].frames[i];
+    ASSERT_TRUE(f.sensor_pose);
+    const Eigen::Vector3d n = f.sensor_pose->linear().row(2).transpose();
+    const GroundPlane floor(n.x(), n.y(), n.z(), f.sensor_pose->translation().z());
+    f.index = std::int64_t(i);
+    const std::size_t expected = library.detect(f, &floor).frame.detections.size();
+    EXPECT_EQ(library.detect(f).frame.detections.size(), 0u) << "the floor must not be estimable here";
+    expected_total += expected;
+    feeder.publish(cams[0].frames[i]);
+    ASSERT_TRUE(Collector::waitFor([&] {
+      std::lock_guard<std::mutex> lock(mutex);
+      return counts.size() > i;
+    }, 20.0)) << "no detections for frame " << i;
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(counts[i], expected) << "frame " << i;
+  }
+  EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
+  spinner.stop();
+}
+
 TEST(RosNodes, MarkersFollowTheTracksAndTheDebugImageShowsTheDetections) {
   const std::string dir = scratchDir("markers");
   std::vector<CameraStream> cams = makeScene(dir, 1, 45);

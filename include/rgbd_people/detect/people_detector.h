@@ -56,6 +56,9 @@ class PeopleDetector {
   /// else in the ground-plane frame (GroundPlane::groundFromCamera). Throws Error naming the frame's
   /// source for frames that are not usable at all (no depth and no points, zero intrinsics).
   DetectionResult detect(const Frame& frame);
+  /// The same with the frame's ground plane given from outside (e.g. the ROS node's ~ground_frame
+  /// from tf): status Given with that plane, the estimator left as it is. Null: detect(frame).
+  DetectionResult detect(const Frame& frame, const GroundPlane* given_ground);
   /// Forgets the tracked ground plane.
   void reset();
 

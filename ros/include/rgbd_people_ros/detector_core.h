@@ -11,6 +11,8 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <atomic>
 #include <functional>
@@ -43,7 +45,9 @@ class DetectorCore {
   /// (configFromParameters); ~sensor_id names the sensor (default: the depth image's frame id);
   /// ~skeletons (bool, default false, as `rgbd-people track --skeletons`) estimates each
   /// detection's skeleton with pose::SkeletonEstimator (options skeleton.*) and sends it along.
-  /// Throws Error for invalid parameters.
+  /// ~ground_frame (string, default empty), e.g. base_footprint: the floor is that frame's z = 0 plane,
+  /// looked up in tf at each frame's stamp (within ros.tf_timeout); when the transform is not known
+  /// the ground is estimated as without it (one warning). Throws Error for invalid parameters.
   DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh);
   ~DetectorCore();
 
@@ -68,6 +72,10 @@ class DetectorCore {
   std::string sensor_id_;
   std::unique_ptr<detect::PeopleDetector> detector_;
   detect::GroundReport ground_report_;  ///< one warning on the first frame without ground
+  std::string ground_frame_;            ///< ~ground_frame: the floor from tf (empty: estimated)
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  bool ground_tf_warned_ = false;
   std::unique_ptr<pose::SkeletonEstimator> skeletons_;  ///< null: ~skeletons off
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, color_sub_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> depth_info_sub_, color_info_sub_;
