@@ -197,10 +197,11 @@ json frameInfo(const std::string& path, const SourceOptions& options, std::size_
     if (!info.metadata.empty()) out["metadata"] = info.metadata;
   }
 #ifdef RGBDP_HAVE_ROSBAG
-  if (kindOf(*source) == "ros-bag") {
+  if (const BagLayout* bag = bagLayoutOf(*source)) {
     // Every topic with its type, encoding and count, which ones the reader uses (and which it found
-    // by itself), and how far the colour is from the depth it is paired with.
-    const BagLayout layout = inspectBag(path, options.ros);
+    // by itself), and how far the colour is from the depth it is paired with: computed when the bag
+    // was opened.
+    const BagLayout& layout = *bag;
     json topics = json::array();
     for (const BagTopic& t : layout.topics) {
       json o = {{"topic", t.topic}, {"type", t.type}, {"messages", t.messages}};

@@ -37,8 +37,11 @@ struct BagLayout {
   std::size_t paired_frames = 0;    ///< of those, with a colour image within ros.bag_max_pair_interval
   double median_gap = 0, max_gap = 0;  ///< |colour - depth| stamp gap to the nearest colour image, s (NaN: no colour)
 };
-/// Throws Error(path, ...) like openBagSource (unreadable bag, ambiguous topics).
+/// Opens the bag as openBagSource does and returns its layout; throws Error(path, ...) likewise.
 BagLayout inspectBag(const std::string& path, const RosOptions& ros);
+/// The layout of a source opened by openBagSource (computed when it was opened), or null for any
+/// other source.
+const BagLayout* bagLayoutOf(const FrameSource& source);
 
 /// Opens a bag as a seekable FrameSource. Topics come from options.ros (bag_depth_topic,
 /// bag_color_topic, bag_camera_info_topic, or bag_points_topic for an organized PointCloud2;

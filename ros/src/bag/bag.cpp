@@ -293,10 +293,13 @@ class BagSource : public FrameSource {
   BagSource(const std::string& path, const SourceOptions& options) : path_(path), options_(options) {
     options_.ros.validate();
     openBag(bag_, path_);
-    std::vector<std::string> picked;
-    options_.ros = resolveTopics(listTopics(bag_, path_), options_.ros, path_, picked);
+    layout_.topics = listTopics(bag_, path_);
+    options_.ros = resolveTopics(layout_.topics, options_.ros, path_, layout_.picked);
+    markRoles(layout_.topics, options_.ros);
+    layout_.ros = options_.ros;
     const RosOptions& ros = options_.ros;
-    const auto types = topicTypes(bag_);
+    std::map<std::string, std::string> types;
+    for (const BagTopic& t : layout_.topics) types.emplace(t.topic, t.type);
     points_ = !ros.bag_points_topic.empty();
     std::vector<std::uint8_t> buffer;
     try {
@@ -338,7 +341,26 @@ class BagSource : public FrameSource {
     sortByStamp(frames_);
     sortByStamp(color_);
     sortByStamp(odometry_);
+    // How the colour pairs with the depth: the gap from each frame to its nearest colour image.
+    layout_.depth_frames = frames_.size();
+    std::vector<double> gaps;
+    for (const Stamped<std::size_t>& f : frames_) {
+      if (color_.empty()) break;
+      const auto [index, gap] = nearestColor(f.stamp);
+      (void)index;
+      gaps.push_back(gap);
+      layout_.paired_frames += gap <= ros.bag_max_pair_interval;
+    }
+    layout_.median_gap = layout_.max_gap = std::numeric_limits<double>::quiet_NaN();
+    if (!gaps.empty()) {
+      layout_.max_gap = *std::max_element(gaps.begin(), gaps.end());
+      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+      layout_.median_gap = gaps[gaps.size() / 2];
+    }
   }
+
+  /// The bag's topics, the ones read and the colour pairing (inspectBag).
+  const BagLayout& layout() const { return layout_; }
 
   std::string name() const override { return path_; }
   std::optional<std::size_t> frameCount() const override { return frames_.size(); }
@@ -362,8 +384,9 @@ class BagSource : public FrameSource {
       } else {
         const auto depth = loadImage(messages_[frames_[i].value], path_);
         boost::shared_ptr<sensor_msgs::Image> color;
-        const long c = nearestColor(t);
-        if (c >= 0) color = loadImage(messages_[color_[static_cast<std::size_t>(c)].value], path_);
+        const auto [c, gap] = nearestColor(t);
+        if (c >= 0 && gap <= ros.bag_max_pair_interval)
+          color = loadImage(messages_[color_[static_cast<std::size_t>(c)].value], path_);
         const sensor_msgs::CameraInfo& dinfo = depth_info_[static_cast<std::size_t>(latestAtOrBefore(depth_info_, t))].value;
         const long ci = latestAtOrBefore(color_info_, t);
         const sensor_msgs::CameraInfo* cinfo = ci >= 0 ? &color_info_[static_cast<std::size_t>(ci)].value : nullptr;
@@ -440,13 +463,13 @@ class BagSource : public FrameSource {
     }
   }
 
-  /// The colour image nearest in time to t within ros.bag_max_pair_interval; -1 when none.
-  long nearestColor(double t) const {
-    if (color_.empty()) return -1;
+  /// The colour image nearest in time to t (index into color_, -1 when there is none) and its stamp
+  /// gap; the reader pairs it when the gap is within ros.bag_max_pair_interval.
+  std::pair<long, double> nearestColor(double t) const {
     const auto it = std::lower_bound(color_.begin(), color_.end(), t,
                                      [](const Stamped<std::size_t>& e, double s) { return e.stamp < s; });
     long best = -1;
-    double best_d = options_.ros.bag_max_pair_interval;
+    double best_d = INFINITY;
     for (auto c : {it - 1, it}) {
       if (c < color_.begin() || c >= color_.end()) continue;
       const double d = std::abs(c->stamp - t);
@@ -455,11 +478,12 @@ class BagSource : public FrameSource {
         best = static_cast<long>(c - color_.begin());
       }
     }
-    return best;
+    return {best, best_d};
   }
 
   std::string path_;
   SourceOptions options_;
+  BagLayout layout_;
   rosbag::Bag bag_;
   bool points_ = false;
   std::string depth_info_topic_;
@@ -480,47 +504,14 @@ std::unique_ptr<FrameSource> openBagSource(const std::string& path, const Source
 }
 
 BagLayout inspectBag(const std::string& path, const RosOptions& ros) {
-  ros.validate();
-  rosbag::Bag bag;
-  openBag(bag, path);
-  BagLayout layout;
-  try {
-    layout.topics = listTopics(bag, path);
-    layout.ros = resolveTopics(layout.topics, ros, path, layout.picked);
-    markRoles(layout.topics, layout.ros);
-    std::vector<std::uint8_t> buffer;
-    auto stamps = [&](const std::string& topic) {
-      std::vector<double> t;
-      if (topic.empty()) return t;
-      for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic))) t.push_back(headerStamp(m, buffer, path));
-      std::sort(t.begin(), t.end());
-      return t;
-    };
-    const std::vector<double> depth = stamps(layout.ros.bag_points_topic.empty() ? layout.ros.bag_depth_topic : layout.ros.bag_points_topic);
-    const std::vector<double> color = layout.ros.bag_points_topic.empty() ? stamps(layout.ros.bag_color_topic) : std::vector<double>();
-    layout.depth_frames = depth.size();
-    std::vector<double> gaps;
-    for (double t : depth) {
-      if (color.empty()) break;
-      const auto it = std::lower_bound(color.begin(), color.end(), t);
-      double g = INFINITY;
-      if (it != color.end()) g = std::min(g, std::abs(*it - t));
-      if (it != color.begin()) g = std::min(g, std::abs(*(it - 1) - t));
-      gaps.push_back(g);
-      layout.paired_frames += g <= layout.ros.bag_max_pair_interval;
-    }
-    if (gaps.empty()) {
-      layout.median_gap = layout.max_gap = std::numeric_limits<double>::quiet_NaN();
-    } else {
-      layout.max_gap = *std::max_element(gaps.begin(), gaps.end());
-      std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-      layout.median_gap = gaps[gaps.size() / 2];
-    }
-  } catch (const Error& e) {
-    if (e.source() == path) throw;
-    throw Error(path, e.what());
-  }
-  return layout;
+  SourceOptions options;
+  options.ros = ros;
+  return BagSource(path, options).layout();
+}
+
+const BagLayout* bagLayoutOf(const FrameSource& source) {
+  const auto* bag = dynamic_cast<const BagSource*>(&source);
+  return bag ? &bag->layout() : nullptr;
 }
 
 std::vector<FrameTruth> readBagTruth(const std::string& path, const RosOptions& ros) {
