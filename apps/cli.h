@@ -19,9 +19,6 @@
 
 namespace rgbd_people {
 struct RosOptions;  // io/options.h
-namespace detect {
-class GroundReport;  // detect/ground_estimator.h
-}  // namespace detect
 }  // namespace rgbd_people
 
 namespace rgbd_people::cli {
@@ -118,16 +115,10 @@ class ImageFolder {
   /// Path of a further file in the folder (written before commit()).
   std::string file(const std::string& name) const;
   void commit();
-  const std::string& path() const;
 
  private:
   std::unique_ptr<AtomicFolder> folder_;
 };
-
-/// When a detecting run found nobody: one line saying why and what to do (no ground, nobody in the
-/// frames with ground, depth-only classification); empty when people were found.
-std::string emptyRunHint(std::size_t frames, std::size_t detections, const detect::GroundReport& ground,
-                         std::size_t depth_only_frames);
 
 /// Depth (and points) at a lower resolution, colour unchanged (what `bench detect --depth` and
 /// `bench track --depth` do: the IAS-Lab QQVGA depth with VGA colour for the HOG).

@@ -10,7 +10,7 @@
 #include "cli.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/atomic_file.h"
-#include "rgbd_people/detect/ground_estimator.h"
+#include "detection_report.h"
 #include "rgbd_people/viz/draw.h"
 
 #include <opencv2/imgproc.hpp>
@@ -170,17 +170,20 @@ std::string ImageFolder::file(const std::string& name) const { return (fs::path(
 
 void ImageFolder::commit() { folder_->commit(); }
 
-const std::string& ImageFolder::path() const { return folder_->path(); }
+void DetectionReport::add(const detect::DetectionResult& r, std::int64_t frame, Progress& progress) {
+  if (const std::string w = ground_.add(r.ground, frame); !w.empty()) progress.warn(w);
+  depth_only_ += r.ground.plane && !r.image_used;  // frames without ground were not classified
+  detections_ += r.frame.detections.size();
+}
 
-std::string emptyRunHint(std::size_t frames, std::size_t detections, const detect::GroundReport& ground,
-                         std::size_t depth_only) {
-  if (detections > 0 || frames == 0) return "";
-  if (ground.framesWithoutGround() == frames)
+std::string DetectionReport::emptyHint() const {
+  const std::size_t frames = ground_.frames(), with_ground = frames - ground_.framesWithoutGround();
+  if (detections_ > 0 || frames == 0) return "";
+  if (with_ground == 0)
     return "nobody detected: no frame had a ground plane; give the camera's height above the floor (--camera-height H) "
            "or the floor plane (--ground a,b,c,d); docs/detection-ground.md";
-  std::string why = "nobody detected in the " + std::to_string(frames - ground.framesWithoutGround()) +
-                    " frames with a ground plane";
-  if (depth_only == frames - ground.framesWithoutGround())
+  std::string why = "nobody detected in the " + std::to_string(with_ground) + " frames with a ground plane";
+  if (depth_only_ == with_ground)
     why += "; every frame was classified on depth only (no colour, or colour darker than detector.min_luminance)";
   return why + "; is a person in view, 1.3-2.3 m tall (detector.min_height / max_height)? --all-candidates "
                "(detect) writes the candidates under the threshold";

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli.h"
+#include "detection_report.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
@@ -52,12 +53,12 @@ void addDetect(CLI::App& app, Global& global) {
     const std::size_t limit = a->flags.frameLimit();
     Progress progress("detecting", std::min(source->frameCount().value_or(0), limit), !global.quiet && !a->output.empty());
     Frame f;
-    std::size_t frames = 0, detections = 0, depth_only = 0;
-    detect::GroundReport ground;
+    std::size_t frames = 0;
+    DetectionReport report;
     std::vector<double> ms;
     while (frames < limit && source->next(f)) {
       const detect::DetectionResult r = detector.detect(f);
-      if (const std::string w = ground.add(r.ground, f.index); !w.empty()) progress.warn(w);
+      report.add(r, f.index, progress);
       if (r.ground.plane) {
         const Eigen::Vector3d n = r.ground.plane->normal();
         spdlog::debug("frame {}: ground {} (normal {:.3f},{:.3f},{:.3f}, camera {:.2f} m above it, {} inliers), {} candidates, {} people",
@@ -66,7 +67,6 @@ void addDetect(CLI::App& app, Global& global) {
       } else {
         spdlog::debug("frame {}: no ground ({})", f.index, r.ground.reason);
       }
-      depth_only += r.ground.plane && !r.image_used;  // frames without ground were not classified
       ms.push_back(r.profile.total_ms);
       DetectionFrame out = r.frame;
       out.sensor_id = f.frame_id;
@@ -74,7 +74,6 @@ void addDetect(CLI::App& app, Global& global) {
         out.detections.clear();
         for (const auto& cand : r.candidates) out.detections.push_back(cand.detection);
       }
-      detections += r.frame.detections.size();
       if (writer.isOpen()) writer.write(out);
       else std::cout << toJsonLine(out) << "\n";
       if (images) {
@@ -95,12 +94,14 @@ void addDetect(CLI::App& app, Global& global) {
     if (images) images->commit();
     if (writer.isOpen()) writer.commit();
     progress.finish();
-    spdlog::info("{} frames, {} people detected, median {:.1f} ms per frame; ground: {}{}{}", frames, detections,
+    const detect::GroundReport& ground = report.ground();
+    const std::size_t depth_only = report.depthOnlyFrames();
+    spdlog::info("{} frames, {} people detected, median {:.1f} ms per frame; ground: {}{}{}", frames, report.detections(),
                  median(ms), ground.summary(),
                  ground.framesWithoutGround() ? " (" + std::to_string(ground.framesWithoutGround()) + " frames without ground)"
                                               : std::string(),
                  depth_only ? ", depth only in " + std::to_string(depth_only) + " frames" : std::string());
-    if (const std::string hint = emptyRunHint(frames, detections, ground, depth_only); !hint.empty()) spdlog::warn("{}", hint);
+    if (const std::string hint = report.emptyHint(); !hint.empty()) spdlog::warn("{}", hint);
   });
 }
 

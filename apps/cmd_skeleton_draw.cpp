@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "detection_report.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
 #include "rgbd_people/detect/people_detector.h"
@@ -92,13 +93,12 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
     const std::size_t limit = a->flags.frameLimit();
     Progress progress("skeletons", std::min(source->frameCount().value_or(0), limit), !global.quiet);
     Frame f;
-    std::size_t frames = 0, people = 0, skeletons = 0, implausible = 0, depth_only = 0;
-    detect::GroundReport ground;
+    std::size_t frames = 0, skeletons = 0, implausible = 0;
+    DetectionReport report;
     std::vector<double> ms;
     while (frames < limit && source->next(f)) {
       const detect::DetectionResult r = detector.detect(f);
-      if (const std::string w = ground.add(r.ground, f.index); !w.empty()) progress.warn(w);
-      depth_only += r.ground.plane && !r.image_used;
+      report.add(r, f.index, progress);
       cv::Mat canvas = annotationCanvas(f);
       const Intrinsics& K = f.hasColor() ? f.color_intrinsics : f.depth_intrinsics;
       drawDetections(canvas, r.frame);
@@ -133,7 +133,6 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
       }
       line["skeletons"] = std::move(list);
       out.writeLine(line.dump());
-      people += r.frame.detections.size();
       skeletons += frame_skeletons;
       spdlog::debug("frame {} ({}): {} people, {} skeletons", f.index, f.source, r.frame.detections.size(), frame_skeletons);
       drawKey(canvas, skeletonKey());
@@ -144,9 +143,9 @@ void addSkeletonDraw(CLI::App& app, Global& global) {
     out.commit();
     images.commit();
     progress.finish();
-    if (const std::string hint = emptyRunHint(frames, people, ground, depth_only); !hint.empty()) spdlog::warn("{}", hint);
+    if (const std::string hint = report.emptyHint(); !hint.empty()) spdlog::warn("{}", hint);
     spdlog::info("{} frames, {} people, {} skeletons, {} with implausible bone lengths; median {:.1f} ms per skeleton",
-                 frames, people, skeletons, implausible, median(ms));
+                 frames, report.detections(), skeletons, implausible, median(ms));
   });
 }
 

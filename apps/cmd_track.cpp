@@ -13,6 +13,7 @@
 #include <set>
 
 #include "cli.h"
+#include "detection_report.h"
 #include "track_run.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/core/error.h"
@@ -42,7 +43,7 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   if (!a.video.empty()) video = std::make_unique<VideoWriter>(a.video, config.output);
   std::optional<ImageFolder> images;
   if (!a.images.empty()) images.emplace(a.images, a.force);
-  detect::GroundReport ground;
+  DetectionReport report;
   MotTrackFilter filter;  // what the MOT file reports: validated tracks, occluded ones included
   filter.include_new = false;
 
@@ -56,13 +57,11 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   while (s.frames < a.max_frames && source->next(f)) {
     // Detection, tracking, skeletons and (reid_track.enabled) re-identification of lost tracks.
     track::PipelineResult r = pipeline.process(f);
-    if (const std::string w = ground.add(r.detection.ground, f.index); !w.empty()) progress.warn(w);
-    s.depth_only += r.detection.ground.plane && !r.detection.image_used;
+    report.add(r.detection, f.index, progress);
     detect_ms.push_back(r.detect_ms);
     track_ms.push_back(r.track_ms);
     if (a.skeletons) skeleton_ms.push_back(r.skeleton_ms);
     s.skeletons += std::size_t(r.skeletons);
-    s.detections += r.detection.frame.detections.size();
     if (r.world_known) robot.push_back(r.world_from_camera.translation().head<2>());
     for (const Track& t : r.tracks.tracks)
       if (t.state == TrackState::Validated) ids.insert(t.id);
@@ -112,8 +111,10 @@ TrackRunSummary runTracking(const TrackRunArgs& a, const Config& config, bool qu
   s.median_skeleton_ms = median(skeleton_ms);
   s.tracks = ids.size();
   s.stats = pipeline.tracker().stats();
-  s.ground = ground.summary();
-  s.empty_hint = emptyRunHint(s.frames, s.detections, ground, s.depth_only);
+  s.detections = report.detections();
+  s.depth_only = report.depthOnlyFrames();
+  s.ground = report.ground().summary();
+  s.empty_hint = report.emptyHint();
   return s;
 }
 

@@ -31,7 +31,7 @@ struct TrackRunSummary {
   track::TrackerStats stats;
   std::size_t depth_only = 0;  ///< frames classified on depth only
   std::string ground;          ///< detect::GroundReport::summary()
-  std::string empty_hint;      ///< emptyRunHint(): why nobody was detected, else empty
+  std::string empty_hint;      ///< DetectionReport::emptyHint(): why nobody was detected, else empty
   cv::Mat annotated;  ///< the annotated frame with the most tracks (when args.annotated and video are set)
 };
 TrackRunSummary runTracking(const TrackRunArgs& args, const Config& config, bool quiet);

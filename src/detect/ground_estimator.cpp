@@ -75,14 +75,23 @@ void GroundOptions::validate() const {
 namespace rgbd_people::detect {
 
 std::string GroundReport::add(const GroundResult& ground, std::int64_t frame) {
-  ++frames_;
   ++counts_[toString(ground.status)];
-  if (ground.status != GroundStatus::NotFound) return "";
-  if (++without_ > 1) return "";
+  if (ground.status != GroundStatus::NotFound || framesWithoutGround() > 1) return "";
   return "frame " + std::to_string(frame) + ": no ground plane (" + ground.reason +
          "); nothing is detected without one: give the camera's height above the floor (--camera-height H "
          "[--camera-pitch DEG], config ground.camera_height) or the floor plane (--ground a,b,c,d); "
          "docs/detection-ground.md";
+}
+
+std::size_t GroundReport::frames() const {
+  std::size_t n = 0;
+  for (const auto& [name, count] : counts_) n += count;
+  return n;
+}
+
+std::size_t GroundReport::framesWithoutGround() const {
+  const auto it = counts_.find(toString(GroundStatus::NotFound));
+  return it == counts_.end() ? 0 : it->second;
 }
 
 std::string GroundReport::summary() const {

@@ -51,14 +51,13 @@ class GroundReport {
   /// Counts the frame's status; returns the warning on the first frame with status NotFound
   /// ("frame N: no ground plane (<reason>); nothing is detected without one: give ..."), else "".
   std::string add(const GroundResult& ground, std::int64_t frame);
-  std::size_t frames() const { return frames_; }
-  std::size_t framesWithoutGround() const { return without_; }
+  std::size_t frames() const;
+  std::size_t framesWithoutGround() const;
   /// "initialised 1, tracked 46, not_found 2" (statuses by name).
   std::string summary() const;
 
  private:
-  std::map<std::string, std::size_t> counts_;
-  std::size_t frames_ = 0, without_ = 0;
+  std::map<std::string, std::size_t> counts_;  ///< frames per status name
 };
 
 /// Estimates and tracks the ground plane over a sequence of frames. Deterministic (seeded RANSAC).
