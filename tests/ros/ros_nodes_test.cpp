@@ -10,6 +10,7 @@
 #include <random>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include <sensor_msgs/Image.h>
@@ -293,6 +294,37 @@ TEST(RosNodes, SkeletonsTravelFromTheDetectorToTheTracks) {
   EXPECT_GT(with_skeleton, visible / 2) << with_skeleton << " of " << visible << " associated tracks have a skeleton";
 }
 
+namespace {
+
+/// The sizes of the DetectionArrays arriving on /detections, in order (one detector, one array per
+/// frame fed).
+class DetectionSizes {
+ public:
+  explicit DetectionSizes(ros::NodeHandle& nh)
+      : sub_(nh.subscribe<rgbd_people_msgs::DetectionArray>("/detections", 100, [this](const rgbd_people_msgs::DetectionArray::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          sizes_.push_back(m->detections.size());
+        })) {}
+  bool connected() const { return sub_.getNumPublishers() > 0; }
+  /// The size of the i-th array, waiting for it up to 20 s; nullopt when it does not come.
+  std::optional<std::size_t> waitFor(std::size_t i) {
+    if (!Collector::waitFor([&] {
+          std::lock_guard<std::mutex> lock(mutex_);
+          return sizes_.size() > i;
+        }, 20.0))
+      return std::nullopt;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return sizes_[i];
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::size_t> sizes_;
+  ros::Subscriber sub_;
+};
+
+}  // namespace
+
 TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
   // ros/input: cloud, as from a driver's depth_registered/points: the same detections as the library
   // on the frames the cloud converts to.
@@ -310,13 +342,8 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   ros::Publisher points = nh.advertise<sensor_msgs::PointCloud2>("/cam1/points", 10);
-  std::mutex mutex;
-  std::vector<std::size_t> counts;
-  ros::Subscriber sub = nh.subscribe<rgbd_people_msgs::DetectionArray>("/detections", 100, [&](const rgbd_people_msgs::DetectionArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    counts.push_back(m->detections.size());
-  });
-  ASSERT_TRUE(Collector::waitFor([&] { return points.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; }, 20.0));
+  DetectionSizes got(nh);
+  ASSERT_TRUE(Collector::waitFor([&] { return points.getNumSubscribers() > 0 && got.connected(); }, 20.0));
   detect::PeopleDetector library(cfg.detector, cfg.ground);
   std::size_t expected_total = 0;
   for (std::size_t i = 0; i < cams[0].frames.size(); ++i) {
@@ -327,12 +354,9 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
     const std::size_t expected = library.detect(same).frame.detections.size();
     expected_total += expected;
     points.publish(cloud);
-    ASSERT_TRUE(Collector::waitFor([&] {
-      std::lock_guard<std::mutex> lock(mutex);
-      return counts.size() > i;
-    }, 20.0)) << "no detections for cloud " << i;
-    std::lock_guard<std::mutex> lock(mutex);
-    EXPECT_EQ(counts[i], expected) << "frame " << i;
+    const std::optional<std::size_t> size = got.waitFor(i);
+    ASSERT_TRUE(size) << "no detections for cloud " << i;
+    EXPECT_EQ(*size, expected) << "frame " << i;
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
   spinner.stop();
@@ -357,13 +381,8 @@ TEST(RosNodes, DetectorTakesTheGroundFromTf) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   Feeder feeder(nh, "cam1", cfg.ros.world_frame);
-  std::mutex mutex;
-  std::vector<std::size_t> counts;
-  ros::Subscriber sub = nh.subscribe<rgbd_people_msgs::DetectionArray>("/detections", 100, [&](const rgbd_people_msgs::DetectionArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    counts.push_back(m->detections.size());
-  });
-  ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && sub.getNumPublishers() > 0; }, 20.0));
+  DetectionSizes got(nh);
+  ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && got.connected(); }, 20.0));
   detect::PeopleDetector library(cfg.detector, cfg.ground);
   std::size_t expected_total = 0;
   for (std::size_t i = 0; i < cams[0].frames.size(); ++i) {
@@ -376,12 +395,9 @@ TEST(RosNodes, DetectorTakesTheGroundFromTf) {
     EXPECT_EQ(library.detect(f).frame.detections.size(), 0u) << "the floor must not be estimable here";
     expected_total += expected;
     feeder.publish(cams[0].frames[i]);
-    ASSERT_TRUE(Collector::waitFor([&] {
-      std::lock_guard<std::mutex> lock(mutex);
-      return counts.size() > i;
-    }, 20.0)) << "no detections for frame " << i;
-    std::lock_guard<std::mutex> lock(mutex);
-    EXPECT_EQ(counts[i], expected) << "frame " << i;
+    const std::optional<std::size_t> size = got.waitFor(i);
+    ASSERT_TRUE(size) << "no detections for frame " << i;
+    EXPECT_EQ(*size, expected) << "frame " << i;
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
   spinner.stop();
