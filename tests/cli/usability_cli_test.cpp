@@ -352,5 +352,5 @@ TEST(Usability, MountScenariosNeedTheCameraHeight) {
   EXPECT_EQ(j["variants"][0]["group"], "ground");
   const double with_mount = j["variants"][0]["2d"]["mota"].get<double>();
   EXPECT_LT(without_mount, 0.1);
-  EXPECT_GT(with_mount, 0.5);
+  EXPECT_GT(with_mount, 0.62);  // 67.0 % on this reduced run (QVGA, 30 frames per video); 65.8 % on the full suite
 }
