@@ -70,7 +70,7 @@ struct DetectorFlags {
   static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Applies `--topics depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f` (any subset, an
+/// Applies `--topics depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,imu=/g,truth=/f` (any subset, an
 /// empty value clears a topic, e.g. "color=" for depth-only bags) onto the ros section's bag_*_topic
 /// values (docs/ros-bags.md). Throws Error("--topics ...") for an unknown key or a missing '='.
 void applyBagTopics(const std::string& spec, RosOptions& ros);

@@ -44,7 +44,7 @@ void SourceFlags::add(CLI::App& app, bool with_max_frames) {
   app.add_option("--associations", associations, "TUM RGB-D associations file for an image-pair folder");
   app.add_flag("--rotate90", rotate90, "disparity PGM: undo the Freiburg sensors' 90 degree mounting");
   app.add_option("--topics", topics,
-                 "ROS bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e (defaults: ros.bag_*_topic; "
+                 "ROS bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,imu=/f (defaults: ros.bag_*_topic; "
                  "docs/ros-bags.md)");
   if (with_max_frames) app.add_option("--max-frames", max_frames, "read at most this many frames (0: all)");
 }
@@ -100,7 +100,8 @@ void applyBagTopics(const std::string& spec, RosOptions& ros) {
     else if (key == "points") ros.bag_points_topic = topic;
     else if (key == "odometry" || key == "odom") ros.bag_odometry_topic = topic;
     else if (key == "truth") ros.bag_truth_topic = topic;
-    else throw Error(source, "unknown key '" + key + "' (expected depth, color, camera_info, points, odometry or truth)");
+    else if (key == "imu") ros.bag_imu_topic = topic;
+    else throw Error(source, "unknown key '" + key + "' (expected depth, color, camera_info, points, odometry, imu or truth)");
   }
   ros.validate();
 }

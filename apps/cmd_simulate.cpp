@@ -37,7 +37,7 @@ void addSimulate(CLI::App& app, Global& global) {
                   "recording (a recording folder) | bag (a ROS 1 bag, docs/ros-bags.md); default: bag when --output "
                   "ends in .bag")
       ->check(CLI::IsMember({"recording", "bag"}));
-  cmd->add_option("--topics", a->topics, "bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,truth=/f");
+  cmd->add_option("--topics", a->topics, "bag topics: depth=/a,color=/b,camera_info=/c,points=/d,odometry=/e,imu=/g,truth=/f");
   cmd->add_flag("--list", a->list, "list the built-in scenarios and exit");
   cmd->add_flag("--print", a->print, "print the scenario as a scenario file (YAML) and exit");
   cmd->add_flag("--force", a->force, "replace --output even when it is a folder with other things than a recording");

@@ -29,19 +29,30 @@ endif()
 message(STATUS "ROS 1 found: building the ROS nodes and bag support (docs/ros.md)")
 
 # ---- messages: gencpp called directly, one call per .msg ------------------------------------------
-set(msg_dir ${CMAKE_CURRENT_SOURCE_DIR}/rgbd_people_msgs/msg)
+# rgbd_people_msgs, and the standard people messages that ROS tools consume (people_msgs,
+# spencer_tracking_msgs, vision_msgs: not packaged by Debian, so generated here from definitions
+# field for field identical to the upstream packages'; tests/ros checks every md5sum).
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
-file(GLOB msg_files CONFIGURE_DEPENDS ${msg_dir}/*.msg)
+set(rgbdp_msg_packages rgbd_people_msgs standard_msgs/people_msgs standard_msgs/spencer_tracking_msgs standard_msgs/vision_msgs)
+set(msg_includes -I std_msgs:/usr/share/std_msgs/msg -I geometry_msgs:/usr/share/geometry_msgs/msg
+                 -I sensor_msgs:/usr/share/sensor_msgs/msg)
+foreach(rel ${rgbdp_msg_packages})
+  get_filename_component(pkg ${rel} NAME)
+  list(APPEND msg_includes -I ${pkg}:${CMAKE_CURRENT_SOURCE_DIR}/${rel}/msg)
+endforeach()
 set(msg_headers)
-foreach(msg ${msg_files})
-  get_filename_component(name ${msg} NAME_WE)
-  set(header ${gen_root}/rgbd_people_msgs/${name}.h)
-  add_custom_command(OUTPUT ${header}
-    COMMAND /usr/bin/python3 ${RGBDP_GENCPP} ${msg} -p rgbd_people_msgs -o ${gen_root}/rgbd_people_msgs
-            -e /usr/share/gencpp -I rgbd_people_msgs:${msg_dir} -I std_msgs:/usr/share/std_msgs/msg
-            -I geometry_msgs:/usr/share/geometry_msgs/msg
-    DEPENDS ${msg_files} COMMENT "gencpp ${name}.msg" VERBATIM)
-  list(APPEND msg_headers ${header})
+foreach(rel ${rgbdp_msg_packages})
+  get_filename_component(pkg ${rel} NAME)
+  set(msg_dir ${CMAKE_CURRENT_SOURCE_DIR}/${rel}/msg)
+  file(GLOB msg_files CONFIGURE_DEPENDS ${msg_dir}/*.msg)
+  foreach(msg ${msg_files})
+    get_filename_component(name ${msg} NAME_WE)
+    set(header ${gen_root}/${pkg}/${name}.h)
+    add_custom_command(OUTPUT ${header}
+      COMMAND /usr/bin/python3 ${RGBDP_GENCPP} ${msg} -p ${pkg} -o ${gen_root}/${pkg} -e /usr/share/gencpp ${msg_includes}
+      DEPENDS ${msg_files} COMMENT "gencpp ${pkg}/${name}.msg" VERBATIM)
+    list(APPEND msg_headers ${header})
+  endforeach()
 endforeach()
 add_custom_target(rgbd_people_msgs_gen DEPENDS ${msg_headers})
 
@@ -115,10 +126,13 @@ if(ros_srcs AND TARGET rgbd_people_bag)
   if(TARGET rgbd_people_nodelets AND NOT IS_SYMLINK ${pkg_share}/lib/librgbd_people_nodelets.so)
     file(CREATE_LINK ${CMAKE_CURRENT_BINARY_DIR}/librgbd_people_nodelets.so ${pkg_share}/lib/librgbd_people_nodelets.so SYMBOLIC)
   endif()
-  # The messages as a ROS package too (rosbag / rostopic echo of rgbd_people_msgs types).
-  if(NOT IS_SYMLINK ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people_msgs)
-    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/rgbd_people_msgs ${CMAKE_CURRENT_BINARY_DIR}/share/rgbd_people_msgs SYMBOLIC)
-  endif()
+  # The message packages as ROS packages too (rosbag / rostopic echo of their types).
+  foreach(rel ${rgbdp_msg_packages})
+    get_filename_component(pkg ${rel} NAME)
+    if(NOT IS_SYMLINK ${CMAKE_CURRENT_BINARY_DIR}/share/${pkg})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${rel} ${CMAKE_CURRENT_BINARY_DIR}/share/${pkg} SYMBOLIC)
+    endif()
+  endforeach()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in AND TARGET rgbd_people_nodelets)
     file(GENERATE OUTPUT ${pkg_share}/nodelet_plugins.xml
          INPUT ${CMAKE_CURRENT_SOURCE_DIR}/nodelet_plugins.xml.in)

@@ -13,6 +13,7 @@
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"
 #include "rgbd_people_ros/params.h"
+#include "rgbd_people_ros/standard_msgs.h"
 
 #include <optional>
 
@@ -33,6 +34,16 @@ DetectorCore::DetectorCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const int q = config_->ros.queue_size;
   detections_pub_ = nh_.advertise<rgbd_people_msgs::DetectionArray>("detections", std::uint32_t(q));
   if (config_->ros.debug_image) debug_pub_ = nh_.advertise<sensor_msgs::Image>("debug_image", 1);
+  if (!config_->ros.imu_topic.empty()) {
+    gravity_ = std::make_unique<GravityFilter>(config_->ros.imu_window, config_->ros.imu_topic);
+    if (!tf_buffer_) {
+      tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
+    }
+    imu_sub_ = nh_.subscribe<sensor_msgs::Imu>(config_->ros.imu_topic, 200, &DetectorCore::onImu, this);
+  }
+  if (config_->ros.standard_messages)
+    detected_persons_pub_ = nh_.advertise<spencer_tracking_msgs::DetectedPersons>("detected_persons", std::uint32_t(q));
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   if (config_->ros.input == RosInput::Cloud) {
     cloud_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>("points", std::uint32_t(q), &DetectorCore::onCloud, this, hints);
@@ -85,13 +96,44 @@ void DetectorCore::convertAndProcess(const std::function<Frame()>& convert) {
   process(frame);
 }
 
+void DetectorCore::onImu(const sensor_msgs::Imu::ConstPtr& imu) {
+  std::lock_guard<std::mutex> lock(imu_mutex_);
+  imu_frame_ = imu->header.frame_id;
+  const auto& a = imu->linear_acceleration;
+  gravity_->add(toSeconds(imu->header.stamp), Eigen::Vector3d(a.x, a.y, a.z));
+}
+
+std::optional<Eigen::Vector3d> DetectorCore::gravityAt(const Frame& frame) {
+  std::optional<Eigen::Vector3d> up;
+  std::string imu_frame;
+  {
+    std::lock_guard<std::mutex> lock(imu_mutex_);
+    up = gravity_->upAt(frame.stamp);
+    gravity_->dropBefore(frame.stamp - 1.0);  // keep a second for frames that arrive late
+    imu_frame = imu_frame_;
+  }
+  if (!up || imu_frame.empty() || imu_frame == frame.frame_id) return up;
+  try {
+    const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(frame.frame_id, imu_frame, toRosTime(frame.stamp),
+                                                                          ros::Duration(config_->ros.tf_timeout));
+    return Pose(poseFromTransform(t.transform, "tf " + frame.frame_id + " <- " + imu_frame)).linear() * *up;
+  } catch (const std::exception& e) {
+    if (!imu_tf_warned_)
+      ROS_WARN_STREAM("rgbd_people detector: no transform " << frame.frame_id << " <- " << imu_frame << " (" << e.what()
+                                                            << "); the IMU's gravity is not used");
+    imu_tf_warned_ = true;
+    return std::nullopt;
+  }
+}
+
 void DetectorCore::process(Frame& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
   frame.index = next_index_++;
+  if (gravity_) frame.up = gravityAt(frame);
   // ~ground_frame: the floor is that frame's z = 0 plane; in the camera frame its normal is the third
   // row of R (T_ground_camera = [R | t]) and its offset t_z (the camera's height above it).
   std::optional<GroundPlane> from_tf;
-  if (tf_buffer_) {
+  if (!ground_frame_.empty()) {
     try {
       const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(
           ground_frame_, frame.frame_id, toRosTime(frame.stamp), ros::Duration(config_->ros.tf_timeout));
@@ -138,6 +180,8 @@ void DetectorCore::process(Frame& frame) {
   // Published as a shared pointer to const: subscribers in the same process (nodelets) get this very
   // object, without serialisation.
   detections_pub_.publish(rgbd_people_msgs::DetectionArray::ConstPtr(msg));
+  if (detected_persons_pub_ && detected_persons_pub_.getNumSubscribers() > 0)
+    detected_persons_pub_.publish(boost::make_shared<spencer_tracking_msgs::DetectedPersons>(toDetectedPersons(*msg)));
   if (debug_pub_ && debug_pub_.getNumSubscribers() > 0 && frame.hasColor()) {
     cv::Mat image = frame.color.clone();
     drawDetections(image, r.frame);

@@ -45,6 +45,8 @@ std_msgs::ColorRGBA idColor(int id) {
 
 }  // namespace
 
+double trackBoxHeight(double height) { return height > 0.5 ? height : 1.7; }
+
 double minConfidence(const DetectorOptions& d) {
   return d.imageThreshold();
 }
@@ -261,11 +263,11 @@ visualization_msgs::MarkerArray TrackMarkers::update(const rgbd_people_msgs::Tra
       trajectories_.erase(t.id);
       continue;
     }
-    const double h = t.height > 0.5 ? t.height : 1.7;
+    const double h = trackBoxHeight(t.height);
     visualization_msgs::Marker box = base(t, "boxes", visualization_msgs::Marker::CUBE);
     box.pose.position = t.position;
     box.pose.position.z = h / 2;
-    box.scale.x = box.scale.y = 0.5;
+    box.scale.x = box.scale.y = kTrackBoxWidth;
     box.scale.z = h;
     if (t.state == rgbd_people_msgs::Track::OCCLUDED || t.state == rgbd_people_msgs::Track::NEW) box.color.a = 0.3f;
     out.markers.push_back(box);

@@ -8,6 +8,7 @@
 #include "rgbd_people/core/error.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/params.h"
+#include "rgbd_people_ros/standard_msgs.h"
 
 namespace rgbd_people::ros_adapter {
 
@@ -23,6 +24,12 @@ TrackerCore::TrackerCore(ros::NodeHandle nh, ros::NodeHandle private_nh)
   // the outgoing queue holds as many as the incoming one.
   tracks_pub_ = nh_.advertise<rgbd_people_msgs::TrackArray>("tracks", std::uint32_t(10 * q));
   if (config_->ros.markers) markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("markers", q);
+  if (config_->ros.standard_messages) {
+    people_pub_ = nh_.advertise<people_msgs::People>("people", std::uint32_t(10 * q));
+    measurements_pub_ = nh_.advertise<people_msgs::PositionMeasurementArray>("people_tracker_measurements", std::uint32_t(10 * q));
+    tracked_persons_pub_ = nh_.advertise<spencer_tracking_msgs::TrackedPersons>("tracked_persons", std::uint32_t(10 * q));
+    detections_3d_pub_ = nh_.advertise<vision_msgs::Detection3DArray>("detections_3d", std::uint32_t(10 * q));
+  }
   std::vector<std::string> inputs{"detections"};
   std::vector<std::string> extra;
   if (pnh_.getParam("inputs", extra) && !extra.empty()) inputs = extra;
@@ -111,6 +118,20 @@ void TrackerCore::onIdle(const ros::WallTimerEvent&) {
   release(fuser_->flush());
 }
 
+// Called with mutex_ held. Each message is built only when somebody listens (except the
+// measurements' initialization flags, which must see every update).
+void TrackerCore::publishStandard(const TrackFrame& tf) {
+  const std::string& world = config_->ros.world_frame;
+  const double threshold = minConfidence(config_->detector);
+  if (people_pub_.getNumSubscribers() > 0) people_pub_.publish(boost::make_shared<people_msgs::People>(toPeople(tf, world, threshold)));
+  auto measurements = boost::make_shared<people_msgs::PositionMeasurementArray>(toPositionMeasurements(tf, world, threshold, measured_ids_));
+  if (measurements_pub_.getNumSubscribers() > 0) measurements_pub_.publish(measurements);
+  if (tracked_persons_pub_.getNumSubscribers() > 0)
+    tracked_persons_pub_.publish(boost::make_shared<spencer_tracking_msgs::TrackedPersons>(toTrackedPersons(tf, world)));
+  if (detections_3d_pub_.getNumSubscribers() > 0)
+    detections_3d_pub_.publish(boost::make_shared<vision_msgs::Detection3DArray>(toDetection3DArray(tf, world, threshold)));
+}
+
 // Called with mutex_ held.
 void TrackerCore::release(std::vector<track::TrackerInput> ready) {
   for (track::TrackerInput& in : ready) {
@@ -133,6 +154,7 @@ void TrackerCore::release(std::vector<track::TrackerInput> ready) {
     else if (config_->ros.markers)
       markers_.update(*out);  // keep the trajectories for a later subscriber
     tracks_pub_.publish(rgbd_people_msgs::TrackArray::ConstPtr(out));
+    if (config_->ros.standard_messages) publishStandard(tf);
   }
 }
 

@@ -457,11 +457,20 @@ bool track(const Context& c, const std::vector<Eigen::Vector3f>& pts, const Plan
 
 }  // namespace
 
-GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points) {
+GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d* measured_up) {
   GroundResult r;
-  // A given mount says where up is; otherwise the configured expected up direction.
-  const Eigen::Vector3d up =
-      mount_ ? mount_->normal() : Eigen::Vector3d(options_.up_x, options_.up_y, options_.up_z).normalized();
+  if (measured_up && (!measured_up->allFinite() || measured_up->norm() < 1e-6))
+    throw Error("ground", "measured up direction is not a finite non-zero vector (IMU)");
+  // The measured up (gravity) first; else a given mount says where up is; else the configured one.
+  // With both, the mount's plane takes its tilt from gravity and its height from camera_height.
+  std::optional<GroundPlane> mount = mount_;
+  if (measured_up && mount) {
+    const Eigen::Vector3d n = measured_up->normalized();
+    mount = GroundPlane(n.x(), n.y(), n.z(), options_.camera_height, "ground");
+  }
+  const Eigen::Vector3d up = measured_up ? measured_up->normalized()
+                             : mount_   ? mount_->normal()
+                                        : Eigen::Vector3d(options_.up_x, options_.up_y, options_.up_z).normalized();
   Context c{options_, up, std::cos(options_.max_tilt_deg * kDegToRad), 0, 0};
   for (const auto& p : points) c.finite += p.allFinite();
   c.min_support = std::max(options_.min_inliers, int(std::ceil(options_.min_inlier_fraction * double(c.finite))));
@@ -488,10 +497,10 @@ GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points)
     return r;
   }
   auto mountResult = [&](const std::string& why) {
-    const Fit f = supportOf(*mount_);
+    const Fit f = supportOf(*mount);
     r = GroundResult{};
     r.status = GroundStatus::Mount;
-    r.plane = *mount_;
+    r.plane = *mount;
     r.inliers = f.inliers;
     r.rms = f.rms;
     r.reason = why;
@@ -516,10 +525,10 @@ GroundResult GroundEstimator::update(const std::vector<Eigen::Vector3f>& points)
   auto init = [&](const std::string& prefix) -> GroundResult {
     plane_.reset();
     kept_frames_ = 0;
-    if (mount_) {  // the mount is the prior: refine it where floor points are visible, else use it
+    if (mount) {  // the mount is the prior: refine it where floor points are visible, else use it
       Fit f;
       std::string why;
-      if (!track(c, points, fromGroundPlane(*mount_, c.up), f, why))
+      if (!track(c, points, fromGroundPlane(*mount, c.up), f, why))
         return mountResult(prefix + "no floor near the mount's plane (" + why.substr(why.find(':') + 2) + ")");
       fill(f, GroundStatus::Initialised);
       r.reason = prefix + "refined from the mount";

@@ -437,7 +437,8 @@ DetectionResult PeopleDetector::detect(const Frame& frame, const GroundPlane* gi
     result.ground.status = GroundStatus::Given;
     result.ground.plane = *given_ground;
   } else {
-    result.ground = im.ground.update(im.cloud);
+    const bool gravity = frame.up && im.ground.options().use_gravity;
+    result.ground = im.ground.update(im.cloud, gravity ? &*frame.up : nullptr);
   }
   result.frame.ground = toString(result.ground.status);
   if (!result.ground.plane) {

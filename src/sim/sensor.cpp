@@ -1,6 +1,7 @@
 // Kinect v1 sensor model (docs/simulator-sensor.md, "Sensor model").
 #include "rgbd_people/sim/sensor.h"
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include <algorithm>
@@ -55,6 +56,7 @@ void SensorOptions::validate() const {
   need(finite(mount_height), "mount_height", "must be finite");
   need(finite(mount_forward), "mount_forward", "must be finite");
   need(finite(mount_tilt_deg) && std::abs(mount_tilt_deg) < 90, "mount_tilt_deg", "must lie in (-90, 90)");
+  need(finite(imu_noise_deg) && imu_noise_deg >= 0 && imu_noise_deg < 45, "imu_noise_deg", "must lie in [0, 45)");
   need(finite(odom_trans_noise) && odom_trans_noise >= 0, "odom_trans_noise", "must not be negative");
   need(finite(odom_rot_noise) && odom_rot_noise >= 0, "odom_rot_noise", "must not be negative");
   need(finite(odom_heading_noise) && odom_heading_noise >= 0, "odom_heading_noise", "must not be negative");
@@ -118,7 +120,8 @@ KinectSensor::KinectSensor(const SensorOptions& options) : KinectSensor(options,
 
 KinectSensor::KinectSensor(const SensorOptions& options, const IoOptions& io)
     : options_(options), disparity_a_(io.disparity_a), disparity_b_(io.disparity_b),
-      disparity_invalid_(io.disparity_invalid), rng_(static_cast<std::uint64_t>(options.seed)) {
+      disparity_invalid_(io.disparity_invalid), rng_(static_cast<std::uint64_t>(options.seed)),
+      imu_rng_(static_cast<std::uint64_t>(options.seed) * 7919u + 13u) {
   options_.validate();
   need(std::isfinite(io.disparity_a) && io.disparity_a != 0 && std::isfinite(io.disparity_b), "io.disparity_a/b",
        "must be finite and a non-zero");
@@ -236,6 +239,13 @@ SimulatedFrame KinectSensor::capture(const Scene& scene, const std::vector<Primi
   f.frame.depth_intrinsics = intrinsics_;
   f.frame.sensor_pose = T_world_camera;
   f.frame.odometry = odometry;
+  if (options_.imu) {  // world up (z) in the camera frame, tilted by the accelerometer's error
+    const Eigen::Vector3d up = T_world_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+    std::normal_distribution<double> tilt(0.0, options_.imu_noise_deg * M_PI / 180.0);
+    const Eigen::Vector3d axis = up.cross(Eigen::Vector3d(tilt(imu_rng_), tilt(imu_rng_), tilt(imu_rng_)));
+    const double angle = axis.norm();
+    f.frame.up = angle > 0 ? Eigen::AngleAxisd(angle, axis / angle) * up : up;
+  }
   // Hand the render's images over (the next render allocates new ones).
   f.true_depth = render_.depth;
   f.person = render_.person;

@@ -85,9 +85,10 @@ std::shared_ptr<const reid::Signature> detectionSignature(const Detection& d, co
 }
 
 /// `mount`: the detector is given the scenario's camera mount (its sensor.mount_height and
-/// mount_tilt_deg overrides) as `--camera-height` / `--camera-pitch` would (the mount-like suite).
+/// mount_tilt_deg overrides) as `--camera-height` / `--camera-pitch` would (the mount-like suite);
+/// `mount_pitch` false: only the height (the tilt then comes from the frames' IMU, sensor.imu).
 DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64_t seed, std::size_t frames,
-                          bool with_signatures = false, bool mount = false) {
+                          bool with_signatures = false, bool mount = false, bool mount_pitch = true) {
   DetectedVideo out;
   out.video = v;
   const sim::Scenario scenario = sim::scenario(v.scenario, seed);
@@ -95,7 +96,7 @@ DetectedVideo detectVideo(const SuiteVideo& v, const Config& config, std::uint64
   Config detect_only = config;  // the tracks are replayed later (replay): no linking here
   if (mount) {
     detect_only.ground.camera_height = world.config().sensor.mount_height;
-    detect_only.ground.camera_pitch_deg = -world.config().sensor.mount_tilt_deg;
+    if (mount_pitch) detect_only.ground.camera_pitch_deg = -world.config().sensor.mount_tilt_deg;
   }
   detect_only.reid_track.enabled = false;
   track::TrackingPipeline pipeline(detect_only);
@@ -244,6 +245,7 @@ struct Variant {
   bool same_as_full = false;  // a sweep point at the full method's own value: its scores are copied
   bool reid = false;      // the tracker's output goes through the track linker
   bool mount = false;     // the detector is given each scenario's camera mount (detectVideo)
+  bool mount_pitch = true;  // ... its pitch too (else only the height)
 };
 
 std::vector<Variant> variants(const Config& full, const std::string& ablations, bool reid, const std::string& suite) {
@@ -253,6 +255,12 @@ std::vector<Variant> variants(const Config& full, const std::string& ablations, 
     Variant m{"ground", "camera mount given (--camera-height, --camera-pitch)", "", 0, [](Config&) {}, true};
     m.mount = true;
     v.push_back(m);
+    // What a robot with an accelerometer in its camera knows: the height, and the tilt from gravity.
+    Variant g{"ground", "camera height given, tilt from an IMU (--camera-height, sensor_msgs/Imu)", "", 0,
+              [](Config& c) { c.sensor.imu = true; }, true};
+    g.mount = true;
+    g.mount_pitch = false;
+    v.push_back(g);
   }
   if (reid) {
     v.push_back({"reid", "re-identification (" + full.reid.method + ")", "", 0, [](Config&) {}, false, false, true});
@@ -511,12 +519,13 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
   }
 
   // Stage 1: simulate and detect every video with the full method's detector.
-  auto detectAll = [&](const Config& c, const std::string& what, bool mount = false) {
+  auto detectAll = [&](const Config& c, const std::string& what, bool mount = false, bool mount_pitch = true) {
     std::vector<DetectedVideo> detected(videos.size());
     std::atomic<std::size_t> done{0};
     std::mutex m;
     parallelFor(videos.size(), options.jobs, [&](std::size_t i) {
-      detected[i] = detectVideo(videos[i], c, options.seed, options.frames, options.reid && &c == &config, mount);
+      detected[i] = detectVideo(videos[i], c, options.seed, options.frames, options.reid && &c == &config, mount,
+                                 mount_pitch);
       std::lock_guard<std::mutex> lock(m);
       log(what + ": " + videos[i].scenario + " (" + std::to_string(detected[i].truth.size()) + " frames, " +
           std::to_string(++done) + "/" + std::to_string(videos.size()) + ")");
@@ -554,7 +563,7 @@ TrackingSuiteResult runTrackingSuite(const Config& config, const TrackingSuiteOp
     Config c = config;
     var.apply(c);
     std::vector<DetectedVideo> redetected;
-    if (var.detector) redetected = detectAll(c, var.name, var.mount);
+    if (var.detector) redetected = detectAll(c, var.name, var.mount, var.mount_pitch);
     const std::vector<DetectedVideo>& src = var.detector ? redetected : base;
     VariantScore vs;
     vs.group = var.group;
@@ -734,19 +743,31 @@ std::string trackingReportMarkdown(const TrackingSuiteResult& r) {
       << " usable signatures (median " << r.signature_ms << " ms each), " << r.signature_misses
       << " detections without a usable view.\n";
   }
-  for (const VariantScore& v : r.variants) {
-    if (v.group != "ground") continue;
+  std::vector<const VariantScore*> ground;
+  for (const VariantScore& v : r.variants)
+    if (v.group == "ground") ground.push_back(&v);
+  if (!ground.empty()) {
     s << "\n## With the camera's mount given (issue 27)\n\nThe same videos detected with `--camera-height H "
-      << "--camera-pitch P` of each video's mount (docs/detection-ground.md).\n\n"
+      << "--camera-pitch P` of each video's mount, and with only `--camera-height H` and the tilt from the camera's "
+      << "accelerometer (a sensor_msgs/Imu topic; simulated with a 0.5 deg tilt error; docs/detection-ground.md).\n\n"
       << "| | 2D MOTA | 2D recall | FP | ID sw. | IDF1 | 3D MOTA | 3D MOTP |\n|---|---|---|---|---|---|---|---|\n";
-    for (const VariantScore* x : {&full, &v})
-      s << "| " << (x == &full ? std::string("without the mount") : v.name) << " | " << pct(x->d2.mota) << " | "
+    std::vector<const VariantScore*> rows{&full};
+    rows.insert(rows.end(), ground.begin(), ground.end());
+    for (const VariantScore* x : rows)
+      s << "| " << (x == &full ? std::string("without the mount") : x->name) << " | " << pct(x->d2.mota) << " | "
         << pct(x->d2.recall) << " | " << x->d2.fp << " | " << x->d2.idsw << " | " << pct(x->d2.idf1) << " | "
         << pct(x->d3.mota) << " | " << metres(x->d3.motp) << " |\n";
-    s << "\n| video | without: 2D MOTA | with the mount: 2D MOTA | 3D MOTA |\n|---|---|---|---|\n";
-    for (std::size_t i = 0; i < v.videos.size() && i < full.videos.size(); ++i)
-      s << "| " << v.videos[i].video.scenario << " | " << pct(full.videos[i].d2.mota) << " | " << pct(v.videos[i].d2.mota)
-        << " | " << pct(v.videos[i].d3.mota) << " |\n";
+    s << "\n| video | without: 2D MOTA";
+    for (std::size_t k = 0; k < ground.size(); ++k) s << " | " << (k == 0 ? "mount given" : "height + IMU") << ": 2D MOTA | 3D MOTA";
+    s << " |\n|---|---";
+    for (std::size_t k = 0; k < ground.size(); ++k) s << "|---|---";
+    s << "|\n";
+    for (std::size_t i = 0; i < full.videos.size(); ++i) {
+      s << "| " << full.videos[i].video.scenario << " | " << pct(full.videos[i].d2.mota);
+      for (const VariantScore* g : ground)
+        if (i < g->videos.size()) s << " | " << pct(g->videos[i].d2.mota) << " | " << pct(g->videos[i].d3.mota);
+      s << " |\n";
+    }
   }
   if (!mount_suite) {
   s << "\n## By video (thesis Table 3.4)\n\n" << kHead;

@@ -64,8 +64,9 @@ TEST(Usability, EveryDetectingCommandTakesTheDetectorAndGroundOptions) {
     for (const char* option : {"--ground", "--camera-height", "--camera-pitch", "--camera-roll", "--svm",
                                "--min-confidence", "--intrinsics", "--intrinsics-file", "--topics"})
       EXPECT_NE(help.out.find(option), std::string::npos) << cmd << " lacks " << option;
-    if (std::string(cmd) != "bench detect")  // its --frames counts the frames per input
+    if (std::string(cmd) != "bench detect") {  // its --frames counts the frames per input
       EXPECT_NE(help.out.find("--max-frames"), std::string::npos) << cmd;
+    }
   }
   // And they act: with no floor to be found, the mount gives the ground and the person is found.
   const std::string rec = usabilityRecording(), dir = rgbd_people::test::tempDir();
@@ -348,9 +349,12 @@ TEST(Usability, MountScenariosNeedTheCameraHeight) {
   ASSERT_EQ(suite.status, 0) << suite.err;
   const auto j = nlohmann::json::parse(suite.out);
   const double without_mount = j["overall"]["mota"].get<double>();
-  ASSERT_EQ(j["variants"].size(), 1u);
+  ASSERT_EQ(j["variants"].size(), 2u);
   EXPECT_EQ(j["variants"][0]["group"], "ground");
+  EXPECT_EQ(j["variants"][1]["group"], "ground");
   const double with_mount = j["variants"][0]["2d"]["mota"].get<double>();
+  const double with_imu = j["variants"][1]["2d"]["mota"].get<double>();  // height given, tilt from gravity
   EXPECT_LT(without_mount, 0.1);
   EXPECT_GT(with_mount, 0.62);  // 67.0 % on this reduced run (QVGA, 30 frames per video); 65.8 % on the full suite
+  EXPECT_GT(with_imu, 0.61);    // 66.0 % on this reduced run
 }

@@ -663,6 +663,43 @@ TEST(GroundMount, OptionsAreChecked) {
   }
 }
 
+// Gravity (an IMU's up direction, Frame::up): the mount's tilt, or the centre of the search.
+TEST(GroundGravity, AnImuGivesTheMountItsTilt) {
+  // The user gives only the height; the camera is pitched 20 degrees down and rolled 5.
+  const Pose T = cameraPose(1.3, 20.0, 5.0);
+  const GroundPlane truth = planeInCamera(T);
+  const Cloud cloud = floorlessRoom(4).view(T);
+  GroundEstimator level(mount(1.3, 0.0));
+  const GroundResult wrong = level.update(cloud);
+  EXPECT_EQ(wrong.status, GroundStatus::Mount);
+  EXPECT_GT(angleDeg(*wrong.plane, truth), 19.0);
+  GroundEstimator g(mount(1.3, 0.0));
+  const Eigen::Vector3d up = truth.normal();
+  const GroundResult r = g.update(cloud, &up);
+  EXPECT_EQ(r.status, GroundStatus::Mount) << r.reason;
+  EXPECT_PLANE_NEAR(r, truth, 1e-6, 1e-9);
+  // use_gravity is the detector's switch; the estimator takes what it is given. Bad vectors: Error.
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero(), nan(NAN, 0, 0);
+  EXPECT_THROW(g.update(cloud, &zero), Error);
+  EXPECT_THROW(g.update(cloud, &nan), Error);
+}
+
+TEST(GroundGravity, AnImuCentresTheSearchOfASteepCamera) {
+  // 45 degrees down: beyond max_tilt_deg (35) around the default up, so no floor is accepted; the
+  // measured up puts the search where the floor is.
+  const Pose T = cameraPose(1.4, 45.0);
+  SceneBuilder s = room(6);
+  const Cloud cloud = s.view(T, 0.01);
+  const GroundResult none = GroundEstimator().update(cloud);
+  EXPECT_FALSE(none.plane && angleDeg(*none.plane, planeInCamera(T)) < 2.0) << "found without gravity";
+  GroundEstimator g;
+  const Eigen::Vector3d up = (planeInCamera(T).normal() + Eigen::Vector3d(0.01, 0.0, -0.01)).normalized();  // 0.8 deg off
+  const GroundResult r = g.update(cloud, &up);
+  ASSERT_EQ(r.status, GroundStatus::Initialised) << r.reason;
+  EXPECT_PLANE_NEAR(r, planeInCamera(T), 1.0, 0.02);
+  EXPECT_EQ(g.update(cloud, &up).status, GroundStatus::Tracked);
+}
+
 TEST(GroundReport, WarnsOnceAndCountsFramesWithoutGround) {
   GroundReport report;
   GroundResult found;

@@ -93,7 +93,7 @@ TEST(RosBagCli, TopicErrorsAreOneLine) {
   r = runCli("-q track " + bag + " --topics deep=/x");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "rgbd-people: error: --topics deep=/x: unknown key 'deep' (expected depth, color, camera_info, points, "
-                   "odometry or truth)\n");
+                   "odometry, imu or truth)\n");
   r = runCli("-q simulate --scenario ktp-still --frames 2 --format recording --topics depth=/d -o " + dir + "/x");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--topics is for --format bag"), std::string::npos) << r.err;
@@ -164,6 +164,40 @@ TEST(RosBagCli, DetectOnARobotsBagWithOnlyTheCameraHeight) {
   }
   EXPECT_EQ(frames, 30u);
   EXPECT_EQ(with_near_person, 30u);
+}
+
+// A camera pitched 10 degrees down whose bag has an accelerometer topic: the height alone is enough,
+// the tilt comes from gravity (issue 27); without the IMU the level mount plane misses the person.
+TEST(RosBagCli, TheImuGivesATiltedCameraItsPitch) {
+  const std::string dir = test::tempDir(), bag = dir + "/tilted.bag", plain = dir + "/no_imu.bag";
+  for (const auto& [path, imu] : std::vector<std::pair<std::string, bool>>{{bag, true}, {plain, false}}) {
+    const CliRun r = runCli(std::string("-q --set sensor.resolution_scale=0.5 --set sensor.imu=") + (imu ? "true" : "false") +
+                            " --set ros.bag_write_tf=false simulate --scenario mount-h1.2-down10 --frames 20 -o " + path);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  CliRun info = runCli("info " + bag + " --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("imu: /imu (the bag's only sensor_msgs/Imu topic"), std::string::npos) << info.out;
+  auto nearFrames = [&](const std::string& input, const std::string& out) {
+    const CliRun r = runCli("-q detect " + input + " --camera-height 1.2 -o " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    std::size_t with_near_person = 0;
+    for (const DetectionFrame& f : readDetectionsJsonl(out)) {
+      bool near = false;  // the person standing 1.8 m ahead
+      for (const Detection& d : f.detections) near = near || (d.camera_xyz.z() > 1.4 && d.camera_xyz.z() < 2.3);
+      with_near_person += near;
+    }
+    return with_near_person;
+  };
+  EXPECT_EQ(nearFrames(bag, dir + "/imu.jsonl"), 20u);
+  EXPECT_LT(nearFrames(plain, dir + "/level.jsonl"), 10u);
+  // ground.use_gravity=false: the IMU is ignored and the level mount is used again.
+  const CliRun off = runCli("-q --set ground.use_gravity=false detect " + bag + " --camera-height 1.2 -o " + dir + "/off.jsonl");
+  ASSERT_EQ(off.status, 0) << off.err;
+  std::size_t off_near = 0;
+  for (const DetectionFrame& f : readDetectionsJsonl(dir + "/off.jsonl"))
+    for (const Detection& d : f.detections) off_near += d.camera_xyz.z() > 1.4 && d.camera_xyz.z() < 2.3;
+  EXPECT_LT(off_near, 10u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <nav_msgs/Odometry.h>
+#include <sensor_msgs/Imu.h>
 #include <rosbag/bag.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -497,6 +498,83 @@ TEST(RosBag, AmbiguousTopicsAreNamed) {
   SourceOptions d;
   d.ros.bag_depth_topic = "/cam/depth/image_raw";
   EXPECT_EQ(inspectBag(both, d.ros).ros.bag_color_topic, "/cam/rgb/image_raw");
+}
+
+// Gravity (issue 27): a sensor_msgs/Imu topic gives each frame its up direction, in the camera frame.
+TEST(RosBag, AnImuTopicGivesEachFrameItsUp) {
+  WorldFrames w = worldFrames(8);
+  const Eigen::Vector3d up = Eigen::Vector3d(0.05, -0.97, 0.24).normalized();  // pitched up ~14 deg
+  for (Frame& f : w.frames) f.up = up;
+  const std::string dir = test::tempDir();
+  const std::string path = writeWorldBag(w, dir + "/imu.bag");
+  const BagLayout layout = inspectBag(path, RosOptions{});
+  EXPECT_EQ(layout.ros.bag_imu_topic, "/imu");
+  bool said = false;
+  for (const std::string& p : layout.picked) said |= p.rfind("imu: /imu (the bag's only sensor_msgs/Imu topic", 0) == 0;
+  EXPECT_TRUE(said);
+  auto src = openBagSource(path, SourceOptions{});
+  Frame f;
+  std::size_t with_up = 0;
+  while (src->next(f)) {
+    ASSERT_TRUE(f.up) << f.source;
+    EXPECT_LT((*f.up - up).norm(), 1e-9);
+    ++with_up;
+  }
+  EXPECT_EQ(with_up, 8u);
+
+  // An IMU with a frame of its own: rotated into the camera frame by the bag's tf, or not used.
+  auto imuBag = [&](const std::string& name, bool with_tf, bool second_topic) {
+    RosOptions ros;
+    ros.bag_write_tf = false;
+    WorldFrames plain = worldFrames(3);
+    const std::string p = writeWorldBag(plain, dir + "/" + name, ros);
+    rosbag::Bag bag(p, rosbag::bagmode::Append);
+    // imu_link: x forward, y left, z up of a level camera (optical: x right, y down, z forward).
+    Eigen::Matrix3d camera_from_imu;
+    camera_from_imu << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    const Eigen::Vector3d up_imu = camera_from_imu.transpose() * up;
+    for (const Frame& fr : plain.frames) {
+      sensor_msgs::Imu imu;
+      imu.header = ra::headerOf(fr);
+      imu.header.frame_id = "imu_link";
+      imu.linear_acceleration.x = 9.81 * up_imu.x();
+      imu.linear_acceleration.y = 9.81 * up_imu.y();
+      imu.linear_acceleration.z = 9.81 * up_imu.z();
+      const ros::Time t = std::max(imu.header.stamp, ros::TIME_MIN);
+      bag.write("/camera/imu", t, imu);
+      if (second_topic) bag.write("/base/imu", t, imu);
+    }
+    if (with_tf) {
+      Pose T = Pose::Identity();
+      T.linear() = camera_from_imu;
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(ra::stampedTransform(ros::Time(0), plain.frames[0].frame_id, "imu_link", T));
+      bag.write("/tf_static", ros::TIME_MIN, tf);
+    }
+    return p;
+  };
+  {
+    auto s = openBagSource(imuBag("imu_tf.bag", true, false), SourceOptions{});
+    ASSERT_TRUE(s->next(f));
+    ASSERT_TRUE(f.up);
+    EXPECT_LT((*f.up - up).norm(), 1e-6);
+  }
+  {
+    const std::string p = imuBag("imu_no_tf.bag", false, false);
+    const BagLayout l = inspectBag(p, RosOptions{});
+    bool noted = false;
+    for (const std::string& line : l.picked) noted |= line.find("imu: no tf from imu_link to the camera frame") == 0;
+    EXPECT_TRUE(noted);
+    auto s = openBagSource(p, SourceOptions{});
+    ASSERT_TRUE(s->next(f));
+    EXPECT_FALSE(f.up);
+  }
+  const std::string two = imuBag("two_imus.bag", true, true);
+  const std::string e = errorOf([&] { openBagSource(two, SourceOptions{}); });
+  EXPECT_NE(e.find("several sensor_msgs/Imu topics (/base/imu, /camera/imu): choose one with --topics imu=TOPIC"), std::string::npos) << e;
+  SourceOptions named;
+  named.ros.bag_imu_topic = "/camera/imu";
+  EXPECT_NO_THROW(openBagSource(two, named));
 }
 
 }  // namespace

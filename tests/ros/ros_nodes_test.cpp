@@ -15,6 +15,7 @@
 
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <topic_tools/shape_shifter.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "rgbd_people/core/error.h"
@@ -25,6 +26,7 @@
 #include "rgbd_people/track/tracker.h"
 #include "rgbd_people_ros/frame_conversions.h"
 #include "rgbd_people_ros/msg_conversions.h"
+#include "rgbd_people_ros/standard_msgs.h"
 #include "ros_harness.h"
 #include "ros_scene.h"
 
@@ -454,6 +456,97 @@ TEST(RosNodes, MarkersFollowTheTracksAndTheDebugImageShowsTheDetections) {
   EXPECT_FALSE(line_ids.empty()) << "no trajectory has two positions yet";
   EXPECT_EQ(images, cams[0].frames.size());
   EXPECT_EQ(image_size, cams[0].frames[0].color.size());
+}
+
+/// A consumer of one upstream type as the upstream tools subscribe to it: any type on the wire
+/// (ShapeShifter), so the publisher's own type name and md5sum are what is checked, then the bytes
+/// read as the upstream type.
+template <class M>
+struct UpstreamConsumer {
+  UpstreamConsumer(ros::NodeHandle& nh, const std::string& topic) {
+    sub = nh.subscribe<topic_tools::ShapeShifter>(topic, 200, [this](const topic_tools::ShapeShifter::ConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      types.insert(m->getDataType() + " " + m->getMD5Sum());
+      got.push_back(*m->instantiate<M>());
+    });
+  }
+  std::size_t size() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return got.size();
+  }
+  ros::Subscriber sub;
+  std::mutex mutex;
+  std::set<std::string> types;
+  std::vector<M> got;
+};
+
+TEST(RosNodes, StandardPeopleMessagesReachTheirConsumers) {
+  // ros.standard_messages (issue 27): beside its own messages, the tracker publishes people_msgs,
+  // spencer_tracking_msgs and vision_msgs, the detector spencer's DetectedPersons; a consumer of the
+  // upstream types gets them, with the tracker's confirmed tracks in them.
+  const std::string dir = scratchDir("standard_msgs");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 45);
+  const Config cfg = sceneConfig();
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  h::Process detector(detectorArgs("cam1", config), env, dir + "/detector.log");
+  h::Process tracker(trackerArgs(config), env, dir + "/tracker.log");
+  initRos(env, "rgbdp_test_standard_msgs");
+  Drivers drivers(cams, cfg);
+  UpstreamConsumer<people_msgs::People> people(drivers.nh, "/people");
+  UpstreamConsumer<people_msgs::PositionMeasurementArray> measurements(drivers.nh, "/people_tracker_measurements");
+  UpstreamConsumer<spencer_tracking_msgs::TrackedPersons> tracked(drivers.nh, "/tracked_persons");
+  UpstreamConsumer<vision_msgs::Detection3DArray> boxes(drivers.nh, "/detections_3d");
+  UpstreamConsumer<spencer_tracking_msgs::DetectedPersons> detected(drivers.nh, "/cam1/detected_persons");
+  ASSERT_TRUE(drivers.connected(20.0));
+  ASSERT_TRUE(Collector::waitFor([&] {
+    return people.sub.getNumPublishers() > 0 && measurements.sub.getNumPublishers() > 0 && tracked.sub.getNumPublishers() > 0 &&
+           boxes.sub.getNumPublishers() > 0 && detected.sub.getNumPublishers() > 0;
+  }, 20.0));
+  ros::WallDuration(0.3).sleep();
+  std::vector<std::size_t> n(1, 0);
+  feed(cams, drivers.feeders, drivers.got, 0, cams[0].frames.size(), [](int) { return true; }, n);
+  ASSERT_TRUE(Collector::waitFor([&] { return drivers.got.trackArrays() >= n[0]; }, 20.0));
+  ASSERT_TRUE(Collector::waitFor([&] {
+    return people.size() >= n[0] && measurements.size() >= n[0] && tracked.size() >= n[0] && boxes.size() >= n[0] &&
+           detected.size() >= n[0];
+  }, 20.0)) << people.size() << " People, " << detected.size() << " DetectedPersons of " << n[0] << " frames";
+  EXPECT_EQ(people.types, (std::set<std::string>{"people_msgs/People 18722f4b8db20cc2369740732357847b"}));
+  EXPECT_EQ(measurements.types, (std::set<std::string>{"people_msgs/PositionMeasurementArray 59c860d40aa739ec920eb3ad24ae019e"}));
+  EXPECT_EQ(tracked.types, (std::set<std::string>{"spencer_tracking_msgs/TrackedPersons 21c0b1a57c4933e68f39aa3802861828"}));
+  EXPECT_EQ(boxes.types, (std::set<std::string>{"vision_msgs/Detection3DArray 05c51d9aea1fb4cfdc8effb94f197b6f"}));
+  EXPECT_EQ(detected.types, (std::set<std::string>{"spencer_tracking_msgs/DetectedPersons 38e416cebb5dfd7363bde91113e7f3bd"}));
+  // Update by update, the same people as the tracker's own messages (validated and occluded tracks).
+  const std::vector<rgbd_people_msgs::TrackArray> own = drivers.got.tracks();
+  std::size_t people_seen = 0, detections_seen = 0;
+  for (std::size_t u = 0; u < own.size() && u < people.got.size(); ++u) {
+    std::vector<std::string> ids;
+    for (const auto& t : own[u].tracks)
+      if (t.state == rgbd_people_msgs::Track::VALIDATED || t.state == rgbd_people_msgs::Track::OCCLUDED) ids.push_back(std::to_string(t.id));
+    std::vector<std::string> names, object_ids, track_ids, box_ids;
+    for (const auto& p : people.got[u].people) names.push_back(p.name);
+    for (const auto& p : measurements.got[u].people) object_ids.push_back(p.object_id);
+    for (const auto& p : tracked.got[u].tracks) track_ids.push_back(std::to_string(p.track_id));
+    for (const auto& d : boxes.got[u].detections) box_ids.push_back(std::to_string(d.results.at(0).id));
+    EXPECT_EQ(names, ids) << "update " << u;
+    EXPECT_EQ(object_ids, ids) << "update " << u;
+    EXPECT_EQ(track_ids, ids) << "update " << u;
+    EXPECT_EQ(box_ids, ids) << "update " << u;
+    EXPECT_EQ(people.got[u].header.frame_id, cfg.ros.world_frame);
+    EXPECT_EQ(people.got[u].header.stamp, own[u].header.stamp);
+    people_seen += ids.size();
+  }
+  for (const auto& d : detected.got) {
+    detections_seen += d.detections.size();
+    for (const auto& p : d.detections) {
+      EXPECT_EQ(p.modality, "rgbd");
+      EXPECT_GE(p.confidence, 0.0);
+      EXPECT_LE(p.confidence, 1.0);
+    }
+  }
+  EXPECT_GT(people_seen, 0u) << "no confirmed track in the scene";
+  EXPECT_GT(detections_seen, 0u);
 }
 
 TEST(RosNodes, AMisspeltParameterStopsTheNodeWithOneLine) {

@@ -39,6 +39,9 @@ struct Frame {
 
   std::optional<Pose> sensor_pose;  ///< T_world_camera: true/known pose of the camera in the world
   std::optional<Pose> odometry;     ///< T_odom_base: the robot's (possibly drifting) odometry
+  /// Measured up direction (unit vector, camera optical frame), from an IMU's accelerometer (a bag's
+  /// sensor_msgs/Imu topic, the detector node's ~ros/imu_topic); empty when the input has no gravity.
+  std::optional<Eigen::Vector3d> up;
 
   bool hasColor() const { return !color.empty(); }
   bool hasDepth() const { return !depth.empty(); }

@@ -67,7 +67,10 @@ class GroundEstimator {
   explicit GroundEstimator(const GroundOptions& options = {});
 
   /// One frame: `points` is the voxelized cloud in the camera optical frame (finite points only).
-  GroundResult update(const std::vector<Eigen::Vector3f>& points);
+  /// `up`, when given, is the frame's measured up direction (gravity, Frame::up): it replaces the
+  /// expected up (up_x, up_y, up_z) and, with a mount, the mount's pitch and roll in this frame.
+  /// Throws Error("ground", ...) for an `up` that is not a finite non-zero vector.
+  GroundResult update(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d* up = nullptr);
   /// Forgets the tracked plane (the next update initialises again).
   void reset();
   /// The current plane (empty before the first successful update or after reset).

@@ -76,6 +76,9 @@ struct GroundOptions {
   double camera_height = 0.0;
   double camera_pitch_deg = 0.0;
   double camera_roll_deg = 0.0;
+  /// Use the input's gravity (Frame::up, from an IMU) for the up direction when it has one: it
+  /// replaces the mount's pitch and roll and the expected up (up_x, up_y, up_z) in that frame.
+  bool use_gravity = true;
   /// a,b,c,d of a fixed plane a x + b y + c z + d = 0 (camera frame; any sign convention and scale,
   /// PCL's included), for mode fixed; text "a,b,c,d".
   NumberList<4> coefficients;
@@ -111,6 +114,7 @@ struct GroundOptions {
     v("camera_height", camera_height, "m", "camera height above the floor (0: not given); the prior in mode auto, the plane in mode mount", "project choice (issue 27: what the robot knows)");
     v("camera_pitch_deg", camera_pitch_deg, "deg", "camera pitch of the mount, positive looking up", "project choice (issue 27)");
     v("camera_roll_deg", camera_roll_deg, "deg", "camera roll of the mount, positive turned clockwise seen from behind", "project choice (issue 27)");
+    v("use_gravity", use_gravity, "-", "an IMU's up direction replaces the mount's pitch / roll and the expected up", "issue 27 (gravity)");
     v("ransac_iterations", ransac_iterations, "-", "RANSAC hypotheses per initialisation", "project choice (thesis 3.3.1: RANSAC)");
     v("inlier_distance", inlier_distance, "m", "largest point-plane distance of a floor point", "project choice");
     v("up_x", up_x, "-", "expected up direction in the camera frame, x", "optical frame convention");

@@ -94,6 +94,17 @@ struct RosOptions {
   /// Tracker node: rviz markers (boxes, ids, trajectories) and how many positions a trajectory keeps.
   bool markers = true;
   int trajectory_length = 100;
+  /// Tracker node: also publish the standard people messages (people_msgs People and
+  /// PositionMeasurementArray, spencer_tracking_msgs TrackedPersons, vision_msgs Detection3DArray);
+  /// detector node: spencer_tracking_msgs DetectedPersons (docs/ros.md, "Standard people messages").
+  bool standard_messages = true;
+  /// Detector node: a sensor_msgs/Imu topic whose accelerometer gives the up direction (gravity,
+  /// issue 27; empty: none). Bags: the Imu topic read (empty: the bag's only Imu topic, if any).
+  std::string imu_topic = "";
+  std::string bag_imu_topic = "";
+  /// Accelerometer samples averaged for a frame's up direction: those within this many seconds
+  /// before its stamp (a robot's vibration and braking average out; project choice).
+  double imu_window = 0.2;
   /// Bag reader (`rgbd-people track x.bag`) and writer (`simulate --format bag`): topics, KTP-era
   /// openni_launch names (thesis B.1.2 KTP bags: RGB, registered depth, odometry, tf).
   std::string bag_depth_topic = "/camera/depth_registered/image_raw";
@@ -130,6 +141,10 @@ struct RosOptions {
     v("debug_image", debug_image, "-", "detector node publishes the colour image with its detections", "project choice");
     v("markers", markers, "-", "tracker node publishes rviz markers", "project choice");
     v("trajectory_length", trajectory_length, "positions", "positions kept per track trajectory marker", "project choice");
+    v("standard_messages", standard_messages, "-", "also publish people_msgs, spencer_tracking_msgs and vision_msgs people messages", "issue 27 (what ROS tools consume)");
+    v("imu_topic", imu_topic, "-", "detector node: sensor_msgs/Imu topic giving the up direction (empty: none)", "issue 27 (gravity)");
+    v("bag_imu_topic", bag_imu_topic, "-", "sensor_msgs/Imu topic read from bags (empty: the bag's only one)", "issue 27 (gravity)");
+    v("imu_window", imu_window, "s", "accelerometer samples averaged before each frame", "project choice (vibration averages out)");
     v("bag_depth_topic", bag_depth_topic, "-", "depth image topic read from / written to bags", "KTP-era openni_launch names (thesis B.1.2)");
     v("bag_color_topic", bag_color_topic, "-", "colour image topic in bags", "KTP-era openni_launch names (thesis B.1.2)");
     v("bag_camera_info_topic", bag_camera_info_topic, "-", "camera info topic in bags", "KTP-era openni_launch names (thesis B.1.2)");

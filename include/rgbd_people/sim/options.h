@@ -56,6 +56,12 @@ struct SensorOptions {
   double odom_trans_noise = 0.02;    ///< m/sqrt(m): 2 cm after 1 m
   double odom_rot_noise = 0.03;      ///< rad/sqrt(rad)
   double odom_heading_noise = 0.01;  ///< rad/sqrt(m)
+  /// An accelerometer in the camera (Kinect v1, RealSense D435i, Azure Kinect have one): frames
+  /// carry the up direction (Frame::up; bags get a sensor_msgs/Imu topic), off by default. Its
+  /// error after averaging: a tilt of imu_noise_deg std per frame (project choice: MEMS
+  /// accelerometers averaged over 0.2 s are within about 0.5 deg of gravity on a still robot).
+  bool imu = false;
+  double imu_noise_deg = 0.5;
   /// Seed of the sensor's random generator (determinism by seed).
   int seed = 1;
 
@@ -81,6 +87,8 @@ struct SensorOptions {
     v("odom_trans_noise", odom_trans_noise, "m/sqrt(m)", "odometry translation random walk", "project choice (wheel odometry)");
     v("odom_rot_noise", odom_rot_noise, "rad/sqrt(rad)", "odometry heading random walk per rotation", "project choice (wheel odometry)");
     v("odom_heading_noise", odom_heading_noise, "rad/sqrt(m)", "odometry heading random walk per distance", "project choice (wheel odometry)");
+    v("imu", imu, "-", "the camera has an accelerometer: frames carry the up direction", "issue 27 (gravity)");
+    v("imu_noise_deg", imu_noise_deg, "deg", "tilt error std of the averaged accelerometer", "project choice (MEMS, 0.2 s average)");
     v("seed", seed, "-", "seed of the sensor's random generator", "project choice");
   }
 

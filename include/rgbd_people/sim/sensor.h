@@ -76,6 +76,7 @@ class KinectSensor {
   int disparity_invalid_ = 0;                // io.disparity_invalid
   Intrinsics intrinsics_;
   std::mt19937_64 rng_;
+  std::mt19937_64 imu_rng_;  ///< the accelerometer's own stream: switching it on leaves the images unchanged
   double gain_ = 1.0;
   std::int64_t index_ = 0;
   RenderOutput render_;

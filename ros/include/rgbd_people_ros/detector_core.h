@@ -8,6 +8,7 @@
 #include <message_filters/sync_policies/approximate_time.h>
 #include <message_filters/synchronizer.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -18,8 +19,10 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
+#include "rgbd_people/core/gravity.h"
 #include "rgbd_people/core/frame.h"
 #include "rgbd_people/config/fwd.h"
 #include "rgbd_people/detect/people_detector.h"
@@ -76,6 +79,15 @@ class DetectorCore {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   bool ground_tf_warned_ = false;
+  /// ros.imu_topic: the accelerometer's samples (IMU frame) and that frame; gravity in the camera frame
+  /// comes from tf when the frames differ.
+  void onImu(const sensor_msgs::Imu::ConstPtr& imu);
+  std::optional<Eigen::Vector3d> gravityAt(const Frame& frame);
+  ros::Subscriber imu_sub_;
+  std::unique_ptr<GravityFilter> gravity_;
+  std::string imu_frame_;
+  std::mutex imu_mutex_;
+  bool imu_tf_warned_ = false;
   std::unique_ptr<pose::SkeletonEstimator> skeletons_;  ///< null: ~skeletons off
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, color_sub_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> depth_info_sub_, color_info_sub_;
@@ -83,6 +95,7 @@ class DetectorCore {
   ImageTopics topics_;
   ros::Subscriber cloud_sub_;
   ros::Publisher detections_pub_, debug_pub_;
+  ros::Publisher detected_persons_pub_;  ///< ros.standard_messages: spencer_tracking_msgs/DetectedPersons
   std::int64_t next_index_ = 0;
   mutable std::mutex mutex_;
   DetectorNodeStats stats_;

@@ -19,6 +19,11 @@
 
 namespace rgbd_people::ros_adapter {
 
+/// A track's box in rviz markers and vision_msgs: kTrackBoxWidth wide and deep, trackBoxHeight tall
+/// (the person's height, 1.7 m when not known).
+constexpr double kTrackBoxWidth = 0.5;
+double trackBoxHeight(double height);
+
 /// The detector's acceptance threshold of a configuration (image confidence), as the pipeline uses it.
 double minConfidence(const DetectorOptions& detector);
 

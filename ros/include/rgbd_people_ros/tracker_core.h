@@ -1,7 +1,8 @@
 // The tracker node's work, shared by the node (ros/nodes/rgbd_people_tracker.cpp) and the nodelet:
 // detection arrays of any number of detectors, placed in the world through tf2 (camera poses, robot
 // odometry), ordered by time stamp within tracker.max_delay (thesis 3.8, FrameFuser), tracked
-// (thesis 3.5-3.7) and published as tracks and rviz markers. docs/ros.md.
+// (thesis 3.5-3.7) and published as tracks, rviz markers and the standard people messages
+// (standard_msgs.h). docs/ros.md.
 #pragma once
 #include <ros/ros.h>
 #include <rgbd_people_msgs/DetectionArray.h>
@@ -13,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,7 @@ class TrackerCore {
 
  private:
   void release(std::vector<track::TrackerInput> ready);
+  void publishStandard(const TrackFrame& tracks);
   /// The held arrays by (sensor, frame index): their skeletons go to the tracks associated with them.
   std::map<std::pair<std::string, std::int64_t>, rgbd_people_msgs::DetectionArray::ConstPtr> held_;
   void onIdle(const ros::WallTimerEvent&);
@@ -61,6 +64,9 @@ class TrackerCore {
   ros::NodeHandle nh_, pnh_;
   std::vector<ros::Subscriber> subs_;
   ros::Publisher tracks_pub_, markers_pub_;
+  /// ros.standard_messages: people, people_tracker_measurements, tracked_persons, detections_3d.
+  ros::Publisher people_pub_, measurements_pub_, tracked_persons_pub_, detections_3d_pub_;
+  std::set<int> measured_ids_;  ///< tracks that had a PositionMeasurement (initialization flag)
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<track::PeopleTracker> tracker_;  ///< the tracker + re-identification of lost tracks (reid_track)

@@ -3,6 +3,7 @@
 #include "rgbd_people/io/bag.h"
 
 #include <nav_msgs/Odometry.h>
+#include <sensor_msgs/Imu.h>
 #include <rgbd_people_msgs/GroundTruth.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
@@ -23,6 +24,7 @@
 #include <mutex>
 
 #include "rgbd_people/core/error.h"
+#include "rgbd_people/core/gravity.h"
 #include "rgbd_people_ros/frame_conversions.h"
 
 namespace rgbd_people {
@@ -64,6 +66,9 @@ constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
 constexpr const char* kOdomType = "nav_msgs/Odometry";
 constexpr const char* kTfType = "tf2_msgs/TFMessage";
 constexpr const char* kTruthType = "rgbd_people_msgs/GroundTruth";
+constexpr const char* kImuType = "sensor_msgs/Imu";
+/// The writer's IMU topic when ros.bag_imu_topic is empty.
+constexpr const char* kDefaultImuTopic = "/imu";
 
 void openBag(rosbag::Bag& bag, const std::string& path) {
   initRosTime();
@@ -250,6 +255,19 @@ RosOptions resolveTopics(const std::vector<BagTopic>& topics, RosOptions ros, co
       picked.push_back("camera_info: " + info + (chosen == beside_color || chosen == beside_depth ? " (beside the images)" : " (the bag's only one)"));
     }
   }
+  if (ros.bag_imu_topic.empty()) {  // gravity: the bag's only sensor_msgs/Imu topic, if any
+    std::vector<std::string> imus;
+    for (const BagTopic& t : topics)
+      if (t.type == kImuType) imus.push_back(t.topic);
+    if (imus.size() == 1) {
+      ros.bag_imu_topic = imus.front();
+      picked.push_back("imu: " + ros.bag_imu_topic + " (the bag's only sensor_msgs/Imu topic: its accelerometer gives the up direction)");
+    } else if (imus.size() > 1) {
+      std::string list;
+      for (const std::string& t : imus) list += (list.empty() ? "" : ", ") + t;
+      throw Error(path, "several sensor_msgs/Imu topics (" + list + "): choose one with --topics imu=TOPIC");
+    }
+  }
   return ros;
 }
 
@@ -262,6 +280,7 @@ void markRoles(std::vector<BagTopic>& topics, const RosOptions& ros) {
     else if (t.topic == siblingCameraInfo(ros.bag_depth_topic)) t.role = "depth camera_info";
     else if (!ros.bag_points_topic.empty() && t.topic == ros.bag_points_topic) t.role = "points";
     else if (t.topic == ros.bag_odometry_topic) t.role = "odometry";
+    else if (!ros.bag_imu_topic.empty() && t.topic == ros.bag_imu_topic) t.role = "imu";
     else if (t.topic == ros.bag_truth_topic) t.role = "ground truth";
     else if (t.topic == "/tf" || t.topic == "/tf_static") t.role = "tf";
   }
@@ -334,6 +353,7 @@ class BagSource : public FrameSource {
                                ra::poseFromPoseMsg(odom->pose.pose, ros.bag_odometry_topic)});
         }
       loadTf(types);
+      if (!ros.bag_imu_topic.empty()) loadImu(types);
     } catch (const Error& e) {
       if (e.source() == path_) throw;
       throw Error(path_, e.what());
@@ -341,6 +361,7 @@ class BagSource : public FrameSource {
     sortByStamp(frames_);
     sortByStamp(color_);
     sortByStamp(odometry_);
+    checkImuFrame();
     // How the colour pairs with the depth: the gap from each frame to its nearest colour image.
     layout_.depth_frames = frames_.size();
     std::vector<double> gaps;
@@ -410,6 +431,7 @@ class BagSource : public FrameSource {
     }
     const long o = latestAtOrBefore(odometry_, t);
     if (o >= 0 && odometry_[static_cast<std::size_t>(o)].stamp <= t) frame.odometry = odometry_[static_cast<std::size_t>(o)].value;
+    if (gravity_) frame.up = upAt(t, frame.frame_id);
     if (tf_) {
       try {
         // tf2 reads time 0 as "the latest": a frame stamped 0 (the simulator's first) asks 1 ns later.
@@ -463,6 +485,53 @@ class BagSource : public FrameSource {
     }
   }
 
+  /// The accelerometer of ros.bag_imu_topic (layout_.picked says when it cannot be used).
+  void loadImu(const std::map<std::string, std::string>& types) {
+    const std::string& topic = options_.ros.bag_imu_topic;
+    requireTopic(types, topic, kImuType, "ros.bag_imu_topic", path_);
+    gravity_ = std::make_unique<GravityFilter>(options_.ros.imu_window, path_ + " (" + topic + ")");
+    for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(topic))) {
+      const auto imu = load<sensor_msgs::Imu>(m, path_);
+      if (imu_frame_.empty()) imu_frame_ = imu->header.frame_id;
+      const auto& a = imu->linear_acceleration;
+      gravity_->add(ra::toSeconds(imu->header.stamp), Eigen::Vector3d(a.x, a.y, a.z));
+    }
+    if (gravity_->size() == 0) {
+      gravity_.reset();
+      layout_.picked.push_back("imu: " + topic + " holds no finite accelerometer sample: not used");
+    }
+  }
+
+  /// The up direction at t in the camera frame `camera`: the IMU's, rotated by the bag's tf when the
+  /// IMU has a frame of its own (empty when there is no sample near t or no such transform).
+  std::optional<Eigen::Vector3d> upAt(double t, const std::string& camera) {
+    const std::optional<Eigen::Vector3d> up = gravity_->upAt(t);
+    if (!up || imu_frame_.empty() || imu_frame_ == camera) return up;
+    if (tf_) {
+      try {
+        const ros::Time at = std::max(ra::toRosTime(t), ros::TIME_MIN);
+        const Pose camera_from_imu = ra::poseFromTransform(tf_->lookupTransform(camera, imu_frame_, at).transform, path_);
+        return camera_from_imu.linear() * *up;
+      } catch (const tf2::TransformException&) {
+      }
+    }
+    return std::nullopt;
+  }
+
+  /// At opening: whether the IMU's samples can be turned into the camera frame (same frame, or a tf
+  /// between them); says so in layout_.picked when they cannot.
+  void checkImuFrame() {
+    if (!gravity_ || frames_.empty() || imu_frame_.empty()) return;
+    const rosbag::MessageInstance& first = messages_[frames_.front().value];
+    const std::string camera = points_ ? load<sensor_msgs::PointCloud2>(first, path_)->header.frame_id
+                                       : loadImage(first, path_)->header.frame_id;
+    if (camera == imu_frame_) return;
+    if (tf_ && tf_->canTransform(camera, imu_frame_, ros::Time(0))) return;
+    layout_.picked.push_back("imu: no tf from " + imu_frame_ + " to the camera frame " + camera +
+                             " in the bag: gravity not used");
+    gravity_.reset();
+  }
+
   /// The colour image nearest in time to t (index into color_, -1 when there is none) and its stamp
   /// gap; the reader pairs it when the gap is within ros.bag_max_pair_interval.
   std::pair<long, double> nearestColor(double t) const {
@@ -492,6 +561,8 @@ class BagSource : public FrameSource {
   std::vector<Stamped<sensor_msgs::CameraInfo>> depth_info_, color_info_;
   std::vector<Stamped<Pose>> odometry_;
   std::unique_ptr<tf2::BufferCore> tf_;
+  std::unique_ptr<GravityFilter> gravity_;  ///< ros.bag_imu_topic's accelerometer
+  std::string imu_frame_;
   std::size_t next_ = 0;
 };
 
@@ -592,6 +663,17 @@ void BagWriter::write(const Frame& frame, const FrameTruth* truth) {
       m.bag.write(ros.bag_camera_info_topic, ctime, ra::cameraInfoFromIntrinsics(frame.color_intrinsics, ch));
     }
     if (!ros.bag_points_topic.empty()) m.bag.write(ros.bag_points_topic, time, ra::cloudFromFrame(frame, header));
+    if (frame.up) {  // an accelerometer at rest in the camera frame: the reaction to gravity, up
+      sensor_msgs::Imu imu;
+      imu.header = header;
+      imu.orientation_covariance[0] = -1;  // REP-145: no orientation estimate
+      imu.angular_velocity_covariance[0] = -1;
+      const Eigen::Vector3d a = frame.up->normalized() * GravityFilter::kStandardGravity;
+      imu.linear_acceleration.x = a.x();
+      imu.linear_acceleration.y = a.y();
+      imu.linear_acceleration.z = a.z();
+      m.bag.write(ros.bag_imu_topic.empty() ? kDefaultImuTopic : ros.bag_imu_topic, time, imu);
+    }
     tf2_msgs::TFMessage tf;
     if (frame.sensor_pose) {
       tf.transforms.push_back(ra::stampedTransform(header.stamp, ros.world_frame, frame.frame_id, *frame.sensor_pose));
