@@ -14,6 +14,7 @@
 #include <set>
 
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <topic_tools/shape_shifter.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -402,6 +403,60 @@ TEST(RosNodes, DetectorTakesTheGroundFromTf) {
     EXPECT_EQ(*size, expected) << "frame " << i;
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
+  spinner.stop();
+}
+
+TEST(RosNodes, DetectorTakesGravityFromAnImuTopic) {
+  // ~ros/imu_topic (issue 27): the accelerometer gives the up direction. The floor cannot be estimated
+  // (ground.min_inliers beyond any cloud) and the mount's pitch is 30 degrees wrong, so only gravity
+  // gives a usable ground: the node's detections are the library's given the same up direction.
+  const std::string dir = scratchDir("imu");
+  std::vector<CameraStream> cams = makeScene(dir, 1, 40);
+  Config cfg = sceneConfig();
+  cfg.ground.min_inliers = 1000000;
+  ASSERT_TRUE(cams[0].frames[0].sensor_pose);
+  const Pose& T0 = *cams[0].frames[0].sensor_pose;
+  const Eigen::Vector3d true_up = T0.linear().transpose() * Eigen::Vector3d::UnitZ();
+  cfg.ground.camera_height = T0.translation().z();
+  cfg.ground.camera_pitch_deg = std::asin(std::clamp(true_up.z(), -1.0, 1.0)) * 180 / M_PI - 30.0;
+  const std::string config = writeConfig(dir, cfg);
+  h::Master master(dir);
+  const h::RosEnv env = master.env();
+  std::vector<std::string> args = detectorArgs("cam1", config);
+  args.push_back("_ros/imu_topic:=imu");
+  h::Process detector(args, env, dir + "/detector.log");
+  initRos(env, "rgbdp_test_imu");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  Feeder feeder(nh, "cam1", cfg.ros.world_frame);
+  ros::Publisher imu = nh.advertise<sensor_msgs::Imu>("/cam1/imu", 100);
+  DetectionSizes got(nh);
+  ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && got.connected() && imu.getNumSubscribers() > 0; }, 20.0));
+  detect::PeopleDetector with_gravity(cfg.detector, cfg.ground), without(cfg.detector, cfg.ground);
+  std::size_t expected_total = 0, without_total = 0;
+  for (std::size_t i = 0; i < cams[0].frames.size(); ++i) {
+    Frame f = cams[0].frames[i];
+    const Eigen::Vector3d up = f.sensor_pose->linear().transpose() * Eigen::Vector3d::UnitZ();
+    sensor_msgs::Imu m;  // an accelerometer at rest in the camera frame
+    m.header = ros_adapter::headerOf(f);
+    m.linear_acceleration.x = 9.81 * up.x();
+    m.linear_acceleration.y = 9.81 * up.y();
+    m.linear_acceleration.z = 9.81 * up.z();
+    imu.publish(m);
+    ros::WallDuration(0.05).sleep();  // the sample arrives before its frame
+    f.index = std::int64_t(i);
+    without_total += without.detect(f).frame.detections.size();
+    f.up = up;
+    const std::size_t expected = with_gravity.detect(f).frame.detections.size();
+    expected_total += expected;
+    feeder.publish(cams[0].frames[i]);
+    const std::optional<std::size_t> size = got.waitFor(i);
+    ASSERT_TRUE(size) << "no detections for frame " << i;
+    EXPECT_EQ(*size, expected) << "frame " << i;
+  }
+  EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
+  EXPECT_LT(without_total * 2, expected_total) << "the wrong mount alone should miss most people";
   spinner.stop();
 }
 
