@@ -326,6 +326,29 @@ class DetectionSizes {
   ros::Subscriber sub_;
 };
 
+/// One detector node (camera cam1, `extra` private parameters, config `cfg`) with this process as
+/// its driver and observer: the master, ros::init as `node`, a spinner and the sizes of /detections.
+struct OneDetector {
+  OneDetector(const std::string& dir, const Config& cfg, const std::vector<std::string>& extra, const std::string& node)
+      : master(dir), env(master.env()) {
+    std::vector<std::string> args = detectorArgs("cam1", writeConfig(dir, cfg));
+    args.insert(args.end(), extra.begin(), extra.end());
+    detector = std::make_unique<h::Process>(args, env, dir + "/detector.log");
+    initRos(env, node);
+    nh = std::make_unique<ros::NodeHandle>();
+    spinner = std::make_unique<ros::AsyncSpinner>(1);
+    spinner->start();
+    got = std::make_unique<DetectionSizes>(*nh);
+  }
+  ~OneDetector() { spinner->stop(); }
+  h::Master master;
+  h::RosEnv env;
+  std::unique_ptr<h::Process> detector;
+  std::unique_ptr<ros::NodeHandle> nh;
+  std::unique_ptr<ros::AsyncSpinner> spinner;
+  std::unique_ptr<DetectionSizes> got;
+};
+
 }  // namespace
 
 TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
@@ -334,18 +357,9 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
   const std::string dir = scratchDir("cloud");
   std::vector<CameraStream> cams = makeScene(dir, 1, 40);
   const Config cfg = sceneConfig();
-  const std::string config = writeConfig(dir, cfg);
-  h::Master master(dir);
-  const h::RosEnv env = master.env();
-  std::vector<std::string> args = detectorArgs("cam1", config);
-  args.push_back("_ros/input:=cloud");
-  h::Process detector(args, env, dir + "/detector.log");
-  initRos(env, "rgbdp_test_cloud");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  ros::Publisher points = nh.advertise<sensor_msgs::PointCloud2>("/cam1/points", 10);
-  DetectionSizes got(nh);
+  OneDetector node(dir, cfg, {"_ros/input:=cloud"}, "rgbdp_test_cloud");
+  DetectionSizes& got = *node.got;
+  ros::Publisher points = node.nh->advertise<sensor_msgs::PointCloud2>("/cam1/points", 10);
   ASSERT_TRUE(Collector::waitFor([&] { return points.getNumSubscribers() > 0 && got.connected(); }, 20.0));
   detect::PeopleDetector library(cfg.detector, cfg.ground);
   std::size_t expected_total = 0;
@@ -362,7 +376,6 @@ TEST(RosNodes, DetectorTakesAnOrganizedCloud) {
     EXPECT_EQ(*size, expected) << "frame " << i;
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
-  spinner.stop();
 }
 
 TEST(RosNodes, DetectorTakesTheGroundFromTf) {
@@ -373,18 +386,10 @@ TEST(RosNodes, DetectorTakesTheGroundFromTf) {
   std::vector<CameraStream> cams = makeScene(dir, 1, 60);
   Config cfg = sceneConfig();
   cfg.ground.min_inliers = 1000000;
-  const std::string config = writeConfig(dir, cfg);
-  h::Master master(dir);
-  const h::RosEnv env = master.env();
-  std::vector<std::string> args = detectorArgs("cam1", config);
-  args.push_back("_ground_frame:=" + cfg.ros.world_frame);  // the simulator's world: z = 0 is the floor
-  h::Process detector(args, env, dir + "/detector.log");
-  initRos(env, "rgbdp_test_ground_tf");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  Feeder feeder(nh, "cam1", cfg.ros.world_frame);
-  DetectionSizes got(nh);
+  // ~ground_frame: the simulator's world, whose z = 0 is the floor.
+  OneDetector node(dir, cfg, {"_ground_frame:=" + cfg.ros.world_frame}, "rgbdp_test_ground_tf");
+  DetectionSizes& got = *node.got;
+  Feeder feeder(*node.nh, "cam1", cfg.ros.world_frame);
   ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && got.connected(); }, 20.0));
   detect::PeopleDetector library(cfg.detector, cfg.ground);
   std::size_t expected_total = 0;
@@ -403,7 +408,6 @@ TEST(RosNodes, DetectorTakesTheGroundFromTf) {
     EXPECT_EQ(*size, expected) << "frame " << i;
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
-  spinner.stop();
 }
 
 TEST(RosNodes, DetectorTakesGravityFromAnImuTopic) {
@@ -419,19 +423,10 @@ TEST(RosNodes, DetectorTakesGravityFromAnImuTopic) {
   const Eigen::Vector3d true_up = T0.linear().transpose() * Eigen::Vector3d::UnitZ();
   cfg.ground.camera_height = T0.translation().z();
   cfg.ground.camera_pitch_deg = std::asin(std::clamp(true_up.z(), -1.0, 1.0)) * 180 / M_PI - 30.0;
-  const std::string config = writeConfig(dir, cfg);
-  h::Master master(dir);
-  const h::RosEnv env = master.env();
-  std::vector<std::string> args = detectorArgs("cam1", config);
-  args.push_back("_ros/imu_topic:=imu");
-  h::Process detector(args, env, dir + "/detector.log");
-  initRos(env, "rgbdp_test_imu");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  Feeder feeder(nh, "cam1", cfg.ros.world_frame);
-  ros::Publisher imu = nh.advertise<sensor_msgs::Imu>("/cam1/imu", 100);
-  DetectionSizes got(nh);
+  OneDetector node(dir, cfg, {"_ros/imu_topic:=imu"}, "rgbdp_test_imu");
+  DetectionSizes& got = *node.got;
+  Feeder feeder(*node.nh, "cam1", cfg.ros.world_frame);
+  ros::Publisher imu = node.nh->advertise<sensor_msgs::Imu>("/cam1/imu", 100);
   ASSERT_TRUE(Collector::waitFor([&] { return feeder.connected() && got.connected() && imu.getNumSubscribers() > 0; }, 20.0));
   detect::PeopleDetector with_gravity(cfg.detector, cfg.ground), without(cfg.detector, cfg.ground);
   std::size_t expected_total = 0, without_total = 0;
@@ -457,7 +452,6 @@ TEST(RosNodes, DetectorTakesGravityFromAnImuTopic) {
   }
   EXPECT_GE(expected_total, 5u) << "the scene should have people in it";
   EXPECT_LT(without_total * 2, expected_total) << "the wrong mount alone should miss most people";
-  spinner.stop();
 }
 
 TEST(RosNodes, MarkersFollowTheTracksAndTheDebugImageShowsTheDetections) {
