@@ -10,13 +10,16 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <sstream>
 
 #include "cli.h"
 #include "rgbd_people/config/config.h"
 #include "rgbd_people/action/datasets.h"
 #include "rgbd_people/action/flow_methods.h"
 #include "rgbd_people/pipeline/action_datasets.h"
+#include "rgbd_people/action/selection.h"
 #include "rgbd_people/action/sequence.h"
 #include "rgbd_people/action/skeleton_descriptor.h"
 #include "rgbd_people/core/error.h"
@@ -33,6 +36,77 @@ std::string joined(const std::vector<std::string>& names) {
   return s;
 }
 
+/// The protocol of `action eval`: the given one, else the dataset's own (msr-action3d cross-subject,
+/// recording leave-one-person-out, utkinect leave-one-sequence-out), with --train-subjects appended.
+/// Rejects an unknown name or a bad subject list before anything is read.
+std::string protocolFor(const std::string& format, const std::string& given, const std::string& train_subjects) {
+  std::string protocol = !given.empty()             ? given
+                         : format == "msr-action3d" ? "cross-subject"
+                         : format == "recording"    ? "leave-one-person-out"
+                                                    : "leave-one-sequence-out";
+  if (!train_subjects.empty()) {
+    if (protocol != "cross-subject") throw Error("--train-subjects", "goes with --protocol cross-subject");
+    protocol += ":" + train_subjects;
+  }
+  action::protocolSplits({}, protocol);
+  return protocol;
+}
+
+/// `action eval --select`: settings chosen by cross-validation inside the training subjects.
+void runSelection(Global& global, const std::string& dataset, const std::string& format, const std::string& given_protocol,
+                  const std::string& train_subjects, const std::string& methods_text, bool small, bool as_json) {
+  if (format == "recording") throw Error("--select", "works on skeleton datasets (utkinect, msr-action3d)");
+  const std::string protocol = protocolFor(format, given_protocol, train_subjects);
+  std::vector<std::string> methods;
+  std::stringstream in(methods_text);
+  for (std::string m; std::getline(in, m, ',');)
+    if (!m.empty()) methods.push_back(m);
+  const std::vector<action::Candidate> grid = action::selectionGrid(global.config.action, methods, small);
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dataset, ec)) throw Error(dataset, "no such dataset folder");
+  const action::SkeletonDataset data = action::readSkeletonDataset(dataset, format, global.config.io);
+  if (!global.quiet)
+    for (const std::string& w : data.warnings) spdlog::warn("{}", w);
+  spdlog::info("action eval --select: {} clips of {} actions, {} candidate settings, protocol {}", data.clips.size(),
+               data.classes.size(), grid.size(), protocol);
+  const auto t0 = std::chrono::steady_clock::now();
+  const action::SelectionReport r =
+      action::evaluateWithSelection(data, grid, protocol, [](const std::string& line) { spdlog::info("{}", line); });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::map<std::size_t, std::size_t> chosen;  // candidate -> groups
+  for (const auto& g : r.groups) ++chosen[g.chosen];
+  if (as_json) {
+    json j;
+    j["accuracy"] = r.scores.accuracy;
+    j["mean_split_accuracy"] = r.scores.mean_split_accuracy;
+    j["tested"] = r.scores.tested;
+    j["protocol"] = protocol;
+    j["candidates"] = r.candidates;
+    json groups = json::array();
+    for (const auto& g : r.groups)
+      groups.push_back({{"excluded_subjects", g.excluded_subjects}, {"chosen", r.candidates[g.chosen]},
+                        {"cv_accuracy", g.cv_accuracy[g.chosen]}, {"cv_accuracy_all", g.cv_accuracy}});
+    j["groups"] = groups;
+    j["classes"] = data.classes;
+    j["per_class"] = r.scores.per_class;
+    j["seconds"] = seconds;
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::printf("accuracy %.2f %% (%zu clips tested; protocol %s; settings chosen by leave-one-subject-out "
+              "cross-validation inside the training subjects, %zu candidates, %.0f s)\n",
+              100.0 * r.scores.accuracy, r.scores.tested, protocol.c_str(), grid.size(), seconds);
+  for (const auto& [k, n] : chosen) {
+    double cv = 0;
+    for (const auto& g : r.groups)
+      if (g.chosen == k) cv += g.cv_accuracy[k];
+    std::printf("chosen in %zu of %zu selection(s): %s (cross-validation %.2f %%)\n", n, r.groups.size(),
+                r.candidates[k].c_str(), 100.0 * cv / static_cast<double>(n));
+  }
+  for (std::size_t c = 0; c < data.classes.size(); ++c)
+    std::printf("  %-24s %5.1f %%\n", data.classes[c].c_str(), 100.0 * r.scores.per_class[c]);
+}
+
 void addActionEval(CLI::App& action, Global& global) {
   CLI::App* cmd = action.add_subcommand("eval", "classify the labelled clips of a skeleton dataset under a protocol");
   struct Args {
@@ -40,11 +114,13 @@ void addActionEval(CLI::App& action, Global& global) {
     int frames = 0;
     bool json = false;
     std::string train_subjects;
+    bool select = false, select_small = false;
+    std::string select_methods = "body,ftp";
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "dataset folder")->required();
   cmd->add_option("--format", a->format,
-                  "msr-action3d | utkinect | recording (a recording with actions.jsonl, or a folder of them)")
+                  "msr-action3d | utkinect | generic (joints files + labels.csv) | recording (a recording with actions.jsonl, or a folder of them)")
       ->capture_default_str();
   cmd->add_option("--protocol", a->protocol,
                   "leave-one-person-out | leave-one-sequence-out | cross-subject (default: the dataset's own: "
@@ -52,15 +128,24 @@ void addActionEval(CLI::App& action, Global& global) {
   cmd->add_option("--train-subjects", a->train_subjects,
                   "with --protocol cross-subject: the training subjects, e.g. 1,3,5 (default: the odd ones)");
   cmd->add_option("--method", a->method,
-                  "dP | dO | dTOT | body; with format recording also sumflow | sumflow-raw | meanflow (docs/actions.md)")
+                  "dP | dO | dTOT | body | ftp; with format recording also sumflow | sumflow-raw | meanflow (docs/actions.md)")
       ->capture_default_str();
   cmd->add_option("--classifier", a->classifier,
                   "nn | svm (default: action.classifier; for body action.body_classifier, svm)");
   cmd->add_option("--frames", a->frames, "frames per sequence descriptor (default: action.frames; body uses 1)");
   cmd->add_option("--confusion", a->confusion, "write the confusion matrix to PREFIX.csv and PREFIX.png");
   cmd->add_flag("--json", a->json, "print the result as one JSON object");
+  cmd->add_flag("--select", a->select,
+                "choose the method's settings by leave-one-subject-out cross-validation inside each split's training "
+                "subjects (never the tested ones), then test the chosen one (docs/actions.md)");
+  cmd->add_option("--select-methods", a->select_methods, "with --select: the methods to choose among")->capture_default_str();
+  cmd->add_flag("--select-small", a->select_small, "with --select: a small grid (svm_c 1 only), for quick runs");
   cmd->callback([&global, a] {
     resolveConfig(global);
+    if (a->select) {
+      runSelection(global, a->dataset, a->format, a->protocol, a->train_subjects, a->select_methods, a->select_small, a->json);
+      return;
+    }
     if (a->frames < 0) throw Error("action", "--frames must be >= 1 (got " + std::to_string(a->frames) + ")");
     const auto& formats = action::datasetFormats();
     if (std::find(formats.begin(), formats.end(), a->format) == formats.end())
@@ -72,15 +157,7 @@ void addActionEval(CLI::App& action, Global& global) {
       throw Error("action", "unknown method '" + a->method + "' (skeleton methods: " +
                                 joined(action::skeletonMethods()) + "; with format recording also " +
                                 joined(action::flowMethods()) + ")");
-    std::string protocol = !a->protocol.empty()          ? a->protocol
-                                 : a->format == "msr-action3d" ? "cross-subject"
-                                 : a->format == "recording"    ? "leave-one-person-out"
-                                                               : "leave-one-sequence-out";
-    if (!a->train_subjects.empty()) {
-      if (protocol != "cross-subject") throw Error("--train-subjects", "goes with --protocol cross-subject");
-      protocol += ":" + a->train_subjects;
-    }
-    action::protocolSplits({}, protocol);  // rejects an unknown name or a bad subject list before reading anything
+    const std::string protocol = protocolFor(a->format, a->protocol, a->train_subjects);
     // Skeleton methods: z-scored (thesis 5.3.1, statistics of the training clips); the clip-level body
     // method with its own classifier and PCA (action.body_classifier, body_pca_variance). Flow as is.
     ActionOptions o = flow ? global.config.action : action::skeletonMethodOptions(global.config.action, a->method);

@@ -34,6 +34,9 @@ void ActionOptions::validate() const {
   need(enumName(svm_kernel)[0] != '?', "svm_kernel", "must be linear or rbf");
   need(positive(svm_c), "svm_c", "must be > 0");
   need(body_levels >= 1 && body_levels <= 6, "body_levels", "must be in 1..6");
+  need(ftp_levels >= 1 && ftp_levels <= 5, "ftp_levels", "must be in 1..5");
+  need(ftp_coefficients >= 1 && ftp_coefficients <= 16, "ftp_coefficients", "must be in 1..16");
+  need(std::isfinite(ftp_smooth) && ftp_smooth >= 0 && ftp_smooth <= 20, "ftp_smooth", "must be in [0, 20] frames");
   need(enumName(body_classifier)[0] != '?', "body_classifier", "must be nn or svm");
   need(std::isfinite(body_pca_variance) && body_pca_variance >= 0 && body_pca_variance <= 1, "body_pca_variance",
        "must be in [0, 1]");

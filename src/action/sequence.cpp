@@ -403,8 +403,13 @@ std::vector<Split> protocolSplits(const std::vector<ClipFeatures>& clips, const 
 ActionScores evaluateProtocol(const std::vector<ClipFeatures>& clips, int classes, const std::string& protocol,
                               const ActionOptions& options) {
   if (clips.empty()) throw Error("action", "no clips to evaluate");
+  return evaluateSplits(protocolSplits(clips, protocol), classes, protocol,
+                        [&](const Split&) { return std::make_pair(&clips, options); });
+}
+
+ActionScores evaluateSplits(const std::vector<Split>& splits, int classes, const std::string& protocol,
+                            const std::function<std::pair<const std::vector<ClipFeatures>*, ActionOptions>(const Split&)>& pick) {
   if (classes < 1) throw Error("action", "classes must be >= 1");
-  const std::vector<Split> splits = protocolSplits(clips, protocol);
   ActionScores scores;
   scores.confusion = cv::Mat::zeros(classes, classes, CV_32S);
   double split_sum = 0;
@@ -412,6 +417,8 @@ ActionScores evaluateProtocol(const std::vector<ClipFeatures>& clips, int classe
   for (const Split& split : splits) {
     if (split.test.empty()) continue;
     if (split.train.empty()) throw Error("action", "protocol " + protocol + ": split '" + split.name + "' has no training clip");
+    const auto [clips_ptr, options] = pick(split);
+    const std::vector<ClipFeatures>& clips = *clips_ptr;
     std::vector<ClipFeatures> train;
     train.reserve(split.train.size());
     for (std::size_t i : split.train) train.push_back(clips[i]);

@@ -58,17 +58,41 @@ const int kDistanceJoints[] = {ki(K::Head),      ki(K::HandLeft), ki(K::HandRigh
                                ki(K::ElbowRight), ki(K::FootLeft), ki(K::FootRight), ki(K::KneeLeft),
                                ki(K::KneeRight),  ki(K::HipCenter)};
 
+/// The clip's body frame: the body axes averaged over the first quarter of the clip (x right, y down
+/// the spine, z = x cross y), as a rotation taking camera vectors into it.
+Eigen::Matrix3d clipBodyFrame(const std::vector<Skeleton>& frames) {
+  Eigen::Vector3d right = Eigen::Vector3d::Zero(), down = Eigen::Vector3d::Zero();
+  const int n = static_cast<int>(frames.size());
+  for (int i = 0; i < std::max(1, n / 4); ++i) {
+    const Eigen::Matrix3d a = bodyAxes(frames[static_cast<std::size_t>(i)]);
+    right += a.col(0);
+    down += a.col(1);
+  }
+  Eigen::Matrix3d axes = bodyAxes(frames.front());
+  if (down.norm() > 1e-9) {
+    down.normalize();
+    right -= right.dot(down) * down;
+    if (right.norm() > 1e-9) {
+      right.normalize();
+      axes.col(0) = right;
+      axes.col(1) = down;
+      axes.col(2) = right.cross(down);
+    }
+  }
+  return axes.transpose();
+}
+
 }  // namespace
 
 const std::vector<std::string>& skeletonMethods() {
-  static const std::vector<std::string> names = {"dP", "dO", "dTOT", "body"};
+  static const std::vector<std::string> names = {"dP", "dO", "dTOT", "body", "ftp"};
   return names;
 }
 bool isSkeletonMethod(const std::string& method) {
   const auto& n = skeletonMethods();
   return std::find(n.begin(), n.end(), method) != n.end();
 }
-bool isClipLevelMethod(const std::string& method) { return method == "body"; }
+bool isClipLevelMethod(const std::string& method) { return method == "body" || method == "ftp"; }
 
 int rootJoint(JointSet set) {
   return set == JointSet::Kinect20 ? ki(K::HipCenter) : static_cast<int>(NiteJoint::Torso);
@@ -186,25 +210,7 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
 
   // Clip frame: the body axes averaged over the first quarter of the clip (at least one frame), origin
   // at the first frame's root. Expressing everything in it removes the camera's viewpoint.
-  Eigen::Vector3d right = Eigen::Vector3d::Zero(), down = Eigen::Vector3d::Zero();
-  const int head_frames = std::max(1, n / 4);
-  for (int i = 0; i < head_frames; ++i) {
-    const Eigen::Matrix3d a = bodyAxes(frames[static_cast<std::size_t>(i)]);
-    right += a.col(0);
-    down += a.col(1);
-  }
-  Eigen::Matrix3d axes = bodyAxes(frames.front());
-  if (down.norm() > 1e-9) {
-    down.normalize();
-    right -= right.dot(down) * down;
-    if (right.norm() > 1e-9) {
-      right.normalize();
-      axes.col(0) = right;
-      axes.col(1) = down;
-      axes.col(2) = right.cross(down);
-    }
-  }
-  const Eigen::Matrix3d to_body = axes.transpose();
+  const Eigen::Matrix3d to_body = clipBodyFrame(frames);
   const Eigen::Vector3d origin = pos(frames.front(), root);
 
   // Per-frame pose features: joints relative to the current root (joints x 3), root trajectory (3),
@@ -294,14 +300,103 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
   return out;
 }
 
+
+cv::Mat ftpClipDescriptor(const std::vector<Skeleton>& frames_in, const ActionOptions& o) {
+  checkFrames(frames_in, "action");
+  std::vector<Skeleton> frames;
+  frames.reserve(frames_in.size());
+  for (const Skeleton& s : frames_in)
+    frames.push_back(s.jointSet() == JointSet::Kinect20 ? s : s.toJointSet(JointSet::Kinect20));
+  const double scale = clipScale(frames, o.standard_height);
+  const Eigen::Matrix3d to_body = clipBodyFrame(frames);
+  const int n = static_cast<int>(frames.size());
+  const int joints = static_cast<int>(frames.front().size());
+  // Joints in the body frame, scaled, smoothed over time (Gaussian, std ftp_smooth frames).
+  std::vector<std::vector<Eigen::Vector3d>> p(static_cast<std::size_t>(n), std::vector<Eigen::Vector3d>(static_cast<std::size_t>(joints)));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < joints; ++j) p[std::size_t(i)][std::size_t(j)] = to_body * pos(frames[std::size_t(i)], j) * scale;
+  if (o.ftp_smooth > 0) {
+    const int r = static_cast<int>(std::ceil(3 * o.ftp_smooth));
+    std::vector<double> w(static_cast<std::size_t>(2 * r + 1));
+    for (int k = -r; k <= r; ++k) w[std::size_t(k + r)] = std::exp(-0.5 * k * k / (o.ftp_smooth * o.ftp_smooth));
+    auto q = p;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < joints; ++j) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        double ws = 0;
+        for (int k = -r; k <= r; ++k) {
+          const int t = i + k;
+          if (t < 0 || t >= n) continue;
+          sum += w[std::size_t(k + r)] * q[std::size_t(t)][std::size_t(j)];
+          ws += w[std::size_t(k + r)];
+        }
+        p[std::size_t(i)][std::size_t(j)] = sum / ws;
+      }
+  }
+  // Per frame: every pair's relative position p_a - p_b (a < b): the relative geometry of the body.
+  const int dim = 3 * joints * (joints - 1) / 2;
+  cv::Mat feat(n, dim, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    float* row = feat.ptr<float>(i);
+    int c = 0;
+    for (int a = 0; a < joints; ++a)
+      for (int b = a + 1; b < joints; ++b) {
+        const Eigen::Vector3d d = p[std::size_t(i)][std::size_t(a)] - p[std::size_t(i)][std::size_t(b)];
+        row[c++] = static_cast<float>(d.x());
+        row[c++] = static_cast<float>(d.y());
+        row[c++] = static_cast<float>(d.z());
+      }
+  }
+  // Fourier temporal pyramid: per segment (1, 2, 4, ...) the first ftp_coefficients DFT
+  // coefficients of each feature over the segment, divided by its length: the mean (signed) and the
+  // magnitudes of the next ones (invariant to a shift in time).
+  const int K = o.ftp_coefficients;
+  const int segments = (1 << o.ftp_levels) - 1;
+  cv::Mat out(1, dim * K * segments, CV_32F);
+  float* dst = out.ptr<float>(0);
+  std::vector<double> re(static_cast<std::size_t>(dim)), im(static_cast<std::size_t>(dim));
+  for (int level = 0; level < o.ftp_levels; ++level) {
+    const int parts = 1 << level;
+    for (int s = 0; s < parts; ++s) {
+      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / parts));
+      int b = std::max(a + 1, static_cast<int>(std::floor(static_cast<double>(s + 1) * n / parts)));
+      a = std::min(a, n - 1);
+      b = std::min(b, n);
+      const int m = b - a;
+      for (int k = 0; k < K; ++k) {
+        std::fill(re.begin(), re.end(), 0.0);
+        std::fill(im.begin(), im.end(), 0.0);
+        for (int t = 0; t < m; ++t) {
+          const double phase = -2.0 * M_PI * k * t / m;
+          const double cr = std::cos(phase), ci = std::sin(phase);
+          const float* row = feat.ptr<float>(a + t);
+          for (int c = 0; c < dim; ++c) {
+            re[std::size_t(c)] += cr * row[c];
+            im[std::size_t(c)] += ci * row[c];
+          }
+        }
+        // Coefficient 0 is the segment's mean: kept signed (which side of the body a hand is on).
+        for (int c = 0; c < dim; ++c)
+          *dst++ = static_cast<float>((k == 0 ? re[std::size_t(c)] : std::hypot(re[std::size_t(c)], im[std::size_t(c)])) / m);
+      }
+    }
+  }
+  return out;
+}
+
 ClipFeatures skeletonClipFeatures(const std::vector<Skeleton>& frames, const std::string& method,
                                   const ActionOptions& options, const std::string& source) {
   if (!isSkeletonMethod(method))
-    throw Error(source, "unknown skeleton method '" + method + "' (names: dP, dO, dTOT, body)");
+    throw Error(source, "unknown skeleton method '" + method + "' (names: dP, dO, dTOT, body, ftp)");
   checkFrames(frames, source);
   ClipFeatures clip;
   clip.name = source;
   const bool mirror = options.mirror_train || options.mirror_test;
+  if (method == "ftp") {
+    clip.frames = ftpClipDescriptor(frames, options);
+    if (mirror) clip.mirrored = ftpClipDescriptor(mirrorClip(frames), options);
+    return clip;
+  }
   if (method == "body") {
     clip.frames = bodyClipDescriptor(frames, options.standard_height, options.body_levels);
     if (mirror) clip.mirrored = bodyClipDescriptor(mirrorClip(frames), options.standard_height, options.body_levels);

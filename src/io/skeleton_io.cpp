@@ -333,16 +333,26 @@ SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string&
     seq.name = fs::path(source).stem().string();
   }
 
-  constexpr std::size_t kColumns = 1 + 3 * kJoints;
+  // The joint set from the first row's width: Kinect20 (61 columns) or NiTE's 15 joints (46).
+  const std::size_t nite = static_cast<std::size_t>(Skeleton::jointCount(JointSet::Nite15));
+  std::size_t joints = 0;
   std::size_t rows = 0;
   forEachLine(text, [&](std::size_t line, std::string_view, const std::vector<std::string_view>& tok) {
     ++rows;
-    if (tok.size() != kColumns)
-      throw Error(source, lineTag(line) + std::to_string(tok.size()) +
-                              " columns, expected 61 (frame number and 20 x y z)");
+    if (joints == 0) {
+      if (tok.size() == 1 + 3 * nite) {
+        joints = nite;
+        seq.joint_set = JointSet::Nite15;
+      } else {
+        joints = kJoints;
+      }
+    }
+    if (tok.size() != 1 + 3 * joints)
+      throw Error(source, lineTag(line) + std::to_string(tok.size()) + " columns, expected " +
+                              (joints == kJoints ? "61 (frame number and 20 x y z)" : "46 (frame number and 15 x y z)"));
     const std::int64_t number = parseCount(tok[0], source, line, "frame number");
     Eigen::Vector3d p[kJoints];
-    for (std::size_t j = 0; j < kJoints; ++j)
+    for (std::size_t j = 0; j < joints; ++j)
       for (int a = 0; a < 3; ++a) p[j][a] = parseNumber(tok[1 + 3 * j + a], source, line, "coordinate");
     if (!seq.frames.empty()) {
       const std::int64_t previous = seq.frames.back().frame;
@@ -350,7 +360,7 @@ SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string&
         throw Error(source, lineTag(line) + "frame number " + std::to_string(number) + " after " +
                                 std::to_string(previous) + " (frame numbers must not decrease)");
       if (number == previous) {  // a second skeleton for the same frame: keep the first
-        for (std::size_t j = 0; j < kJoints; ++j) {  // still validate it
+        for (std::size_t j = 0; j < joints; ++j) {  // still validate it
           Joint scratch;
           setJoint(scratch, p[j], source, line, static_cast<int>(j));
         }
@@ -361,11 +371,11 @@ SkeletonSequence parseUtkinectJoints(const std::string& text, const std::string&
     SkeletonFrame frame;
     frame.frame = number;
     frame.stamp = static_cast<double>(number) * io.default_frame_period;
-    Skeleton s(JointSet::Kinect20);
+    Skeleton s(seq.joint_set);
     s.stamp = frame.stamp;
     std::size_t zeros = 0;
-    for (std::size_t j = 0; j < kJoints; ++j) zeros += setJoint(s[j], p[j], source, line, static_cast<int>(j));
-    if (zeros == kJoints) ++seq.zero_frames;
+    for (std::size_t j = 0; j < joints; ++j) zeros += setJoint(s[j], p[j], source, line, static_cast<int>(j));
+    if (zeros == joints) ++seq.zero_frames;
     frame.skeletons.push_back(std::move(s));
     seq.frames.push_back(std::move(frame));
   });

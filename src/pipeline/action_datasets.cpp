@@ -37,7 +37,7 @@ bool allZero(const Skeleton& s) {
 }  // namespace
 
 const std::vector<std::string>& datasetFormats() {
-  static const std::vector<std::string> names = {"utkinect", "msr-action3d", "recording"};
+  static const std::vector<std::string> names = {"utkinect", "msr-action3d", "generic", "recording"};
   return names;
 }
 
@@ -132,11 +132,98 @@ SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions&
   return out;
 }
 
+SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io) {
+  SkeletonDataset out;
+  out.format = "generic";
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw Error(folder, "no such dataset folder");
+  const fs::path labels = fs::path(folder) / "labels.csv";
+  if (!fs::is_regular_file(labels, ec))
+    throw Error(folder, "no labels.csv (the generic layout: one joints file per clip and labels.csv with clip,label,subject[,view]; docs/actions.md)");
+  const std::string source = labels.string();
+  struct Row {
+    std::string clip, label, view;
+    int subject = -1;
+    std::size_t line = 0;
+  };
+  std::vector<Row> rows;
+  std::set<std::string> seen;
+  std::istringstream in(readFile(source));
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) {
+      const std::size_t b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+      f.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+    }
+    const std::string where = "line " + std::to_string(line_no) + ": ";
+    if (line_no == 1 && !f.empty() && f[0] == "clip") continue;  // the header
+    if (f.size() < 3 || f.size() > 4) throw Error(source, where + "expected clip,label,subject[,view], got '" + line + "'");
+    Row r;
+    r.clip = f[0];
+    r.label = f[1];
+    r.view = f.size() == 4 ? f[3] : "";
+    r.line = line_no;
+    if (r.clip.empty()) throw Error(source, where + "a label without a clip");
+    if (r.label.empty()) throw Error(source, where + "clip " + r.clip + " has no label");
+    try {
+      std::size_t used = 0;
+      r.subject = std::stoi(f[2], &used);
+      if (used != f[2].size() || r.subject < 0) throw std::invalid_argument("subject");
+    } catch (const std::exception&) {
+      throw Error(source, where + "subject '" + f[2] + "' is not a non-negative integer");
+    }
+    if (!seen.insert(r.clip).second) throw Error(source, where + "clip " + r.clip + " listed twice");
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) throw Error(source, "no clip listed");
+  std::set<std::string> names;
+  for (const Row& r : rows) names.insert(r.label);
+  out.classes.assign(names.begin(), names.end());
+  // Joints files in the folder that labels.csv does not name: a clip without a label.
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!e.is_regular_file() || e.path().extension() != ".txt") continue;
+    const std::string stem = e.path().stem().string(), file = e.path().filename().string();
+    if (!seen.count(stem) && !seen.count(file))
+      out.warnings.push_back(e.path().string() + ": not in labels.csv (a clip without a label): skipped");
+  }
+  std::map<int, std::size_t> per_class;
+  for (const Row& r : rows) {
+    fs::path file = fs::path(folder) / r.clip;
+    if (!fs::is_regular_file(file, ec)) file += ".txt";
+    if (!fs::is_regular_file(file, ec))
+      throw Error(source, "line " + std::to_string(r.line) + ": clip " + r.clip + ": no such joints file in " + folder);
+    const SkeletonSequence seq = readUtkinectJoints(file.string(), io);
+    SkeletonClip clip;
+    clip.label = static_cast<int>(std::find(out.classes.begin(), out.classes.end(), r.label) - out.classes.begin());
+    clip.subject = r.subject;
+    clip.sequence = static_cast<int>(r.line);
+    clip.name = r.clip + ":" + r.label;
+    for (const SkeletonFrame& f : seq.frames)
+      if (!f.skeletons.empty() && !allZero(f.skeletons.front())) clip.frames.push_back(f.skeletons.front());
+    if (clip.frames.size() < 2) {
+      out.warnings.push_back(file.string() + ": " + std::to_string(clip.frames.size()) + " non-zero skeleton frames (needs 2): skipped");
+      continue;
+    }
+    ++per_class[clip.label];
+    out.clips.push_back(std::move(clip));
+  }
+  for (std::size_t c = 0; c < out.classes.size(); ++c)
+    if (!per_class.count(static_cast<int>(c))) out.warnings.push_back(source + ": class " + out.classes[c] + " has no usable clip");
+  if (out.clips.empty()) throw Error(folder, "no usable clip (all skipped)");
+  return out;
+}
+
 SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io) {
+  if (format == "generic") return readGenericClips(folder, io);
   if (format == "utkinect") return readUtkinectClips(folder, "actionLabel.txt", io);
   if (format == "msr-action3d") return readMsrAction3dClips(folder, io);
   if (format == "recording") return readRecordingClips(folder);
-  throw Error("action", "unknown dataset format '" + format + "' (names: utkinect, msr-action3d, recording)");
+  throw Error("action", "unknown dataset format '" + format + "' (names: utkinect, msr-action3d, generic, recording)");
 }
 
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -180,6 +181,63 @@ TEST(ActionDatasets, UtkinectLayoutKeepsItsOwnLabels) {
   EXPECT_EQ(d.classes[11], "swipe_left");
   EXPECT_TRUE(d.warnings.empty());
   EXPECT_EQ(d.clips.size(), 6u);
+}
+
+/// A clip in the UTKinect row layout: `frames` rows of `joints` joints, a person standing 2.5 m away
+/// whose right hand (joint 11 of Kinect20 / 7 of NiTE 15) moves by `wave` in x with the frame.
+std::string genericJoints(int joints, int frames, double wave) {
+  std::string out;
+  for (int f = 0; f < frames; ++f) {
+    out += std::to_string(f);
+    for (int j = 0; j < joints; ++j) {
+      const double x = 0.01 * j + ((j == 11 && joints == 20) || (j == 7 && joints == 15) ? wave * std::sin(0.3 * f) : 0.0);
+      out += " " + std::to_string(x) + " " + std::to_string(0.5 - 0.05 * j) + " 2.5";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// The generic layout (issue 23): joints files + labels.csv, any label names, one clear line for bad input.
+TEST(ActionDatasets, GenericLayoutWithLabelsCsv) {
+  const std::string dir = test::tempDir();
+  test::writeText(dir + "/a.txt", genericJoints(20, 12, 0.3));
+  test::writeText(dir + "/b.txt", genericJoints(20, 12, 0.0));
+  test::writeText(dir + "/c.txt", genericJoints(15, 10, 0.3));  // NiTE's 15 joints
+  test::writeText(dir + "/d.txt", genericJoints(20, 1, 0.0));   // too few frames
+  test::writeText(dir + "/stray.txt", genericJoints(20, 5, 0.0));  // not listed
+  test::writeText(dir + "/labels.csv", "clip,label,subject,view\na,wave,1,front\nb.txt,stand still,2\nc,wave,2\nd,sit,3\n");
+  const SkeletonDataset d = readSkeletonDataset(dir, "generic");
+  EXPECT_EQ(d.classes, (std::vector<std::string>{"sit", "stand still", "wave"}));
+  ASSERT_EQ(d.clips.size(), 3u);
+  EXPECT_EQ(d.clips[0].subject, 1);
+  EXPECT_EQ(d.clips[0].label, 2);
+  EXPECT_EQ(d.clips[1].label, 1);
+  EXPECT_EQ(d.clips[2].frames.front().jointSet(), JointSet::Nite15);
+  std::string warnings;
+  for (const std::string& w : d.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("stray.txt: not in labels.csv (a clip without a label): skipped"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("d.txt: 1 non-zero skeleton frames (needs 2): skipped"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("class sit has no usable clip"), std::string::npos) << warnings;
+  // Every clip, NiTE's included, gets the clip-level descriptors.
+  ActionOptions o;
+  EXPECT_EQ(datasetFeatures(d, "ftp", o).size(), 3u);
+  // Bad input: one line naming the file and the problem.
+  auto error = [&](const std::string& csv) {
+    test::writeText(dir + "/labels.csv", csv);
+    return test::errorOf([&] { readSkeletonDataset(dir, "generic"); });
+  };
+  EXPECT_NE(error("a,,1\n").find("labels.csv: line 1: clip a has no label"), std::string::npos);
+  EXPECT_NE(error("a,wave,1\n,wave,2\n").find("line 2: a label without a clip"), std::string::npos);
+  EXPECT_NE(error("a,wave,x\n").find("subject 'x' is not a non-negative integer"), std::string::npos);
+  EXPECT_NE(error("a,wave,1\na,wave,1\n").find("clip a listed twice"), std::string::npos);
+  EXPECT_NE(error("e,wave,1\n").find("line 1: clip e: no such joints file"), std::string::npos);
+  EXPECT_NE(error("a wave 1\n").find("expected clip,label,subject[,view]"), std::string::npos);
+  std::filesystem::remove(dir + "/labels.csv");
+  EXPECT_NE(test::errorOf([&] { readSkeletonDataset(dir, "generic"); }).find("no labels.csv"), std::string::npos);
+  test::writeText(dir + "/labels.csv", "a,wave,1\n");
+  test::writeText(dir + "/a.txt", "0 1 2 3\n");
+  EXPECT_NE(test::errorOf([&] { readSkeletonDataset(dir, "generic"); }).find("4 columns, expected 61"), std::string::npos);
 }
 
 }  // namespace

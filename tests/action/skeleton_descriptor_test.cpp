@@ -127,6 +127,39 @@ TEST(SkeletonDescriptor, BodyDescriptorIgnoresTheViewpoint) {
   EXPECT_TRUE(isClipLevelMethod("body"));
 }
 
+TEST(SkeletonDescriptor, FtpIsViewInvariantAndShiftInvariantInTime) {
+  // A hand waving (a sinusoid over the clip): the same clip from another viewpoint gives the same
+  // descriptor; a wave of another amplitude a different one; its layout is pairs x 3 x K x segments.
+  auto waving = [](double amplitude, int shift) {
+    std::vector<Skeleton> clip;
+    for (int i = 0; i < 32; ++i) {
+      Skeleton s = standing();
+      s[K::HandRight].position += Eigen::Vector3d(amplitude * std::sin(2 * M_PI * (i + shift) / 32.0), 0, 0);
+      clip.push_back(s);
+    }
+    return clip;
+  };
+  ActionOptions o;
+  o.ftp_levels = 1;  // one segment: magnitudes do not see a circular shift in time
+  const std::vector<Skeleton> clip = waving(0.2, 0);
+  std::vector<Skeleton> turned = clip;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (Skeleton& t : turned)
+    for (std::size_t j = 0; j < t.size(); ++j) t[j].position = rot * t[j].position + Eigen::Vector3d(-1, 0, 2);
+  const cv::Mat a = ftpClipDescriptor(clip, o);
+  EXPECT_EQ(a.cols, 190 * 3 * o.ftp_coefficients);
+  EXPECT_LT(cv::norm(a, ftpClipDescriptor(turned, o), cv::NORM_INF), 1e-4);
+  EXPECT_LT(cv::norm(a, ftpClipDescriptor(waving(0.2, 8), o), cv::NORM_INF), 1e-4);  // a quarter period later
+  EXPECT_GT(cv::norm(a, ftpClipDescriptor(waving(0.4, 0), o), cv::NORM_INF), 0.05);
+  o.ftp_levels = 3;
+  EXPECT_EQ(ftpClipDescriptor(clip, o).cols, 190 * 3 * o.ftp_coefficients * 7);
+  const ClipFeatures f = skeletonClipFeatures(clip, "ftp", o);
+  EXPECT_EQ(f.frames.rows, 1);
+  EXPECT_TRUE(isClipLevelMethod("ftp"));
+  o.ftp_levels = 0;
+  EXPECT_THROW(o.validate(), Error);
+}
+
 TEST(SkeletonDescriptor, BadInput) {
   ActionOptions o;
   EXPECT_THROW(skeletonClipFeatures({}, "dP", o, "empty"), Error);

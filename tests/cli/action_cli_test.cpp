@@ -1,6 +1,7 @@
 // rgbd-people action eval (apps/cmd_action.cpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -63,6 +64,64 @@ TEST(ActionEvalCli, PublishedAccuracyOnMsrAction3d) {
   const auto j = nlohmann::json::parse(r.out);
   std::printf("msr accuracy %.4f clips %d\n", j["accuracy"].get<double>(), j["clips"].get<int>());
   EXPECT_GE(j["accuracy"].get<double>(), 0.69);  // measured 0.7164 (2026-12-25)
+}
+
+// MSR Action3D with the settings chosen by cross-validation inside the training subjects (issue 23):
+// the test subjects are scored once, with what the training subjects chose.
+TEST(ActionEvalCli, SelectedSettingsOnMsrAction3d) {
+  RGBDP_REQUIRE_SHARED("msr-action3d");
+  const test::CliRun r = test::runCli("-q action eval --dataset " + test::sharedData("msr-action3d") +
+                                      " --format msr-action3d --select --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["groups"].size(), 1u);
+  EXPECT_EQ(j["groups"][0]["excluded_subjects"], nlohmann::json({2, 4, 6, 8, 10}));
+  std::printf("msr selected %s cv %.4f accuracy %.4f\n", j["groups"][0]["chosen"].get<std::string>().c_str(),
+              j["groups"][0]["cv_accuracy"].get<double>(), j["accuracy"].get<double>());
+  EXPECT_GE(j["accuracy"].get<double>(), 0.72);  // measured 0.7491 (2026-12-25): ftp levels 3, 6 coefficients, cross-validation 80.4 %
+}
+
+/// A small dataset in the generic layout: 3 people, a wave and a raise of the right hand, 2 of each.
+std::string writeGenericDataset() {
+  const std::string dir = test::tempDir() + "/generic";
+  std::filesystem::create_directories(dir);
+  std::string labels = "clip,label,subject\n";
+  for (int s = 1; s <= 3; ++s)
+    for (int a = 0; a < 2; ++a)
+      for (int k = 0; k < 2; ++k) {
+        const std::string name = "p" + std::to_string(s) + "_" + (a ? "wave" : "raise") + std::to_string(k);
+        std::string rows;
+        for (int f = 0; f < 20 + 3 * k; ++f) {
+          rows += std::to_string(f);
+          for (int j = 0; j < 20; ++j) {
+            double x = 0.02 * j, y = 0.6 - 0.06 * j;
+            if (j == 11) {  // the right hand
+              if (a) x += (0.2 + 0.03 * s) * std::sin(0.3 * f);
+              else y -= (0.2 + 0.03 * s) * f / 20.0;
+            }
+            rows += " " + std::to_string(x) + " " + std::to_string(y) + " 2.5";
+          }
+          rows += "\n";
+        }
+        test::writeText(dir + "/" + name + ".txt", rows);
+        labels += name + "," + (a ? "wave" : "raise") + "," + std::to_string(s) + "\n";
+      }
+  test::writeText(dir + "/labels.csv", labels);
+  return dir;
+}
+
+TEST(ActionEvalCli, GenericLayoutAndSelection) {
+  const std::string dir = writeGenericDataset();
+  const test::CliRun plain = test::runCli("-q action eval --dataset " + dir + " --format generic --protocol leave-one-person-out --method ftp --json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["tested"], 12);
+  const test::CliRun r = test::runCli("action eval --dataset " + dir + " --format generic --protocol leave-one-person-out --select --select-small");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("settings chosen by leave-one-subject-out cross-validation inside the training subjects"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("chosen in "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("selection without subject(s) 3: "), std::string::npos) << r.err;  // the phase lines
+  test::expectOneLineError(test::runCli("action eval --dataset " + dir + " --format generic --select --select-methods dP"),
+                           "action", "clip-level");
 }
 
 TEST(ActionEvalCli, BadInputGivesOneLineErrors) {

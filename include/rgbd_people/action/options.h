@@ -61,6 +61,10 @@ struct ActionOptions {
   int body_levels = 3;          ///< temporal pyramid levels of the body descriptor: 1, 2, 4, ... segments (project choice)
   ActionClassifier body_classifier = ActionClassifier::Svm;  ///< classifier of clip-level skeleton methods (body) in skeletonMethodOptions (project choice)
   double body_pca_variance = 0.0;       ///< PCA of clip-level skeleton methods in skeletonMethodOptions; 0 = none (project choice)
+  // Relative geometry + Fourier temporal pyramid ("ftp", Wang et al. 2012; Vemulapalli et al. 2014)
+  int ftp_levels = 3;           ///< pyramid levels: 1, 2, 4, ... segments (Vemulapalli et al. 2014: 3)
+  int ftp_coefficients = 4;     ///< low-frequency Fourier magnitudes kept per segment and feature (Wang et al. 2012: 1/4 of them; project choice)
+  double ftp_smooth = 0.0;      ///< temporal Gaussian smoothing of the joints before the features, std in frames (0 = off: smoothing 2 frames lost 3-4 points of cross-validation accuracy on MSR Action3D's training subjects)
   // Online action detection (beyond the thesis)
   double window_s = 2.0;        ///< sliding window length, s
   double window_step_s = 0.25;  ///< window step, s
@@ -97,6 +101,9 @@ struct ActionOptions {
     v("body_levels", body_levels, "-", "body descriptor: temporal pyramid levels (1, 2, 4, ... segments)", "project choice");
     v("body_classifier", body_classifier, "-", "clip-level skeleton methods (body): nn | svm", "project choice");
     v("body_pca_variance", body_pca_variance, "-", "clip-level skeleton methods (body): PCA variance share (0 = none)", "project choice");
+    v("ftp_levels", ftp_levels, "-", "ftp: Fourier temporal pyramid levels", "Vemulapalli et al. 2014 (3 levels)");
+    v("ftp_coefficients", ftp_coefficients, "-", "ftp: low-frequency Fourier magnitudes per segment and feature", "Wang et al. 2012 (low frequencies)");
+    v("ftp_smooth", ftp_smooth, "frames", "ftp: temporal Gaussian smoothing std of the joints (0 = off)", "MSR Action3D training subjects' cross-validation");
     v("window_s", window_s, "s", "online detection: sliding window length", "project choice (beyond the thesis)");
     v("window_step_s", window_step_s, "s", "online detection: window step", "project choice");
     v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice (UTKinect leave-one-person-out, docs/actions.md)");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +75,12 @@ struct ActionScores {
 };
 ActionScores evaluateProtocol(const std::vector<ClipFeatures>& clips, int classes, const std::string& protocol,
                               const ActionOptions& options);
+
+/// evaluateProtocol over given splits, with the clips (the same clips in the same order, described
+/// one way or another) and options that `pick` returns for each split (settings chosen per split:
+/// action/selection.h).
+ActionScores evaluateSplits(const std::vector<Split>& splits, int classes, const std::string& protocol,
+                            const std::function<std::pair<const std::vector<ClipFeatures>*, ActionOptions>(const Split&)>& pick);
 
 /// Confusion matrix as CSV (header row of class names, one row per true class) and as a PNG
 /// (row-normalized, labelled). Written atomically; throw Error(path, ...) on failure.

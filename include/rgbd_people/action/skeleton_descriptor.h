@@ -14,8 +14,9 @@
 
 namespace rgbd_people::action {
 
-/// Skeleton methods: "dP", "dO", "dTOT" (thesis 5.3.1, per-frame rows, F sampled frames) and "body"
-/// (project's own, one clip-level row: use frames = 1).
+/// Skeleton methods: "dP", "dO", "dTOT" (thesis 5.3.1, per-frame rows, F sampled frames), "body"
+/// (project's own) and "ftp" (relative geometry + Fourier temporal pyramid), one clip-level row each
+/// (use frames = 1).
 const std::vector<std::string>& skeletonMethods();
 bool isSkeletonMethod(const std::string& method);
 /// True for methods whose ClipFeatures hold one clip-level row (classify with frames = 1).
@@ -66,6 +67,13 @@ ClipFeatures skeletonClipFeatures(const std::vector<Skeleton>& frames, const std
 /// pyramid of means (`levels` levels: 1, 2, 4, ... segments; 3 gives 1 + 2 + 4) plus per-feature
 /// standard deviation over the clip. Throws Error("action", ...) for levels outside 1..6.
 cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames, double standard_height, int levels = 3);
+
+/// The "ftp" descriptor of a clip (docs/actions.md): the relative geometry of the body (every joint
+/// pair's relative position, in the clip's body frame, scaled to the standard height, smoothed over
+/// time by options.ftp_smooth) summarized by a Fourier temporal pyramid (options.ftp_levels levels, the
+/// magnitudes of the first options.ftp_coefficients DFT coefficients per segment and feature; Wang et
+/// al. 2012, Vemulapalli et al. 2014). One CV_32F row.
+cv::Mat ftpClipDescriptor(const std::vector<Skeleton>& frames, const ActionOptions& options);
 
 /// The options a skeleton method is evaluated with: z-scoring on (thesis 5.3.1); for clip-level
 /// methods (body) frames = 1, classifier = body_classifier and pca_variance = body_pca_variance.

@@ -39,6 +39,15 @@ SkeletonDataset readUtkinectClips(const std::string& folder, const std::string& 
 /// Throws Error(folder, ...) when the folder is missing or no clip is left.
 SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions& io = {});
 
+/// The generic layout, what a user writes for their own recordings: one joints file per clip in the
+/// UTKinect row layout (frame number then x y z of every joint: Kinect20, 61 columns, or NiTE 15, 46
+/// columns) and labels.csv with rows `clip,label,subject[,view]` (an optional header row starting
+/// with "clip"; `clip` is the file name with or without .txt). Classes are the labels, sorted.
+/// Throws Error("<labels.csv>: line N: ...") for a row without a clip or a label, a bad subject, a
+/// clip listed twice or whose file is missing; warns (SkeletonDataset::warnings) for a joints file
+/// not in labels.csv, a clip with fewer than 2 skeleton frames and a class left without clips.
+SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io = {});
+
 /// Reads `folder` in `format` (datasetFormats(); "recording": readRecordingClips in
 /// below, tracker-like skeletons). Throws Error("action", ...) listing the names for an
 /// unknown format.
