@@ -110,7 +110,7 @@ void runSelection(Global& global, const std::string& dataset, const std::string&
 void addActionEval(CLI::App& action, Global& global) {
   CLI::App* cmd = action.add_subcommand("eval", "classify the labelled clips of a skeleton dataset under a protocol");
   struct Args {
-    std::string dataset, format = "utkinect", protocol, method = "body", classifier, confusion;
+    std::string dataset, format = "utkinect", protocol, method = "ftp", classifier, confusion;
     int frames = 0;
     bool json = false;
     std::string train_subjects;

@@ -65,7 +65,7 @@ void addRecognize(CLI::App& action, Global& global) {
                   "+ tracking + the project's own skeletal tracker on every frame; person = track id)");
   a->detector.add(*cmd);
   a->flags.add(*cmd);
-  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body (default: action.online_method)");
+  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body | ftp (default: action.online_method)");
   CLI::Option* step = cmd->add_option("--train-step", a->train_step,
                                       "training windows end every this many seconds (default: action.train_step_s)");
   cmd->add_option("-o,--output", a->output, "segments file (JSON Lines); default: standard output");
@@ -142,7 +142,7 @@ void addDetectEval(CLI::App& action, Global& global) {
   cmd->add_option("--dataset", a->dataset, "UTKinect-Action3D folder or a recording with actions")->required();
   cmd->add_option("--format", a->format, "utkinect | recording")->required();
   cmd->add_option("--label-file", a->label_file, "UTKinect label file, relative to the dataset (default actionLabel.txt)");
-  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body (default: action.online_method)");
+  cmd->add_option("--method", a->method, "joints | dP | dO | dTOT | body | ftp (default: action.online_method)");
   CLI::Option* step = cmd->add_option("--train-step", a->train_step,
                                       "training windows end every this many seconds (default: action.train_step_s)");
   cmd->add_option("--min-iou", a->min_iou, "temporal IoU a detected segment needs to match a true one (default 0.5)");

@@ -26,7 +26,7 @@ std::string featureKey(const ActionOptions& o) {
   std::ostringstream s;
   s << o.method << ' ' << o.standard_height << ' ' << o.mirror_train << o.mirror_test;
   if (o.method == "body") s << " L" << o.body_levels;
-  if (o.method == "ftp") s << " L" << o.ftp_levels << " K" << o.ftp_coefficients << " S" << o.ftp_smooth;
+  if (o.method == "ftp") s << " L" << o.ftp_levels << " K" << o.ftp_coefficients << " S" << o.ftp_smooth << " R" << o.ftp_rotations;
   return s.str();
 }
 
@@ -64,12 +64,16 @@ std::vector<Candidate> selectionGrid(const ActionOptions& base, const std::vecto
         out.push_back({m + " body_levels=" + std::to_string(levels), o});
       }
     } else {
-      for (int levels : small ? std::vector<int>{3} : std::vector<int>{2, 3})
-        for (int k : small ? std::vector<int>{4} : std::vector<int>{4, 6}) {
-          o.ftp_levels = levels;
-          o.ftp_coefficients = k;
-          out.push_back({m + " ftp_levels=" + std::to_string(levels) + " ftp_coefficients=" + std::to_string(k), o});
-        }
+      for (bool rotations : small ? std::vector<bool>{true} : std::vector<bool>{false, true})
+        for (int levels : small ? std::vector<int>{3} : std::vector<int>{2, 3})
+          for (int k : small ? std::vector<int>{4} : std::vector<int>{4, 6}) {
+            o.ftp_rotations = rotations;
+            o.ftp_levels = levels;
+            o.ftp_coefficients = k;
+            out.push_back({m + " ftp_levels=" + std::to_string(levels) + " ftp_coefficients=" + std::to_string(k) +
+                               " ftp_rotations=" + (rotations ? "true" : "false"),
+                           o});
+          }
     }
   }
   for (const Candidate& c : out) c.options.validate();

@@ -333,18 +333,39 @@ cv::Mat ftpClipDescriptor(const std::vector<Skeleton>& frames_in, const ActionOp
         p[std::size_t(i)][std::size_t(j)] = sum / ws;
       }
   }
-  // Per frame: every pair's relative position p_a - p_b (a < b): the relative geometry of the body.
-  const int dim = 3 * joints * (joints - 1) / 2;
+  // Per frame: every pair's relative position p_a - p_b (a < b): the relative geometry of the body;
+  // with ftp_rotations also, for every pair of bones, the rotation taking one's direction onto the
+  // other's (axis x angle, body frame): the rotation part of Vemulapalli et al.'s bone-pair geometry.
+  const auto bones = Skeleton::bones(frames.front().jointSet());
+  const int nb = static_cast<int>(bones.size());
+  const int pair_dim = 3 * joints * (joints - 1) / 2;
+  const int dim = pair_dim + (o.ftp_rotations ? 3 * nb * (nb - 1) / 2 : 0);
   cv::Mat feat(n, dim, CV_32F);
+  std::vector<Eigen::Vector3d> dir(static_cast<std::size_t>(nb));
   for (int i = 0; i < n; ++i) {
     float* row = feat.ptr<float>(i);
+    const auto& q = p[std::size_t(i)];
     int c = 0;
     for (int a = 0; a < joints; ++a)
       for (int b = a + 1; b < joints; ++b) {
-        const Eigen::Vector3d d = p[std::size_t(i)][std::size_t(a)] - p[std::size_t(i)][std::size_t(b)];
+        const Eigen::Vector3d d = q[std::size_t(a)] - q[std::size_t(b)];
         row[c++] = static_cast<float>(d.x());
         row[c++] = static_cast<float>(d.y());
         row[c++] = static_cast<float>(d.z());
+      }
+    if (!o.ftp_rotations) continue;
+    for (int k = 0; k < nb; ++k) {
+      const Eigen::Vector3d v = q[std::size_t(bones[std::size_t(k)].second)] - q[std::size_t(bones[std::size_t(k)].first)];
+      dir[std::size_t(k)] = v.norm() > 1e-9 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitY();
+    }
+    for (int a = 0; a < nb; ++a)
+      for (int b = a + 1; b < nb; ++b) {
+        const Eigen::Vector3d axis = dir[std::size_t(a)].cross(dir[std::size_t(b)]);
+        const double sn = axis.norm(), cs = dir[std::size_t(a)].dot(dir[std::size_t(b)]);
+        const Eigen::Vector3d r = sn > 1e-12 ? Eigen::Vector3d(axis / sn * std::atan2(sn, cs)) : Eigen::Vector3d::Zero();
+        row[c++] = static_cast<float>(r.x());
+        row[c++] = static_cast<float>(r.y());
+        row[c++] = static_cast<float>(r.z());
       }
   }
   // Fourier temporal pyramid: per segment (1, 2, 4, ...) the first ftp_coefficients DFT

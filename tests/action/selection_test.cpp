@@ -78,7 +78,7 @@ TEST(ActionSelection, RefusesWhatItCannotChooseWith) {
   const auto grid = selectionGrid(ActionOptions(), {"ftp"}, true);
   EXPECT_NE(test::errorOf([&] { evaluateWithSelection(d, grid, "cross-subject:1"); }).find("cross-validation needs two"),
             std::string::npos);
-  EXPECT_EQ(selectionGrid(ActionOptions(), {"body", "ftp"}).size(), 6u);
+  EXPECT_EQ(selectionGrid(ActionOptions(), {"body", "ftp"}).size(), 10u);
 }
 
 }  // namespace

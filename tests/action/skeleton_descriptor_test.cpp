@@ -140,6 +140,7 @@ TEST(SkeletonDescriptor, FtpIsViewInvariantAndShiftInvariantInTime) {
     return clip;
   };
   ActionOptions o;
+  o.ftp_rotations = false;
   o.ftp_levels = 1;  // one segment: magnitudes do not see a circular shift in time
   const std::vector<Skeleton> clip = waving(0.2, 0);
   std::vector<Skeleton> turned = clip;
@@ -151,6 +152,13 @@ TEST(SkeletonDescriptor, FtpIsViewInvariantAndShiftInvariantInTime) {
   EXPECT_LT(cv::norm(a, ftpClipDescriptor(turned, o), cv::NORM_INF), 1e-4);
   EXPECT_LT(cv::norm(a, ftpClipDescriptor(waving(0.2, 8), o), cv::NORM_INF), 1e-4);  // a quarter period later
   EXPECT_GT(cv::norm(a, ftpClipDescriptor(waving(0.4, 0), o), cv::NORM_INF), 0.05);
+  // With the bone pairs' relative rotations (19 bones: 171 pairs): also view- and shift-invariant.
+  o.ftp_rotations = true;
+  const cv::Mat r = ftpClipDescriptor(clip, o);
+  EXPECT_EQ(r.cols, (190 + 171) * 3 * o.ftp_coefficients);
+  EXPECT_LT(cv::norm(r, ftpClipDescriptor(turned, o), cv::NORM_INF), 1e-4);
+  EXPECT_LT(cv::norm(r, ftpClipDescriptor(waving(0.2, 8), o), cv::NORM_INF), 1e-4);
+  o.ftp_rotations = false;
   o.ftp_levels = 3;
   EXPECT_EQ(ftpClipDescriptor(clip, o).cols, 190 * 3 * o.ftp_coefficients * 7);
   const ClipFeatures f = skeletonClipFeatures(clip, "ftp", o);

@@ -43,8 +43,9 @@ TEST(ActionEvalCli, MsrSampleJsonHasTheKeys) {
 }
 
 // Guards of docs/results.md "Action recognition" on the real skeleton sets, with the defaults (the
-// published runs themselves, not reduced): UTKinect-Action3D leave-one-sequence-out 97.49 % (194 of
-// 199 clips); MSR Action3D, all 20 actions, cross-subject (odd subjects train) 71.6 %.
+// published runs themselves, not reduced; method ftp with the settings MSR Action3D's training
+// subjects chose): UTKinect-Action3D leave-one-sequence-out 96.48 % (192 of 199 clips); MSR Action3D,
+// all 20 actions, cross-subject (odd subjects train) 80.36 %.
 TEST(ActionEvalCli, PublishedAccuracyOnUtkinect) {
   RGBDP_REQUIRE_SHARED("utkinect-action3d");
   const test::CliRun r = test::runCli("-q action eval --dataset " + test::sharedData("utkinect-action3d") +
@@ -53,7 +54,8 @@ TEST(ActionEvalCli, PublishedAccuracyOnUtkinect) {
   const auto j = nlohmann::json::parse(r.out);
   std::printf("utkinect accuracy %.4f clips %d\n", j["accuracy"].get<double>(), j["clips"].get<int>());
   EXPECT_EQ(j["clips"], 199);
-  EXPECT_GE(j["accuracy"].get<double>(), 0.955);  // measured 0.9749 (2026-12-25); 190 of 199 clips
+  EXPECT_EQ(j["method"], "ftp");
+  EXPECT_GE(j["accuracy"].get<double>(), 0.94);  // measured 0.9648 (2026-12-25, ftp: 192 of 199 clips)
 }
 
 TEST(ActionEvalCli, PublishedAccuracyOnMsrAction3d) {
@@ -63,7 +65,7 @@ TEST(ActionEvalCli, PublishedAccuracyOnMsrAction3d) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::printf("msr accuracy %.4f clips %d\n", j["accuracy"].get<double>(), j["clips"].get<int>());
-  EXPECT_GE(j["accuracy"].get<double>(), 0.69);  // measured 0.7164 (2026-12-25)
+  EXPECT_GE(j["accuracy"].get<double>(), 0.77);  // measured 0.8036 (2026-12-25, ftp; body 0.7164)
 }
 
 // MSR Action3D with the settings chosen by cross-validation inside the training subjects (issue 23):
@@ -78,7 +80,7 @@ TEST(ActionEvalCli, SelectedSettingsOnMsrAction3d) {
   EXPECT_EQ(j["groups"][0]["excluded_subjects"], nlohmann::json({2, 4, 6, 8, 10}));
   std::printf("msr selected %s cv %.4f accuracy %.4f\n", j["groups"][0]["chosen"].get<std::string>().c_str(),
               j["groups"][0]["cv_accuracy"].get<double>(), j["accuracy"].get<double>());
-  EXPECT_GE(j["accuracy"].get<double>(), 0.72);  // measured 0.7491 (2026-12-25): ftp levels 3, 6 coefficients, cross-validation 80.4 %
+  EXPECT_GE(j["accuracy"].get<double>(), 0.77);  // measured 0.8036 (2026-12-25): ftp 2 levels, 6 coefficients, rotations; cross-validation 83.2 %
 }
 
 /// A small dataset in the generic layout: 3 people, a wave and a raise of the right hand, 2 of each.

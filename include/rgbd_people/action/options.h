@@ -62,8 +62,9 @@ struct ActionOptions {
   ActionClassifier body_classifier = ActionClassifier::Svm;  ///< classifier of clip-level skeleton methods (body) in skeletonMethodOptions (project choice)
   double body_pca_variance = 0.0;       ///< PCA of clip-level skeleton methods in skeletonMethodOptions; 0 = none (project choice)
   // Relative geometry + Fourier temporal pyramid ("ftp", Wang et al. 2012; Vemulapalli et al. 2014)
-  int ftp_levels = 3;           ///< pyramid levels: 1, 2, 4, ... segments (Vemulapalli et al. 2014: 3)
-  int ftp_coefficients = 4;     ///< low-frequency Fourier magnitudes kept per segment and feature (Wang et al. 2012: 1/4 of them; project choice)
+  int ftp_levels = 2;           ///< pyramid levels: 1, 2, 4, ... segments (Vemulapalli et al. 2014: 3; 2 chosen by cross-validation on MSR Action3D's training subjects)
+  bool ftp_rotations = true;    ///< also every bone pair's relative rotation (axis x angle; Vemulapalli et al. 2014's rotation part; +2.8 points of cross-validation accuracy on MSR Action3D's training subjects)
+  int ftp_coefficients = 6;     ///< low-frequency Fourier coefficients kept per segment and feature (Wang et al. 2012: the low ones; 6 chosen by cross-validation on MSR Action3D's training subjects)
   double ftp_smooth = 0.0;      ///< temporal Gaussian smoothing of the joints before the features, std in frames (0 = off: smoothing 2 frames lost 3-4 points of cross-validation accuracy on MSR Action3D's training subjects)
   // Online action detection (beyond the thesis)
   double window_s = 2.0;        ///< sliding window length, s
@@ -71,7 +72,7 @@ struct ActionOptions {
   double min_score = 0.0;       ///< below this the window is "no action" (0: the no-action class decides; 0.5 lost 3 points of F1 on UTKinect)
   double min_segment_s = 2.0;   ///< shorter segments are merged into their neighbours, s (UTKinect LOPO: 1.5 / 2.5 worse)
   int smooth_windows = 13;      ///< online detection: per-class scores averaged over this many windows (1 = off; UTKinect LOPO: 9 / 17 worse)
-  std::string online_method = "body"; ///< online detection: default descriptor (joints | dP | dO | dTOT | body)
+  std::string online_method = "ftp";  ///< online detection: default descriptor (joints | dP | dO | dTOT | body | ftp; UTKinect leave-one-person-out: ftp 75.1 % frames / F1 58.6 %, body 72.9 / 59.5 %)
   double train_step_s = 2.0;    ///< online detection: training windows end every this many seconds
 
   template <class V>
@@ -101,15 +102,16 @@ struct ActionOptions {
     v("body_levels", body_levels, "-", "body descriptor: temporal pyramid levels (1, 2, 4, ... segments)", "project choice");
     v("body_classifier", body_classifier, "-", "clip-level skeleton methods (body): nn | svm", "project choice");
     v("body_pca_variance", body_pca_variance, "-", "clip-level skeleton methods (body): PCA variance share (0 = none)", "project choice");
-    v("ftp_levels", ftp_levels, "-", "ftp: Fourier temporal pyramid levels", "Vemulapalli et al. 2014 (3 levels)");
-    v("ftp_coefficients", ftp_coefficients, "-", "ftp: low-frequency Fourier magnitudes per segment and feature", "Wang et al. 2012 (low frequencies)");
+    v("ftp_levels", ftp_levels, "-", "ftp: Fourier temporal pyramid levels", "Vemulapalli et al. 2014; MSR Action3D training subjects' cross-validation");
+    v("ftp_rotations", ftp_rotations, "-", "ftp: add every bone pair's relative rotation", "Vemulapalli et al. 2014; MSR Action3D training subjects' cross-validation");
+    v("ftp_coefficients", ftp_coefficients, "-", "ftp: low-frequency Fourier coefficients per segment and feature", "Wang et al. 2012; MSR Action3D training subjects' cross-validation");
     v("ftp_smooth", ftp_smooth, "frames", "ftp: temporal Gaussian smoothing std of the joints (0 = off)", "MSR Action3D training subjects' cross-validation");
     v("window_s", window_s, "s", "online detection: sliding window length", "project choice (beyond the thesis)");
     v("window_step_s", window_step_s, "s", "online detection: window step", "project choice");
     v("min_score", min_score, "-", "online detection: windows scoring below this are no action", "project choice (UTKinect leave-one-person-out, docs/actions.md)");
     v("min_segment_s", min_segment_s, "s", "online detection: shorter segments are merged away", "project choice (UTKinect leave-one-person-out)");
     v("smooth_windows", smooth_windows, "-", "online detection: class scores averaged over this many windows (1 = off)", "project choice (UTKinect leave-one-person-out)");
-    v("online_method", online_method, "-", "online detection: default descriptor (joints | dP | dO | dTOT | body)", "project choice (UTKinect leave-one-person-out)");
+    v("online_method", online_method, "-", "online detection: default descriptor (joints | dP | dO | dTOT | body | ftp)", "issue 23 (the clip classifier's method)");
     v("train_step_s", train_step_s, "s", "online detection: training windows end every this many seconds", "project choice");
   }
   /// Throws Error("action", "<key>: ...") (defined in src/action/options.cpp).

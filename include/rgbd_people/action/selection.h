@@ -24,9 +24,9 @@ struct Candidate {
 /// The grid `action eval --select` chooses from, for the given methods (clip-level skeleton methods,
 /// linear SVMs with svm_c as configured: on MSR Action3D's training subjects C from 0.1 to 10 gave the
 /// same cross-validation accuracy): body_levels in {2, 3} for body; ftp_levels in {2, 3} x
-/// ftp_coefficients in {4, 6} for ftp (4 levels and 8 coefficients lost 2-10 points there and
-/// quadruple the features). `small` keeps one setting per method (levels 3, 4
-/// coefficients; tests, quick runs). Throws Error("action", ...) for a method that is not clip-level.
+/// ftp_coefficients in {4, 6} x ftp_rotations in {false, true} for ftp (4 levels and 8 coefficients
+/// lost 2-10 points there and quadruple the features). `small` keeps one setting per method (levels 3, 4
+/// coefficients, rotations; tests, quick runs). Throws Error("action", ...) for a method that is not clip-level.
 std::vector<Candidate> selectionGrid(const ActionOptions& base, const std::vector<std::string>& methods, bool small = false);
 
 /// What the selection chose.
