@@ -71,7 +71,8 @@ TEST(ActionRecognizeCli, PublishedOnlineDetectionOnUtkinect) {
                                              " --format utkinect --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  // Measured (2026-12-25): frame accuracy 0.7295, F1 0.5946 (99 of 134 detections matched).
+  // Measured (2026-12-25) with the default ftp: frame accuracy 0.751, F1 0.586 (95 of 125 detections
+  // matched); with body 0.7295, F1 0.5946 (99 of 134).
   EXPECT_GE(j["frame_accuracy"].get<double>(), 0.70);
   EXPECT_GE(j["f1"].get<double>(), 0.56);
 }
