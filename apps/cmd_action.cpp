@@ -54,7 +54,8 @@ std::string protocolFor(const std::string& format, const std::string& given, con
 
 /// `action eval --select`: settings chosen by cross-validation inside the training subjects.
 void runSelection(Global& global, const std::string& dataset, const std::string& format, const std::string& given_protocol,
-                  const std::string& train_subjects, const std::string& methods_text, bool small, bool as_json) {
+                  const std::string& train_subjects, const std::string& methods_text, bool small, bool as_json,
+                  const std::string& labels) {
   if (format == "recording") throw Error("--select", "works on skeleton datasets (utkinect, msr-action3d)");
   const std::string protocol = protocolFor(format, given_protocol, train_subjects);
   std::vector<std::string> methods;
@@ -64,7 +65,7 @@ void runSelection(Global& global, const std::string& dataset, const std::string&
   const std::vector<action::Candidate> grid = action::selectionGrid(global.config.action, methods, small);
   std::error_code ec;
   if (!std::filesystem::is_directory(dataset, ec)) throw Error(dataset, "no such dataset folder");
-  const action::SkeletonDataset data = action::readSkeletonDataset(dataset, format, global.config.io);
+  const action::SkeletonDataset data = action::readSkeletonDataset(dataset, format, global.config.io, labels);
   if (!global.quiet)
     for (const std::string& w : data.warnings) spdlog::warn("{}", w);
   spdlog::info("action eval --select: {} clips of {} actions, {} candidate settings, protocol {}", data.clips.size(),
@@ -115,7 +116,7 @@ void addActionEval(CLI::App& action, Global& global) {
     bool json = false;
     std::string train_subjects;
     bool select = false, select_small = false;
-    std::string select_methods = "body,ftp";
+    std::string select_methods = "body,ftp", labels;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--dataset", a->dataset, "dataset folder")->required();
@@ -139,11 +140,13 @@ void addActionEval(CLI::App& action, Global& global) {
                 "choose the method's settings by leave-one-subject-out cross-validation inside each split's training "
                 "subjects (never the tested ones), then test the chosen one (docs/actions.md)");
   cmd->add_option("--select-methods", a->select_methods, "with --select: the methods to choose among")->capture_default_str();
-  cmd->add_flag("--select-small", a->select_small, "with --select: a small grid (svm_c 1 only), for quick runs");
+  cmd->add_flag("--select-small", a->select_small, "with --select: one setting per method, for quick runs");
+  cmd->add_option("--labels", a->labels, "with --format generic: a labels.csv elsewhere, its clips relative to --dataset");
   cmd->callback([&global, a] {
     resolveConfig(global);
     if (a->select) {
-      runSelection(global, a->dataset, a->format, a->protocol, a->train_subjects, a->select_methods, a->select_small, a->json);
+      runSelection(global, a->dataset, a->format, a->protocol, a->train_subjects, a->select_methods, a->select_small, a->json,
+                   a->labels);
       return;
     }
     if (a->frames < 0) throw Error("action", "--frames must be >= 1 (got " + std::to_string(a->frames) + ")");
@@ -178,7 +181,7 @@ void addActionEval(CLI::App& action, Global& global) {
       data.format = a->format;
       clips = action::recordingFlowClips(a->dataset, a->method, o.frames, o, data.classes, &data.warnings);
     } else {
-      data = action::readSkeletonDataset(a->dataset, a->format, global.config.io);
+      data = action::readSkeletonDataset(a->dataset, a->format, global.config.io, a->labels);
     }
     if (!global.quiet)
       for (const std::string& w : data.warnings) spdlog::warn("{}", w);

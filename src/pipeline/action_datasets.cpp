@@ -132,12 +132,13 @@ SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions&
   return out;
 }
 
-SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io) {
+SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io, const std::string& labels_file) {
   SkeletonDataset out;
   out.format = "generic";
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw Error(folder, "no such dataset folder");
-  const fs::path labels = fs::path(folder) / "labels.csv";
+  const fs::path labels = labels_file.empty() ? fs::path(folder) / "labels.csv" : fs::path(labels_file);
+  if (!labels_file.empty() && !fs::is_regular_file(labels, ec)) throw Error(labels_file, "no such labels file");
   if (!fs::is_regular_file(labels, ec))
     throw Error(folder, "no labels.csv (the generic layout: one joints file per clip and labels.csv with clip,label,subject[,view]; docs/actions.md)");
   const std::string source = labels.string();
@@ -184,8 +185,10 @@ SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io)
   std::set<std::string> names;
   for (const Row& r : rows) names.insert(r.label);
   out.classes.assign(names.begin(), names.end());
-  // Joints files in the folder that labels.csv does not name: a clip without a label.
+  // Joints files in the folder that labels.csv does not name: a clip without a label (a labels file of
+  // its own may list a part of a dataset: then nothing is said).
   for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!labels_file.empty()) break;
     if (!e.is_regular_file() || e.path().extension() != ".txt") continue;
     const std::string stem = e.path().stem().string(), file = e.path().filename().string();
     if (!seen.count(stem) && !seen.count(file))
@@ -218,8 +221,10 @@ SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io)
   return out;
 }
 
-SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io) {
-  if (format == "generic") return readGenericClips(folder, io);
+SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io,
+                                    const std::string& labels_file) {
+  if (!labels_file.empty() && format != "generic") throw Error("--labels", "goes with --format generic");
+  if (format == "generic") return readGenericClips(folder, io, labels_file);
   if (format == "utkinect") return readUtkinectClips(folder, "actionLabel.txt", io);
   if (format == "msr-action3d") return readMsrAction3dClips(folder, io);
   if (format == "recording") return readRecordingClips(folder);

@@ -233,6 +233,19 @@ TEST(ActionDatasets, GenericLayoutWithLabelsCsv) {
   EXPECT_NE(error("a,wave,1\na,wave,1\n").find("clip a listed twice"), std::string::npos);
   EXPECT_NE(error("e,wave,1\n").find("line 1: clip e: no such joints file"), std::string::npos);
   EXPECT_NE(error("a wave 1\n").find("expected clip,label,subject[,view]"), std::string::npos);
+  // A labels file elsewhere (a dataset one cannot write into), its clips in sub-folders of the dataset.
+  std::filesystem::create_directories(dir + "/clip_a");
+  test::writeText(dir + "/clip_a/joints_sdk.txt", genericJoints(20, 12, 0.3));
+  const std::string outside = dir + "/my_labels.csv";  // (tempDir() again would empty the folder)
+  test::writeText(outside, "clip_a/joints_sdk.txt,wave,4\n");
+  const SkeletonDataset sub = readSkeletonDataset(dir, "generic", {}, outside);
+  ASSERT_EQ(sub.clips.size(), 1u);
+  EXPECT_EQ(sub.clips[0].subject, 4);
+  EXPECT_TRUE(sub.warnings.empty());  // a labels file of its own may list a part of the folder
+  EXPECT_NE(test::errorOf([&] { readSkeletonDataset(dir, "generic", {}, dir + "/none.csv"); }).find("no such labels file"),
+            std::string::npos);
+  EXPECT_NE(test::errorOf([&] { readSkeletonDataset(dir, "utkinect", {}, outside); }).find("goes with --format generic"),
+            std::string::npos);
   std::filesystem::remove(dir + "/labels.csv");
   EXPECT_NE(test::errorOf([&] { readSkeletonDataset(dir, "generic"); }).find("no labels.csv"), std::string::npos);
   test::writeText(dir + "/labels.csv", "a,wave,1\n");

@@ -126,6 +126,31 @@ TEST(ActionEvalCli, GenericLayoutAndSelection) {
                            "action", "clip-level");
 }
 
+// UTD-MHAD's Kinect SDK skeletons (4 people, 27 actions, leave-one-person-out) in the generic layout,
+// with a labels file written here (the dataset folder is not ours to write into).
+TEST(ActionEvalCli, UtdMhadSdkSkeletonsThroughTheGenericLayout) {
+  RGBDP_REQUIRE_SHARED("utd-mhad-depth-dev");
+  const char* names[] = {"swipe left", "swipe right", "wave", "clap", "throw", "arm cross", "basketball shoot",
+                         "draw x", "draw circle cw", "draw circle ccw", "draw triangle", "bowling", "boxing",
+                         "baseball swing", "tennis swing", "arm curl", "tennis serve", "push", "knock", "catch",
+                         "pick up and throw", "jog", "walk", "sit to stand", "stand to sit", "lunge", "squat"};
+  std::string labels = "clip,label,subject\n";
+  for (int a = 1; a <= 27; ++a)
+    for (int s : {1, 3, 5, 7})
+      labels += "a" + std::to_string(a) + "_s" + std::to_string(s) + "_t1/joints_sdk.txt," + names[a - 1] + "," +
+                std::to_string(s) + "\n";
+  const std::string file = test::tempDir() + "/utd_labels.csv";
+  test::writeText(file, labels);
+  const test::CliRun r = test::runCli("-q action eval --dataset " + test::sharedData("utd-mhad-depth-dev") +
+                                      " --format generic --labels " + file + " --protocol leave-one-person-out --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["tested"], 108);
+  EXPECT_EQ(j["classes"].size(), 27u);
+  std::printf("utd-mhad sdk skeletons accuracy %.4f\n", j["accuracy"].get<double>());
+  EXPECT_GE(j["accuracy"].get<double>(), 0.84);  // measured 0.8796 (2026-12-25, ftp; body 0.7315)
+}
+
 TEST(ActionEvalCli, BadInputGivesOneLineErrors) {
   const std::string missing = test::tempDir() + "/no_dataset_here";
   const test::CliRun r = test::runCli("action eval --dataset " + missing + " --format utkinect");

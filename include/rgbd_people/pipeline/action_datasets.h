@@ -46,12 +46,15 @@ SkeletonDataset readMsrAction3dClips(const std::string& folder, const IoOptions&
 /// Throws Error("<labels.csv>: line N: ...") for a row without a clip or a label, a bad subject, a
 /// clip listed twice or whose file is missing; warns (SkeletonDataset::warnings) for a joints file
 /// not in labels.csv, a clip with fewer than 2 skeleton frames and a class left without clips.
-SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io = {});
+/// `labels_file` (not empty): that labels.csv instead of the folder's own, its clips relative to
+/// `folder` (e.g. "a1_s1_t1/joints_sdk.txt"), for a dataset one cannot write into.
+SkeletonDataset readGenericClips(const std::string& folder, const IoOptions& io = {}, const std::string& labels_file = "");
 
 /// Reads `folder` in `format` (datasetFormats(); "recording": readRecordingClips in
 /// below, tracker-like skeletons). Throws Error("action", ...) listing the names for an
 /// unknown format.
-SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io = {});
+SkeletonDataset readSkeletonDataset(const std::string& folder, const std::string& format, const IoOptions& io = {},
+                                    const std::string& labels_file = "");
 
 /// The recordings of a dataset folder: the folder itself when it holds a recording.yaml, else its
 /// immediate sub-folders that do, sorted by name. Throws Error(folder, ...) when it is missing or holds
