@@ -58,6 +58,23 @@ const int kDistanceJoints[] = {ki(K::Head),      ki(K::HandLeft), ki(K::HandRigh
                                ki(K::ElbowRight), ki(K::FootLeft), ki(K::FootRight), ki(K::KneeLeft),
                                ki(K::KneeRight),  ki(K::HipCenter)};
 
+/// The clip's frames as Kinect20 (NiTE's 15 joints mapped, Skeleton::toJointSet).
+std::vector<Skeleton> asKinect20(const std::vector<Skeleton>& frames) {
+  std::vector<Skeleton> out;
+  out.reserve(frames.size());
+  for (const Skeleton& s : frames) out.push_back(s.jointSet() == JointSet::Kinect20 ? s : s.toJointSet(JointSet::Kinect20));
+  return out;
+}
+
+/// Rows [a, b) of segment `s` of `parts` equal segments of `n` rows (at least one row each).
+std::pair<int, int> segmentBounds(int s, int parts, int n) {
+  int a = static_cast<int>(std::floor(static_cast<double>(s) * n / parts));
+  int b = std::max(a + 1, static_cast<int>(std::floor(static_cast<double>(s + 1) * n / parts)));
+  a = std::min(a, n - 1);
+  b = std::min(b, n);
+  return {a, b};
+}
+
 /// The clip's body frame: the body axes averaged over the first quarter of the clip (x right, y down
 /// the spine, z = x cross y), as a rotation taking camera vectors into it.
 Eigen::Matrix3d clipBodyFrame(const std::vector<Skeleton>& frames) {
@@ -199,10 +216,7 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
   checkFrames(frames_in, "action");
   if (levels < 1 || levels > 6)
     throw Error("action", "body descriptor pyramid levels must be in 1..6 (got " + std::to_string(levels) + ")");
-  std::vector<Skeleton> frames;
-  frames.reserve(frames_in.size());
-  for (const Skeleton& s : frames_in)
-    frames.push_back(s.jointSet() == JointSet::Kinect20 ? s : s.toJointSet(JointSet::Kinect20));
+  const std::vector<Skeleton> frames = asKinect20(frames_in);
   const double scale = clipScale(frames, standard_height);
   const int n = static_cast<int>(frames.size());
   const int joints = static_cast<int>(frames.front().size());
@@ -281,11 +295,7 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
   for (int level = 0; level < levels; ++level) {
     const int parts = 1 << level;
     for (int s = 0; s < parts; ++s) {
-      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / parts));
-      int b = static_cast<int>(std::floor(static_cast<double>(s + 1) * n / parts));
-      b = std::max(b, a + 1);
-      a = std::min(a, n - 1);
-      b = std::min(b, n);
+      const auto [a, b] = segmentBounds(s, parts, n);
       cv::Mat mean;
       cv::reduce(feat.rowRange(a, b), mean, 0, cv::REDUCE_AVG, CV_32F);
       mean.copyTo(out.colRange(col, col + dim));
@@ -303,10 +313,7 @@ cv::Mat bodyClipDescriptor(const std::vector<Skeleton>& frames_in, double standa
 
 cv::Mat ftpClipDescriptor(const std::vector<Skeleton>& frames_in, const ActionOptions& o) {
   checkFrames(frames_in, "action");
-  std::vector<Skeleton> frames;
-  frames.reserve(frames_in.size());
-  for (const Skeleton& s : frames_in)
-    frames.push_back(s.jointSet() == JointSet::Kinect20 ? s : s.toJointSet(JointSet::Kinect20));
+  const std::vector<Skeleton> frames = asKinect20(frames_in);
   const double scale = clipScale(frames, o.standard_height);
   const Eigen::Matrix3d to_body = clipBodyFrame(frames);
   const int n = static_cast<int>(frames.size());
@@ -379,10 +386,7 @@ cv::Mat ftpClipDescriptor(const std::vector<Skeleton>& frames_in, const ActionOp
   for (int level = 0; level < o.ftp_levels; ++level) {
     const int parts = 1 << level;
     for (int s = 0; s < parts; ++s) {
-      int a = static_cast<int>(std::floor(static_cast<double>(s) * n / parts));
-      int b = std::max(a + 1, static_cast<int>(std::floor(static_cast<double>(s + 1) * n / parts)));
-      a = std::min(a, n - 1);
-      b = std::min(b, n);
+      const auto [a, b] = segmentBounds(s, parts, n);
       const int m = b - a;
       for (int k = 0; k < K; ++k) {
         std::fill(re.begin(), re.end(), 0.0);
